@@ -53,6 +53,7 @@ int zm_route_threads(int requested);
 typedef struct zm_route_stats {
     int nlat, nlon;
     long expansions, edges_evaluated;
+    long edges_pruned;       /* grid edges whose lower bound showed they could not help */
     long solver_fallbacks;   /* sub-steps the response model left to the full solver */
     int searches;            /* grid searches run (several for minimum fuel) */
     long corridor_nodes;     /* nodes of the fine grids inside their corridors */

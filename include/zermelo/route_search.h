@@ -70,6 +70,8 @@ typedef struct zm_search_result {
     double fuel_kg;         /* total fuel */
     double cost;            /* objective value */
     long expansions, edges_evaluated;
+    long edges_pruned;      /* edges not evaluated: their lower bound could not improve the
+                               end node's label */
 } zm_search_result;
 
 /* Searches from node start at t0_s to node goal. Labels are settled in

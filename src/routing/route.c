@@ -391,6 +391,7 @@ static int grid_segment(const zm_route_request *q, double lambda, const zm_voyag
         }
         stats->expansions += sr.expansions;
         stats->edges_evaluated += sr.edges_evaluated;
+        stats->edges_pruned += sr.edges_pruned;
         /* A* is exact only if no edge is faster than its bound: should one
          * be (never seen; leg.c says why), search again as Dijkstra. */
         if (!(o.max_sog_mps > 0 && fastest > o.max_sog_mps))

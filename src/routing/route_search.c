@@ -160,11 +160,32 @@ int zm_search_run(const zm_grid *g, int start, int goal, double t0_s, const zm_s
     int nthreads = o->threads > 1 ? o->threads : 1;
     label *L = malloc((size_t)nn * sizeof *L);
     double *hd = malloc((size_t)nn * sizeof *hd);
+    /* Lower bound of each edge's cost, by grid row and direction (the
+     * geodesic between two nodes depends only on their latitudes and
+     * longitude difference): its length at the fastest speed over ground,
+     * the bound A* uses; the fuel counts as 0. An edge whose bound cannot
+     * improve its end node's label is not evaluated (0: no bound). */
+    double *lb = calloc((size_t)g->nlat * (size_t)noff, sizeof *lb);
     heap h = {0};
-    if (!L || !hd) {
+    if (!L || !hd || !lb) {
         free(L);
         free(hd);
+        free(lb);
         return zm_error_set(err, ZM_ENOMEM, "route search: out of memory for %ld nodes", nn);
+    }
+    if (o->max_sog_mps > 0) {
+        double w = o->lambda_kg_per_s >= 0 ? o->lambda_kg_per_s : 1;
+        for (int j = 0; j < g->nlat; j++)
+            for (int k = 0; k < noff; k++) {
+                int jv = j + off[k][0];
+                double s, a1, a2;
+                if (jv < 0 || jv >= g->nlat ||
+                    zm_geo_inverse(g->lat0_deg + j * g->dlat_deg, 0,
+                                   g->lat0_deg + jv * g->dlat_deg, off[k][1] * g->dlon_deg, &s,
+                                   &a1, &a2, NULL))
+                    continue;
+                lb[(size_t)j * noff + k] = w * s / o->max_sog_mps;
+            }
     }
     for (long k = 0; k < nn; k++) {
         L[k].cost = INFINITY;
@@ -206,8 +227,13 @@ int zm_search_run(const zm_grid *g, int start, int goal, double t0_s, const zm_s
             if (jv < 0 || jv >= g->nlat || iv < 0 || iv >= g->nlon)
                 continue;
             int v = zm_grid_id(g, jv, iv);
-            if (!L[v].done && (!o->allowed || o->allowed[v]))
-                cands[nc++].v = v;
+            if (L[v].done || (o->allowed && !o->allowed[v]))
+                continue;
+            if (L[u].cost + lb[(size_t)ju * noff + k] >= L[v].cost) {
+                out->edges_pruned++;
+                continue;
+            }
+            cands[nc++].v = v;
         }
         double t_u = L[u].time_s;
         if (nthreads > 1 && nc > 1) {
@@ -286,6 +312,7 @@ done:
     free(h.a);
     free(L);
     free(hd);
+    free(lb);
     return rc;
 }
 
