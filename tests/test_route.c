@@ -205,6 +205,11 @@ Test(route, minimum_fuel_meets_the_deadline, .timeout = 120)
                 T / 3600, fast.fuel_kg / 1000, (eco.t_arrive_s - eco.t_depart_s) / 3600,
                 eco.fuel_kg / 1000, 1.25 * T / 3600, st.searches);
     cr_assert(eco.t_arrive_s <= eta, "arrives after the deadline");
+    /* the weight search's stopping rule (route.c: 0.25 % of the duration,
+     * or a bracket within 1 % of lambda, where five discrete settings leave
+     * steps in the arrival): within 2 % of the deadline */
+    cr_assert(eta - eco.t_arrive_s < 0.02 * 1.25 * T, "arrives %.2f h early",
+              (eta - eco.t_arrive_s) / 3600);
     cr_assert(eco.fuel_kg < 0.9 * fast.fuel_kg, "%.1f vs %.1f kg", eco.fuel_kg, fast.fuel_kg);
     cr_assert(eco.warnings.count >= 1 && strstr(eco.warnings.text[0], "Lagrangian"));
     zm_voyage none;

@@ -35,6 +35,10 @@ typedef struct zm_route_request {
                                 (at most 0.5 deg), then only within this half-width of that
                                 route (0: max(1 deg, 2 coarse cells); < 0: no coarse pass, the
                                 whole grid). Where the corridor blocks, the whole grid. */
+    const struct zm_voyage *corridor_route; /* NULL, or a route (e.g. from a coarser grid)
+                                whose corridor (corridor_deg, 0: 2 deg) replaces the coarse
+                                pass, at any resolution; minimum fuel sets it for its fine
+                                searches */
     /* progress of the search (may be NULL): what is being searched ("0.40 deg
      * grid", ...) and the share of the distance its front has covered */
     void (*progress)(void *user, const char *what, double fraction);
@@ -73,8 +77,12 @@ int zm_route_min_time(const zm_route_request *req, zm_voyage *v, zm_route_stats 
 
 /* Least fuel arriving no later than eta_s, choosing among the evaluator's
  * settings leg by leg: Lagrangian relaxation (cost fuel + lambda * time)
- * with bisection on lambda for the smallest weight that meets the deadline;
- * the voyage's warnings state lambda and the margin. ZM_ENOTATTAINABLE when
+ * with a bracketed regula falsi (Illinois) on lambda for the smallest
+ * weight that meets the deadline, until the route arrives within 0.25 % of
+ * the voyage's duration before it. On grids finer than 1 deg the weight is
+ * bracketed on the 1 deg grid first, and the fine searches (at most three
+ * more) keep within 2 deg of the coarse route and of the fine minimum-time
+ * route. The voyage's warnings state lambda and the margin. ZM_ENOTATTAINABLE when
  * even the fastest route arrives late (the message says by how much). */
 int zm_route_min_fuel(const zm_route_request *req, double eta_s, zm_voyage *v,
                       zm_route_stats *stats, zm_error *err);

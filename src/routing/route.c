@@ -247,6 +247,20 @@ static int grid_segment(const zm_route_request *q, double lambda, const zm_voyag
 static int plan_segment(const zm_route_request *q, double lambda, zm_voyage *v,
                         zm_route_stats *stats, zm_error *err)
 {
+    if (q->corridor_route && q->corridor_route->nlegs > 0) {
+        zm_route_request fq = *q;
+        fq.corridor_deg = q->corridor_deg > 0 ? q->corridor_deg : 2.0;
+        int before = v->nlegs;
+        int rc = grid_segment(&fq, lambda, q->corridor_route, v, stats, err);
+        if (rc == ZM_ENOTATTAINABLE) {
+            zm_error_clear(err);
+            v->nlegs = before;
+            stats->corridor_fallbacks++;
+            fq.corridor_route = NULL;
+            rc = plan_segment(&fq, lambda, v, stats, err);
+        }
+        return rc;
+    }
     int use = q->corridor_deg >= 0 && q->resolution_deg < CORRIDOR_BELOW_DEG;
     if (!use)
         return grid_segment(q, lambda, NULL, v, stats, err);
@@ -521,11 +535,149 @@ int zm_route_min_time(const zm_route_request *q, zm_voyage *v, zm_route_stats *s
     return rc;
 }
 
+/* The weight search of minimum fuel stops once the best route meeting the
+ * deadline arrives within this fraction of the voyage's duration of it
+ * (0.25 %: 0.55 h on the 220 h demo voyage; at the cubic power law the
+ * fuel it could still save is about twice that fraction), once the
+ * bracket is within 1 % of the weight (the arrival is a step function of
+ * lambda: the routes change little below that), or after FUEL_MAX_ITER
+ * weights. */
+#define FUEL_SLACK_FRAC 2.5e-3
+#define FUEL_MAX_ITER 10
+
+/* One weight: plans fuel + lambda time. *late is 1 when the route misses
+ * the deadline or no route exists (a slow route may run out of the
+ * forecast, or into weather it cannot take); a route meeting it replaces
+ * *best when it burns less. */
+static int try_lambda(const zm_route_request *q, double lambda, double eta_s, zm_voyage *best,
+                      double *arrive_s, int *late, zm_route_stats *stats, zm_error *err)
+{
+    zm_voyage c;
+    int rc = plan(q, lambda, "minimum fuel", &c, stats, err);
+    *late = 1;
+    *arrive_s = INFINITY;
+    if (rc == ZM_ENOTATTAINABLE) {
+        zm_error_clear(err);
+        return ZM_OK;
+    }
+    if (rc)
+        return rc;
+    *arrive_s = c.t_arrive_s;
+    *late = c.t_arrive_s > eta_s;
+    if (!*late && c.fuel_kg < best->fuel_kg) {
+        zm_voyage_free(best);
+        *best = c;
+    } else
+        zm_voyage_free(&c);
+    return ZM_OK;
+}
+
+/* A bracket of the weight: lo's route is late (arriving t_lo; INFINITY
+ * when there is none, NAN when unknown), hi's meets the deadline (t_hi,
+ * NAN when unknown). */
+typedef struct lambda_bracket {
+    double lo, hi, t_lo, t_hi;
+} lambda_bracket;
+
+/* Doubles br->hi (at most max_tries searches) until its route meets the
+ * deadline; *met says whether one did. */
+static int lambda_upper(const zm_route_request *q, double eta_s, zm_voyage *best,
+                        lambda_bracket *br, int max_tries, int *met, zm_route_stats *stats,
+                        zm_error *err)
+{
+    *met = 0;
+    for (int k = 0; k < max_tries; k++) {
+        double t;
+        int late, rc = try_lambda(q, br->hi, eta_s, best, &t, &late, stats, err);
+        if (rc)
+            return rc;
+        if (!late) {
+            br->t_hi = t;
+            *met = 1;
+            return ZM_OK;
+        }
+        br->lo = br->hi;
+        br->t_lo = t;
+        br->hi *= 2;
+    }
+    return ZM_OK;
+}
+
+/* Narrows the bracket towards the smallest weight that meets the deadline:
+ * regula falsi on the arrival time with the Illinois modification (an end
+ * kept twice has its excess halved), bisection where the arrival at lo is
+ * unknown or a step lands within 5 % of an end (the arrival is a step
+ * function of lambda). Stops when the best route arrives within
+ * FUEL_SLACK_FRAC of duration_s before the deadline, or after max_iter
+ * searches. */
+static int lambda_refine(const zm_route_request *q, double eta_s, double duration_s,
+                         zm_voyage *best, lambda_bracket *br, int max_iter,
+                         zm_route_stats *stats, zm_error *err)
+{
+    double f_lo = isfinite(br->t_lo) ? br->t_lo - eta_s : (double)NAN;
+    double f_hi = br->t_hi == br->t_hi ? br->t_hi - eta_s : (double)NAN;
+    int kept = 0; /* +1: lo kept at the last step, -1: hi */
+    for (int k = 0; k < max_iter; k++) {
+        if (eta_s - best->t_arrive_s <= FUEL_SLACK_FRAC * duration_s ||
+            br->hi - br->lo <= 1e-2 * br->hi)
+            break;
+        double lo = br->lo, hi = br->hi, x = 0.5 * (lo + hi);
+        if (f_lo == f_lo && f_hi == f_hi && f_lo > f_hi) {
+            double y = hi - f_hi * (hi - lo) / (f_hi - f_lo);
+            if (y > lo + 0.05 * (hi - lo) && y < hi - 0.05 * (hi - lo))
+                x = y;
+        }
+        double t;
+        int late, rc = try_lambda(q, x, eta_s, best, &t, &late, stats, err);
+        if (rc)
+            return rc;
+        double f = isfinite(t) ? t - eta_s : (double)NAN;
+        if (late) {
+            br->lo = x;
+            br->t_lo = t;
+            f_lo = f;
+            if (kept == -1 && f_hi == f_hi)
+                f_hi *= 0.5;
+            kept = -1;
+        } else {
+            br->hi = x;
+            br->t_hi = t;
+            f_hi = f;
+            if (kept == 1 && f_lo == f_lo)
+                f_lo *= 0.5;
+            kept = 1;
+        }
+    }
+    return ZM_OK;
+}
+
+/* The whole weight search on q's grid: lambda = 0 (the least fuel at any
+ * speed) and, if that is late, a bracket from lam0 up, then refined. */
+static int lambda_search(const zm_route_request *q, double eta_s, double duration_s,
+                         double lam0, zm_voyage *best, lambda_bracket *br, int max_iter,
+                         zm_route_stats *stats, zm_error *err)
+{
+    double t;
+    int late, met, rc = try_lambda(q, 0, eta_s, best, &t, &late, stats, err);
+    br->lo = br->hi = 0;
+    br->t_lo = br->t_hi = t;
+    if (rc || !late)
+        return rc;
+    br->hi = lam0;
+    br->t_hi = NAN;
+    if ((rc = lambda_upper(q, eta_s, best, br, 16, &met, stats, err)) || !met)
+        return rc; /* not met: only the fastest route meets the deadline */
+    return lambda_refine(q, eta_s, duration_s, best, br, max_iter, stats, err);
+}
+
 /* Least fuel arriving by eta_s: Lagrangian relaxation of the deadline. The
  * search minimises fuel + lambda * time over the engine settings leg by leg;
  * lambda = 0 is the least fuel regardless of time, a large lambda the
- * fastest route. Bisection on lambda finds the smallest weight whose route
- * still arrives by the deadline (arrival time falls as lambda grows). */
+ * fastest route. The smallest weight whose route still arrives by the
+ * deadline is found by lambda_search (arrival time falls as lambda grows).
+ * On a grid finer than 1 deg the weight is first sought on the 1 deg grid
+ * (each of its searches costs a fraction of a fine one), then on the fine
+ * grid from that bracket's upper end with at most two more searches. */
 int zm_route_min_fuel(const zm_route_request *q, double eta_s, zm_voyage *v,
                       zm_route_stats *stats, zm_error *err)
 {
@@ -535,7 +687,7 @@ int zm_route_min_fuel(const zm_route_request *q, double eta_s, zm_voyage *v,
     memset(v, 0, sizeof *v);
     if (!(eta_s > q->t_depart_s))
         return zm_error_set(err, ZM_EINVAL, "the arrival deadline must lie after the departure");
-    zm_voyage fast, cand;
+    zm_voyage fast;
     int rc = plan(q, -1, "minimum time", &fast, stats, err);
     if (rc)
         return rc;
@@ -547,90 +699,71 @@ int zm_route_min_fuel(const zm_route_request *q, double eta_s, zm_voyage *v,
                             "the deadline cannot be met: the fastest route arrives %.1f h late",
                             late / 3600);
     }
-    /* A slow route may run out of the forecast (or into weather it cannot
-     * take): a search without any route counts as missing the deadline. */
-    rc = plan(q, 0, "minimum fuel", &cand, stats, err);
-    int cand_ok = rc == ZM_OK;
-    if (rc == ZM_ENOTATTAINABLE) {
-        zm_error_clear(err);
-        rc = ZM_OK;
+    double T = fast.t_arrive_s - fast.t_depart_s, duration = eta_s - q->t_depart_s;
+    double lam0 = T > 0 ? fast.fuel_kg / T : 1.0; /* the fastest route's mean fuel rate */
+    zm_voyage best = fast; /* meets the deadline, whatever happens below */
+    lambda_bracket br;
+    if (q->resolution_deg < 1.0 && q->corridor_deg >= 0) {
+        zm_route_request cq = *q;
+        cq.resolution_deg = 1.0;
+        zm_voyage cbest; /* the coarse routes only place the bracket */
+        memset(&cbest, 0, sizeof cbest);
+        cbest.fuel_kg = cbest.t_arrive_s = INFINITY;
+        rc = lambda_search(&cq, eta_s, duration, lam0, &cbest, &br, FUEL_MAX_ITER, stats, err);
+        /* The fine searches within 2 deg of the fine minimum-time route and
+         * of the coarse route that met the deadline: the 1 deg grid alone
+         * may pass the storm on a worse side (on the demo voyage its
+         * corridor costs 3.5 % more fuel at 0.25 deg than the whole grid;
+         * with the fastest route's corridor as well, the same route). Out
+         * of memory for the union: the whole grid. */
+        zm_route_request fqq = *q;
+        zm_voyage both;
+        memset(&both, 0, sizeof both);
+        both.legs = malloc(((size_t)cbest.nlegs + (size_t)best.nlegs + 1) * sizeof *both.legs);
+        if (both.legs) {
+            if (cbest.nlegs)
+                memcpy(both.legs, cbest.legs, (size_t)cbest.nlegs * sizeof *both.legs);
+            memcpy(both.legs + cbest.nlegs, best.legs, (size_t)best.nlegs * sizeof *both.legs);
+            both.nlegs = cbest.nlegs + best.nlegs;
+        }
+        fqq.corridor_route = both.nlegs > 0 ? &both : NULL;
+        const zm_route_request *fq = &fqq;
+        if (!rc) {
+            /* the fine grid's routes are a little shorter: the coarse upper
+             * end first, a bracket's lower end that then meets the
+             * deadline as well moves down */
+            lambda_bracket fb = {br.lo, br.hi, (double)NAN, (double)NAN};
+            int met = 0;
+            if (br.hi == 0) { /* lambda 0 met the deadline on the coarse grid */
+                double t;
+                int late;
+                rc = try_lambda(fq, 0, eta_s, &best, &t, &late, stats, err);
+                met = !late;
+                if (late) {
+                    fb.hi = lam0;
+                    fb.t_lo = t;
+                }
+            }
+            if (!rc && !met)
+                rc = lambda_upper(fq, eta_s, &best, &fb, 3, &met, stats, err);
+            if (!rc && met && fb.hi > 0)
+                rc = lambda_refine(fq, eta_s, duration, &best, &fb, 2, stats, err);
+            br = fb;
+        }
+        zm_voyage_free(&cbest);
+        zm_voyage_free(&both);
+    } else {
+        rc = lambda_search(q, eta_s, duration, lam0, &best, &br, FUEL_MAX_ITER, stats, err);
     }
     if (rc) {
-        zm_voyage_free(&fast);
+        zm_voyage_free(&best);
         return rc;
-    }
-    double lam_lo = 0, lam_hi = 0;
-    zm_voyage best = fast; /* meets the deadline, whatever happens below */
-    snprintf(best.name, sizeof best.name, "minimum fuel");
-    if (cand_ok && cand.t_arrive_s <= eta_s) {
-        zm_voyage_free(&fast);
-        best = cand;
-    } else {
-        if (cand_ok)
-            zm_voyage_free(&cand);
-        /* a weight that meets the deadline: start at the fastest route's
-         * mean fuel rate and double */
-        double T = fast.t_arrive_s - fast.t_depart_s;
-        lam_hi = T > 0 ? fast.fuel_kg / T : 1.0;
-        int met = 0;
-        for (int k = 0; k < 16 && !met && rc == ZM_OK; k++) {
-            rc = plan(q, lam_hi, "minimum fuel", &cand, stats, err);
-            if (rc == ZM_ENOTATTAINABLE) {
-                zm_error_clear(err);
-                rc = ZM_OK;
-                lam_lo = lam_hi;
-                lam_hi *= 2;
-                continue;
-            }
-            if (rc)
-                break;
-            if (cand.t_arrive_s <= eta_s) {
-                met = 1;
-                if (cand.fuel_kg < best.fuel_kg) {
-                    zm_voyage_free(&best);
-                    best = cand;
-                } else
-                    zm_voyage_free(&cand);
-            } else {
-                zm_voyage_free(&cand);
-                lam_lo = lam_hi;
-                lam_hi *= 2;
-            }
-        }
-        /* bisection: 10 halvings leave the weight within 0.1 % of the range */
-        for (int k = 0; k < 10 && met && rc == ZM_OK; k++) {
-            double mid = 0.5 * (lam_lo + lam_hi);
-            rc = plan(q, mid, "minimum fuel", &cand, stats, err);
-            if (rc == ZM_ENOTATTAINABLE) {
-                zm_error_clear(err);
-                rc = ZM_OK;
-                lam_lo = mid;
-                continue;
-            }
-            if (rc)
-                break;
-            if (cand.t_arrive_s <= eta_s) {
-                lam_hi = mid;
-                if (cand.fuel_kg < best.fuel_kg) {
-                    zm_voyage_free(&best);
-                    best = cand;
-                } else
-                    zm_voyage_free(&cand);
-            } else {
-                lam_lo = mid;
-                zm_voyage_free(&cand);
-            }
-        }
-        if (rc) {
-            zm_voyage_free(&best);
-            return rc;
-        }
     }
     snprintf(best.name, sizeof best.name, "minimum fuel");
     zm_warn(&best.warnings,
             "deadline met by Lagrangian relaxation (fuel + lambda time, lambda %.4g kg/s): "
             "arrives %.2f h before the deadline",
-            lam_hi, (eta_s - best.t_arrive_s) / 3600);
+            br.hi, (eta_s - best.t_arrive_s) / 3600);
     keep_best_baseline(q, eta_s, &best);
     *v = best;
     stats->wall_s = since(&t0);
