@@ -81,6 +81,14 @@ typedef struct zm_speed_probe {
 int zm_speed_probe_at(const zm_ship *ship, int condition, const zm_engine_setting *setting,
                       double stw_mps, const zm_force *ext, zm_speed_probe *out, zm_error *err);
 
+/* The same with the engine at its setting regardless of the load diagram
+ * (out->limit is ZM_LIMIT_NONE): the response model tabulates the free
+ * engine and the engine on its limits as two smooth regimes and takes the
+ * binding one, instead of interpolating across the kink where a limit sets
+ * in. */
+int zm_speed_probe_free(const zm_ship *ship, int condition, const zm_engine_setting *setting,
+                        double stw_mps, const zm_force *ext, zm_speed_probe *out, zm_error *err);
+
 /* The ship file's default engine setting: service_power_frac of MCR. */
 zm_engine_setting zm_speed_default_setting(const zm_ship *ship);
 

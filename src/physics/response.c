@@ -26,17 +26,30 @@
 #define NU 14      /* speed for wave loads */
 #define NP 181     /* relative wind angle 0..180 deg, 1 deg */
 #define NIU 40     /* speed for the lateral table (linear in U: fine steps) */
-#define NY 17     /* Y' from 0 to YMAX */
-#define NN 17     /* N' from -NMAX to NMAX */
+#define NY 17      /* lateral coordinate a (drift) from 0 to LAT_AMAX */
+#define NN 21      /* lateral coordinate b (rudder) from -LAT_BMAX to LAT_BMAX */
+/* The lateral table's coordinates per speed row: a and b are the drift and
+ * rudder angle that the linearised lateral balance at that speed gives for
+ * (Y', N'), in units of DRIFT_MAX and the rudder's maximum angle. The
+ * balance is nearly linear in the loads, so the table covers both limits
+ * at every speed (a table in Y', N' sized at one speed does not: the
+ * rudder's effect per dynamic pressure grows as the ship slows at constant
+ * power); the margin of 25 % takes the balance's nonlinearity (nodes
+ * beyond what the rudder can hold are marked unusable). */
+#define LAT_AMAX 1.25
+#define LAT_BMAX 1.25
 #define T1_MIN 1.0
 #define T1_MAX 30.0
 #define LATV 6     /* values per lateral node: dx, beta, delta, dpower, drev, limit */
+#define NREG 2     /* engine regimes: 0 free at the setting, 1 on the load diagram's limits */
 #define LAT_PLANE ((size_t)NIU * NY * NN) /* one value over all nodes (value-major layout) */
+/* value k of regime r */
+#define LAT_VAL(r, k) (((size_t)(r) * LATV + (k)) * LAT_PLANE)
 /* speed innermost: the two speed rows of a stencil node are neighbours,
  * which the compiler pairs into one vector operation */
 #define LAT_NODE(u, y, n) ((((size_t)(y)) * NN + (n)) * NIU + (u))
-#define LAT_SY ((size_t)NN * NIU) /* step in Y' */
-#define LAT_SN ((size_t)NIU)      /* step in N' */
+#define LAT_SY ((size_t)NN * NIU) /* step in a */
+#define LAT_SN ((size_t)NIU)      /* step in b */
 #define DRIFT_MAX (15 * M_PI / 180) /* validity of the hull regressions */
 #define U_LO_FRAC 0.25
 #define U_HI_FRAC 1.12
@@ -49,27 +62,44 @@ struct zm_response {
     double a_slope_calm; /* dA/dU at the calm speed [N s/m], negative */
     double q_coef; /* 1/2 rho Lpp d: q = q_coef U^2 */
     double lpp;
+    double rudder_max; /* [rad] */
     double wind_factor; /* height correction of the 10 m wind */
-    /* A(U) */
+    /* A(U) per engine regime: 0 the engine at its setting without the load
+     * diagram (extended beyond the onset of a limit), 1 the engine on the
+     * load diagram's boundary (revolutions capped, or power on the torque or
+     * power line). Each is smooth in U; the physical net surge is the lower
+     * of the two (the engine runs at the lowest revolutions any constraint
+     * allows, and thrust rises with revolutions), a minimum of two smooth
+     * functions, which Newton's method follows across the onset. */
     double a_du;
-    double a_surge[NA], a_power[NA], a_rev[NA];
-    zm_engine_limit a_limit[NA];
+    double a_surge[NREG][NA], a_power[NREG][NA], a_rev[NREG][NA];
+    zm_engine_limit a_limit[NREG][NA];
     /* wave loads per Hs^2 [N/m^2]: index ((t*NM)+m)*NU+u, 3 components */
     double w_du;
     double *wave;
     /* wind loads per V_R^2 */
     double wind[NP][3];
-    /* lateral: value k of node (u, y, n) at k*LAT_PLANE + LAT_NODE(u, y, n), the
-     * values dx, beta, delta, dpower, drev, limit (one value's nodes together:
-     * the solver's iterations read only dx and beta),
-     * over Y' in [0, ymax] and N' in [-nmax, nmax] (ranges from the ship's
-     * rudder limit and the drift the regressions cover) */
-    double l_du, ymax, nmax;
+    /* lateral: value k of regime r at node (u, y, n) at LAT_VAL(r, k) +
+     * LAT_NODE(u, y, n), the values dx, beta, delta, dpower, drev, limit
+     * (one value's nodes together: the solver's iterations read only dx
+     * and beta), over a in [0, LAT_AMAX] and b in [-LAT_BMAX, LAT_BMAX];
+     * lmap[u] maps (Y', N') to (a, b) at speed row u */
+    double l_du;
+    double lmap[NIU][4];
     double *lat;
-    unsigned char *lat_ok;
+    /* per stencil base (u, y, n): the regimes to evaluate (bits 0, 1) or
+     * the reason the stencil is unusable (ZM_OUTSIDE_LATERAL: a node not
+     * balanced; ZM_OUTSIDE_LIMIT_ONSET: the limit regime changes its
+     * binding line inside) */
+    unsigned char *lat_code;
+    /* per stencil base with an unbalanced node: a neighbouring base (shift
+     * by -1..1 in a and in b, coded (da + 1) 3 + db + 1) whose stencil is
+     * usable, 4 if none: next to where the rudder can no longer hold the
+     * course the point is read from the shifted stencil (extrapolating by
+     * at most half a node step) */
+    unsigned char *lat_alt;
     /* inverse grid steps */
     double inv_a, inv_w, inv_l, inv_y, inv_n, inv_t, inv_m, inv_p, inv_q_coef, inv_q_lpp;
-    /* lat_ok per stencil base (u, y, n): all 18 nodes usable, one limit */
 };
 
 static double wrap_pi(double a)
@@ -107,6 +137,193 @@ static inline int locate(double x, double x0, double inv_dx, int n, double *w, i
     return i;
 }
 
+/* The lateral table of both engine regimes. Per speed row the map from
+ * (Y', N') to the coordinates (a, b) comes from small probes (the linear
+ * balance); the free regime is probed at every node, the limit regime only
+ * near nodes where the free engine breaks a limit of the load diagram
+ * (elsewhere it cannot bind: its revolutions are higher). */
+static int build_lateral(zm_response *m, const zm_engine_setting *setting,
+                         const zm_engine_setting *lset, zm_error *err)
+{
+    const zm_ship *ship = m->ship;
+    int condition = m->cond, rc;
+    zm_force zero = {0, 0, 0};
+    const size_t nodes = LAT_PLANE;
+    m->lat = malloc(sizeof(double) * NREG * LATV * nodes);
+    m->lat_code = calloc(nodes, 1);
+    unsigned char *viol = calloc(nodes, 1), *needb = calloc(nodes, 1);
+    double p0s[NREG][NIU], p0p[NREG][NIU], p0r[NREG][NIU];
+    if (!m->lat || !m->lat_code || !viol || !needb) {
+        free(viol);
+        free(needb);
+        return zm_error_set(err, ZM_ENOMEM, "response model: out of memory");
+    }
+    for (size_t k = 0; k < NREG * LATV * nodes; k++)
+        m->lat[k] = NAN;
+    m->l_du = (m->u_hi - m->u_lo) / (NIU - 1);
+    for (int u = 0; u < NIU; u++) {
+        double U = m->u_lo + u * m->l_du, qq = m->q_coef * U * U, eps = 1e-3;
+        zm_speed_probe p, py, pn;
+        zm_force fy = {0, eps * qq, 0}, fn = {0, 0, eps * qq * m->lpp};
+        if ((rc = zm_speed_probe_free(ship, condition, setting, U, &zero, &p, err)) ||
+            (rc = zm_speed_probe_free(ship, condition, setting, U, &fy, &py, err)) ||
+            (rc = zm_speed_probe_free(ship, condition, setting, U, &fn, &pn, err)))
+            goto fail;
+        p0s[0][u] = p.surge_n;
+        p0p[0][u] = p.power_w;
+        p0r[0][u] = p.prop_rev_s;
+        /* (a, b) = M (Y', N'): the linear drift and rudder in units of their limits */
+        double *M = m->lmap[u];
+        M[0] = (py.drift_rad - p.drift_rad) / eps / DRIFT_MAX;
+        M[1] = (pn.drift_rad - p.drift_rad) / eps / DRIFT_MAX;
+        M[2] = (py.rudder_rad - p.rudder_rad) / eps / m->rudder_max;
+        M[3] = (pn.rudder_rad - p.rudder_rad) / eps / m->rudder_max;
+        double det = M[0] * M[3] - M[1] * M[2];
+        if (!(fabs(det) > 0)) {
+            rc = zm_error_set(err, ZM_ENOCONV,
+                              "response model: the lateral balance does not respond to loads at "
+                              "%.2f m/s",
+                              U);
+            goto fail;
+        }
+        if ((rc = zm_speed_probe_at(ship, condition, lset, U, &zero, &p, err)))
+            goto fail;
+        p0s[1][u] = p.surge_n;
+        p0p[1][u] = p.power_w;
+        p0r[1][u] = p.prop_rev_s;
+        for (int y = 0; y < NY; y++)
+            for (int n = 0; n < NN; n++) {
+                double a = LAT_AMAX * y / (NY - 1), b = LAT_BMAX * (2.0 * n / (NN - 1) - 1);
+                double yp = (M[3] * a - M[1] * b) / det, np = (M[0] * b - M[2] * a) / det;
+                zm_force ext = {0, yp * qq, np * qq * m->lpp};
+                size_t node = LAT_NODE(u, y, n);
+                rc = zm_speed_probe_free(ship, condition, setting, U, &ext, &p, err);
+                if (rc == ZM_ENOCONV) { /* beyond what the lateral balance can hold */
+                    zm_error_clear(err);
+                    viol[node] = 2;
+                    continue;
+                }
+                if (rc)
+                    goto fail;
+                double *l = &m->lat[node];
+                l[LAT_VAL(0, 0)] = p.surge_n - p0s[0][u];
+                l[LAT_VAL(0, 1)] = p.drift_rad;
+                l[LAT_VAL(0, 2)] = p.rudder_rad;
+                l[LAT_VAL(0, 3)] = p.power_w - p0p[0][u];
+                l[LAT_VAL(0, 4)] = p.prop_rev_s - p0r[0][u];
+                l[LAT_VAL(0, 5)] = 0;
+                viol[node] = zm_engine_check(&ship->engine, p.prop_rev_s * ship->engine.gear_ratio,
+                                             p.power_w, setting->overload) != ZM_LIMIT_NONE;
+            }
+    }
+    /* the limit regime wherever a stencil holds a node where the free
+     * engine breaks a limit (the stencils reach 1 row in U, 2 in a and b) */
+    for (int u = 0; u < NIU; u++)
+        for (int y = 0; y < NY; y++)
+            for (int n = 0; n < NN; n++) {
+                if (viol[LAT_NODE(u, y, n)] != 1)
+                    continue;
+                for (int du = -1; du <= 1; du++)
+                    for (int dy = -2; dy <= 2; dy++)
+                        for (int dn = -2; dn <= 2; dn++) {
+                            int uu = u + du, yy = y + dy, nn = n + dn;
+                            if (uu >= 0 && uu < NIU && yy >= 0 && yy < NY && nn >= 0 && nn < NN)
+                                needb[LAT_NODE(uu, yy, nn)] = 1;
+                        }
+            }
+    for (int u = 0; u < NIU; u++) {
+        double U = m->u_lo + u * m->l_du, qq = m->q_coef * U * U;
+        const double *M = m->lmap[u];
+        double det = M[0] * M[3] - M[1] * M[2];
+        for (int y = 0; y < NY; y++)
+            for (int n = 0; n < NN; n++) {
+                size_t node = LAT_NODE(u, y, n);
+                if (!needb[node])
+                    continue;
+                double a = LAT_AMAX * y / (NY - 1), b = LAT_BMAX * (2.0 * n / (NN - 1) - 1);
+                double yp = (M[3] * a - M[1] * b) / det, np = (M[0] * b - M[2] * a) / det;
+                zm_force ext = {0, yp * qq, np * qq * m->lpp};
+                zm_speed_probe p;
+                rc = zm_speed_probe_at(ship, condition, lset, U, &ext, &p, err);
+                if (rc == ZM_ENOCONV) {
+                    zm_error_clear(err);
+                    continue;
+                }
+                if (rc)
+                    goto fail;
+                double *l = &m->lat[node];
+                l[LAT_VAL(1, 0)] = p.surge_n - p0s[1][u];
+                l[LAT_VAL(1, 1)] = p.drift_rad;
+                l[LAT_VAL(1, 2)] = p.rudder_rad;
+                l[LAT_VAL(1, 3)] = p.power_w - p0p[1][u];
+                l[LAT_VAL(1, 4)] = p.prop_rev_s - p0r[1][u];
+                l[LAT_VAL(1, 5)] = (double)p.limit;
+            }
+    }
+    /* Per stencil: the regimes that can bind at one of its nodes, and
+     * whether their 18 nodes are all balanced (and, for the limit regime,
+     * on one line of the load diagram: a kink no polynomial follows). */
+    for (int u = 0; u + 1 < NIU; u++)
+        for (int y = 0; y + 2 < NY; y++)
+            for (int n = 0; n + 2 < NN; n++) {
+                int use = 0, bad = 0;
+                double lim = NAN;
+                for (int a = 0; a < 2; a++)
+                    for (int b = 0; b < 3; b++)
+                        for (int k = 0; k < 3; k++) {
+                            size_t node = LAT_NODE(u + a, y + b, n + k);
+                            use |= viol[node] == 1 ? 2 : viol[node] == 2 ? 3 : 1;
+                        }
+                for (int a = 0; a < 2; a++)
+                    for (int b = 0; b < 3; b++)
+                        for (int k = 0; k < 3; k++) {
+                            const double *l = &m->lat[LAT_NODE(u + a, y + b, n + k)];
+                            if ((use & 1) && isnan(l[LAT_VAL(0, 0)]))
+                                bad |= ZM_OUTSIDE_LATERAL;
+                            if (use & 2) {
+                                double li = l[LAT_VAL(1, 5)];
+                                if (isnan(l[LAT_VAL(1, 0)]))
+                                    bad |= ZM_OUTSIDE_LATERAL;
+                                else if (lim == lim && li != lim)
+                                    bad |= ZM_OUTSIDE_LIMIT_ONSET;
+                                else
+                                    lim = li;
+                            }
+                        }
+                m->lat_code[LAT_NODE(u, y, n)] = (unsigned char)(bad ? bad : use);
+            }
+    m->lat_alt = malloc(nodes);
+    if (!m->lat_alt) {
+        rc = zm_error_set(err, ZM_ENOMEM, "response model: out of memory");
+        goto fail;
+    }
+    for (int u = 0; u + 1 < NIU; u++)
+        for (int y = 0; y + 2 < NY; y++)
+            for (int n = 0; n + 2 < NN; n++) {
+                size_t base = LAT_NODE(u, y, n);
+                int alt = 4, c = m->lat_code[base];
+                /* shifts in b first (the rudder's edge), then in a */
+                static const int order[8][2] = {{0, -1}, {0, 1}, {-1, 0}, {1, 0},
+                                                {-1, -1}, {-1, 1}, {1, -1}, {1, 1}};
+                for (int k = 0; k < 8 && (c & ZM_OUTSIDE_LATERAL) && alt == 4; k++) {
+                    int yy = y + order[k][0], nn = n + order[k][1];
+                    if (yy < 0 || yy + 2 >= NY || nn < 0 || nn + 2 >= NN)
+                        continue;
+                    int cc = m->lat_code[LAT_NODE(u, yy, nn)];
+                    if ((cc & 3) && !(cc & ~3))
+                        alt = (order[k][0] + 1) * 3 + order[k][1] + 1;
+                }
+                m->lat_alt[base] = (unsigned char)alt;
+            }
+    free(viol);
+    free(needb);
+    return ZM_OK;
+fail:
+    free(viol);
+    free(needb);
+    return rc;
+}
+
 int zm_response_build(const zm_ship *ship, int condition, const zm_engine_setting *setting,
                       zm_response **out, zm_error *err)
 {
@@ -121,8 +338,7 @@ int zm_response_build(const zm_ship *ship, int condition, const zm_engine_settin
     if (!m)
         return zm_error_set(err, ZM_ENOMEM, "response model: out of memory");
     m->wave = malloc(sizeof(double) * NT * NM * NU * 3);
-    m->lat = malloc(sizeof(double) * NIU * NY * NN * LATV);
-    if (!m->wave || !m->lat) {
+    if (!m->wave) {
         zm_response_destroy(m);
         return zm_error_set(err, ZM_ENOMEM, "response model: out of memory");
     }
@@ -153,26 +369,33 @@ int zm_response_build(const zm_ship *ship, int condition, const zm_engine_settin
     m->u_hi = U_HI_FRAC * m->u_calm;
 
     zm_force zero = {0, 0, 0};
-    zm_speed_probe p0[NIU];
+    /* The limit regime: the engine asked for more revolutions than it has
+     * (1.5 x MCR), so that the probe sails on the load diagram's boundary. */
+    zm_engine_setting lset = {ZM_MODE_REVS, 1.5 * ship->engine.mcr_rev_s, setting->overload};
     m->a_du = (m->u_hi - m->u_lo) / (NA - 1);
     for (int i = 0; i < NA; i++) {
-        zm_speed_probe p;
         double U = m->u_lo + i * m->a_du;
-        if ((rc = zm_speed_probe_at(ship, condition, setting, U, &zero, &p, err))) {
-            zm_response_destroy(m);
-            return rc;
+        for (int g = 0; g < NREG; g++) {
+            zm_speed_probe p;
+            rc = g == 0 ? zm_speed_probe_free(ship, condition, setting, U, &zero, &p, err)
+                        : zm_speed_probe_at(ship, condition, &lset, U, &zero, &p, err);
+            if (rc) {
+                zm_response_destroy(m);
+                return rc;
+            }
+            m->a_surge[g][i] = p.surge_n;
+            m->a_power[g][i] = p.power_w;
+            m->a_rev[g][i] = p.prop_rev_s;
+            m->a_limit[g][i] = g == 0 ? ZM_LIMIT_NONE : p.limit;
         }
-        m->a_surge[i] = p.surge_n;
-        m->a_power[i] = p.power_w;
-        m->a_rev[i] = p.prop_rev_s;
-        m->a_limit[i] = p.limit;
     }
 
     {
         int i = (int)((m->u_calm - m->u_lo) / m->a_du);
         if (i > NA - 2)
             i = NA - 2;
-        m->a_slope_calm = (m->a_surge[i + 1] - m->a_surge[i]) / m->a_du;
+        int g = m->a_surge[1][i] < m->a_surge[0][i] ? 1 : 0;
+        m->a_slope_calm = (m->a_surge[g][i + 1] - m->a_surge[g][i]) / m->a_du;
         if (!(m->a_slope_calm < 0)) {
             zm_response_destroy(m);
             return zm_error_set(err, ZM_ENOCONV,
@@ -211,83 +434,17 @@ int zm_response_build(const zm_ship *ship, int condition, const zm_engine_settin
         m->wind[i][2] = f.mz_nm;
     }
 
-    /* Ranges of the lateral table: the yaw moment that needs the rudder's
-     * maximum angle and the side force that causes DRIFT_MAX, found by
-     * linear scaling from small probes at the calm speed (the lateral
-     * balance is nearly linear there). */
-    {
-        double U = m->u_calm, qq = m->q_coef * U * U, eps = 1e-3;
-        zm_speed_probe py, pn;
-        zm_force fy = {0, eps * qq, 0}, fn = {0, 0, eps * qq * m->lpp};
-        if ((rc = zm_speed_probe_at(ship, condition, setting, U, &fy, &py, err)) ||
-            (rc = zm_speed_probe_at(ship, condition, setting, U, &fn, &pn, err))) {
-            zm_response_destroy(m);
-            return rc;
-        }
-        double dmax = ship->rudder.max_angle_rad > 0 ? ship->rudder.max_angle_rad : 35 * M_PI / 180;
-        m->ymax = 1.1 * eps * DRIFT_MAX / fmax(fabs(py.drift_rad), 1e-12);
-        m->nmax = 1.1 * eps * dmax / fmax(fabs(pn.rudder_rad), 1e-12);
-    }
-    m->l_du = (m->u_hi - m->u_lo) / (NIU - 1);
-    for (int u = 0; u < NIU; u++) {
-        double U = m->u_lo + u * m->l_du;
-        if ((rc = zm_speed_probe_at(ship, condition, setting, U, &zero, &p0[u], err))) {
-            zm_response_destroy(m);
-            return rc;
-        }
-        double qq = m->q_coef * U * U;
-        for (int y = 0; y < NY; y++)
-            for (int n = 0; n < NN; n++) {
-                zm_force ext = {0, m->ymax * y / (NY - 1) * qq,
-                                m->nmax * (2.0 * n / (NN - 1) - 1) * qq * m->lpp};
-                zm_speed_probe p;
-                double *l = &m->lat[LAT_NODE(u, y, n)];
-                rc = zm_speed_probe_at(ship, condition, setting, U, &ext, &p, err);
-                if (rc == ZM_ENOCONV) {
-                    /* beyond what the lateral balance can hold: mark unusable */
-                    for (int k = 0; k < LATV; k++)
-                        l[k * LAT_PLANE] = NAN;
-                    continue;
-                }
-                if (rc) {
-                    zm_response_destroy(m);
-                    return rc;
-                }
-                l[0] = p.surge_n - p0[u].surge_n;
-                l[1 * LAT_PLANE] = p.drift_rad;
-                l[2 * LAT_PLANE] = p.rudder_rad;
-                l[3 * LAT_PLANE] = p.power_w - p0[u].power_w;
-                l[4 * LAT_PLANE] = p.prop_rev_s - p0[u].prop_rev_s;
-                l[5 * LAT_PLANE] = (double)p.limit;
-            }
-    }
-    /* Usable stencils: every node balanced, and no onset of an engine limit
-     * inside (a kink no polynomial follows): those cells are left to the
-     * full solver. */
-    m->lat_ok = calloc((size_t)NIU * NY * NN, 1);
-    if (!m->lat_ok) {
+    m->rudder_max = ship->rudder.max_angle_rad > 0 ? ship->rudder.max_angle_rad : 35 * M_PI / 180;
+    rc = build_lateral(m, setting, &lset, err);
+    if (rc) {
         zm_response_destroy(m);
-        return zm_error_set(err, ZM_ENOMEM, "response model: out of memory");
+        return rc;
     }
-    for (int u = 0; u + 1 < NIU; u++)
-        for (int y = 0; y + 2 < NY; y++)
-            for (int n = 0; n + 2 < NN; n++) {
-                int ok = 1;
-                double lim = m->lat[5 * LAT_PLANE + LAT_NODE(u, y, n)];
-                for (int a = 0; a < 2; a++)
-                    for (int b = 0; b < 3; b++)
-                        for (int k = 0; k < 3; k++) {
-                            const double *node = &m->lat[LAT_NODE(u + a, y + b, n + k)];
-                            if (isnan(node[0]) || node[5 * LAT_PLANE] != lim)
-                                ok = 0;
-                        }
-                m->lat_ok[LAT_NODE(u, y, n)] = (unsigned char)ok;
-            }
     m->inv_a = 1 / m->a_du;
     m->inv_w = 1 / m->w_du;
     m->inv_l = 1 / m->l_du;
-    m->inv_y = (NY - 1) / m->ymax;
-    m->inv_n = (NN - 1) / (2 * m->nmax);
+    m->inv_y = (NY - 1) / LAT_AMAX;
+    m->inv_n = (NN - 1) / (2 * LAT_BMAX);
     m->inv_t = (NT - 1) / (T1_MAX - T1_MIN);
     m->inv_m = (NM - 1) / M_PI;
     m->inv_p = (NP - 1) / M_PI;
@@ -304,7 +461,8 @@ void zm_response_destroy(zm_response *m)
         return;
     free(m->wave);
     free(m->lat);
-    free(m->lat_ok);
+    free(m->lat_code);
+    free(m->lat_alt);
     free(m);
 }
 
@@ -491,6 +649,7 @@ static inline void wave_at(evalctx *e, double U, double f[3], double df[3], int 
  * on a uniform grid: returns the first node i0 of the stencil i0..i0+2.
  * Quadratic interpolation is exact for the nearly quadratic rudder and
  * drift resistance in the loads. */
+static inline void lag_weights(double t, double inv_dx, double w[3], double dw[3]);
 static inline int lagrange3(double x, double x0, double inv_dx, int n, double w[3], double dw[3],
                             int *outside)
 {
@@ -506,52 +665,80 @@ static inline int lagrange3(double x, double x0, double inv_dx, int n, double w[
         i0 = 0;
     if (i0 > n - 3)
         i0 = n - 3;
-    double t = f - i0; /* position relative to node i0, nodes at 0, 1, 2 */
+    lag_weights(f - i0, inv_dx, w, dw);
+    return i0;
+}
+
+/* The weights of lagrange3 at t, the position relative to the stencil's
+ * first node (nodes at 0, 1, 2). */
+static inline void lag_weights(double t, double inv_dx, double w[3], double dw[3])
+{
     w[0] = 0.5 * (t - 1) * (t - 2);
     w[1] = -t * (t - 2);
     w[2] = 0.5 * t * (t - 1);
     dw[0] = (t - 1.5) * inv_dx;
     dw[1] = (2 - 2 * t) * inv_dx;
     dw[2] = (t - 0.5) * inv_dx;
-    return i0;
 }
 
 /* one row of a 3-point stencil in N' */
 #define DOT3(w0, w1, w2, p) ((w0) * (p)[0] + (w1) * (p)[LAT_SN] + (w2) * (p)[2 * LAT_SN])
 
-/* A point of the lateral table: the stencil (linear in U, quadratic in Y'
- * and N'), kept so that the values not needed inside the iteration can be
+/* A point of the lateral table: the stencil (linear in U, quadratic in a
+ * and b), kept so that the values not needed inside the iteration can be
  * read at the answer. */
 typedef struct latpt {
     size_t base; /* node (ui, yi, ni) */
     double uw, wy[3], wn[3], dwy[3], dwn[3];
-    double s; /* -1 where the loads were mirrored to Y' >= 0 */
+    double s; /* -1 where the loads were mirrored to a >= 0 */
+    double M[4];     /* the map (Y', N') -> (a, b) at U */
+    double a_u, b_u; /* d(a, b)/dU at fixed Y', N' (before mirroring) */
+    int code;        /* the stencil's regimes (bits 0, 1) or ZM_OUTSIDE_* bits */
     int ok;
 } latpt;
 
-
-/* Surge cost of the lateral balance at (U, Y', N') and its partial
- * derivatives, and the drift angle there. */
-static void lateral_at(const zm_response *m, double U, double yp, double np, latpt *l,
-                       double *dx, double *dx_u, double *dx_y, double *dx_n, double *beta,
-                       double *beta_u, int *outside)
+/* Locates (U, Y', N') in the lateral table. */
+static inline void lateral_locate(const zm_response *m, double U, double yp, double np,
+                                  latpt *l, int *outside)
 {
+    int o = 0;
+    int ui = locate(U, m->u_lo, m->inv_l, NIU, &l->uw, &o);
+    const double *M0 = m->lmap[ui], *M1 = m->lmap[ui + 1];
+    double uw = l->uw;
+    for (int k = 0; k < 4; k++)
+        l->M[k] = M0[k] + uw * (M1[k] - M0[k]);
+    l->a_u = ((M1[0] - M0[0]) * yp + (M1[1] - M0[1]) * np) * m->inv_l;
+    l->b_u = ((M1[2] - M0[2]) * yp + (M1[3] - M0[3]) * np) * m->inv_l;
+    double a = l->M[0] * yp + l->M[1] * np, b = l->M[2] * yp + l->M[3] * np;
     l->s = 1;
-    if (yp < 0) { /* odd symmetry: flip both loads */
+    if (a < 0) { /* odd symmetry: flip both loads */
         l->s = -1;
-        yp = -yp;
-        np = -np;
+        a = -a;
+        b = -b;
     }
-    int ui = locate(U, m->u_lo, m->inv_l, NIU, &l->uw, outside);
-    int yi = lagrange3(yp, 0, m->inv_y, NY, l->wy, l->dwy, outside);
-    int ni = lagrange3(np, -m->nmax, m->inv_n, NN, l->wn, l->dwn, outside);
+    int yi = lagrange3(a, 0, m->inv_y, NY, l->wy, l->dwy, &o);
+    int ni = lagrange3(b, -LAT_BMAX, m->inv_n, NN, l->wn, l->dwn, &o);
     l->base = LAT_NODE(ui, yi, ni);
-    l->ok = m->lat_ok[l->base];
-    if (!l->ok) {
-        *outside = 1;
-        *dx = *dx_u = *dx_y = *dx_n = *beta = *beta_u = 0;
-        return;
+    l->code = m->lat_code[l->base];
+    if ((l->code & ZM_OUTSIDE_LATERAL) && m->lat_alt[l->base] != 4) {
+        int alt = m->lat_alt[l->base], dy = alt / 3 - 1, dn = alt % 3 - 1;
+        yi += dy;
+        ni += dn;
+        lag_weights(a * m->inv_y - yi, m->inv_y, l->wy, l->dwy);
+        lag_weights((b + LAT_BMAX) * m->inv_n - ni, m->inv_n, l->wn, l->dwn);
+        l->base = LAT_NODE(ui, yi, ni);
+        l->code = m->lat_code[l->base];
     }
+    l->ok = !o && (l->code & 3) && !(l->code & ~3);
+    *outside |= o;
+}
+
+/* Surge cost of the lateral balance of regime g at the located point and
+ * its partial derivatives in U, Y', N', and the drift angle there. */
+static inline void lateral_values(const zm_response *m, const latpt *l, int g, double *dx,
+                                  double *dx_u, double *dx_y, double *dx_n, double *beta,
+                                  double *beta_u)
+{
     /* written out: at -O2 the compiler keeps the 2 x 3 x 3 loops, whose
      * counters cost as much as the arithmetic */
     const double wn0 = l->wn[0], wn1 = l->wn[1], wn2 = l->wn[2];
@@ -559,8 +746,9 @@ static void lateral_at(const zm_response *m, double U, double yp, double np, lat
     const double wy0 = l->wy[0], wy1 = l->wy[1], wy2 = l->wy[2];
     const double dy0 = l->dwy[0], dy1 = l->dwy[1], dy2 = l->dwy[2];
     double v[2], vy[2], vn[2], bv[2];
+    const double *lat = m->lat + LAT_VAL(g, 0);
     for (int a = 0; a < 2; a++) {
-        const double *r0 = m->lat + l->base + a, *r1 = r0 + LAT_SY, *r2 = r1 + LAT_SY;
+        const double *r0 = lat + l->base + a, *r1 = r0 + LAT_SY, *r2 = r1 + LAT_SY;
         const double *b0 = r0 + LAT_PLANE, *b1 = r1 + LAT_PLANE, *b2 = r2 + LAT_PLANE;
         double c0 = DOT3(wn0, wn1, wn2, r0), c1 = DOT3(wn0, wn1, wn2, r1),
                c2 = DOT3(wn0, wn1, wn2, r2);
@@ -572,27 +760,29 @@ static void lateral_at(const zm_response *m, double U, double yp, double np, lat
         bv[a] = wy0 * DOT3(wn0, wn1, wn2, b0) + wy1 * DOT3(wn0, wn1, wn2, b1) +
                 wy2 * DOT3(wn0, wn1, wn2, b2);
     }
-    double uw = l->uw;
+    double uw = l->uw, s = l->s;
+    /* slopes in the mirrored coordinates; dx is even in the loads */
+    double ga = vy[0] + uw * (vy[1] - vy[0]), gb = vn[0] + uw * (vn[1] - vn[0]);
     *dx = v[0] + uw * (v[1] - v[0]);
-    *dx_u = (v[1] - v[0]) * m->inv_l;
-    /* dx is even in the loads (mirrored together), its slopes odd */
-    *dx_y = l->s * (vy[0] + uw * (vy[1] - vy[0]));
-    *dx_n = l->s * (vn[0] + uw * (vn[1] - vn[0]));
-    *beta = l->s * (bv[0] + uw * (bv[1] - bv[0]));
-    *beta_u = l->s * (bv[1] - bv[0]) * m->inv_l;
+    *dx_u = (v[1] - v[0]) * m->inv_l + s * (ga * l->a_u + gb * l->b_u);
+    *dx_y = s * (ga * l->M[0] + gb * l->M[2]);
+    *dx_n = s * (ga * l->M[1] + gb * l->M[3]);
+    *beta = s * (bv[0] + uw * (bv[1] - bv[0]));
+    *beta_u = s * (bv[1] - bv[0]) * m->inv_l; /* at fixed (a, b): lat_final adds the rest */
 }
 
 /* At the answer: rudder angle, power and revolution changes (values 2-4)
- * and the drift angle's slopes in Y' and N' (even in the loads) at the
- * stencil, in one pass over its 18 nodes. */
+ * and the drift angle's slopes in Y' and N' and the rest of its slope in U
+ * (the coordinates' change with U) at the stencil of regime g, in one pass
+ * over its 18 nodes. */
 /* 9-node sum of the value at p (a node of the stencil) with weights
- * wy x wn over (Y', N') */
+ * wy x wn over (a, b) */
 #define SUM9(wy0, wy1, wy2, w0, w1, w2, p)                                                      \
     ((wy0) * DOT3(w0, w1, w2, p) + (wy1) * DOT3(w0, w1, w2, (p) + LAT_SY) +                     \
      (wy2) * DOT3(w0, w1, w2, (p) + 2 * LAT_SY))
 
-static void lat_final(const zm_response *m, const latpt *l, double v[3], double *beta_y,
-                      double *beta_n)
+static void lat_final(const zm_response *m, const latpt *l, int g, double v[3], double *beta_y,
+                      double *beta_n, double *beta_u_extra)
 {
     const double wn0 = l->wn[0], wn1 = l->wn[1], wn2 = l->wn[2];
     const double dn0 = l->dwn[0], dn1 = l->dwn[1], dn2 = l->dwn[2];
@@ -600,7 +790,7 @@ static void lat_final(const zm_response *m, const latpt *l, double v[3], double 
     const double dy0 = l->dwy[0], dy1 = l->dwy[1], dy2 = l->dwy[2];
     double by[2], bn[2], d[2], pw[2], rv[2];
     for (int a = 0; a < 2; a++) { /* the two speed rows: neighbours, one vector operation */
-        const double *q = m->lat + l->base + a + LAT_PLANE;
+        const double *q = m->lat + LAT_VAL(g, 1) + l->base + a;
         by[a] = SUM9(dy0, dy1, dy2, wn0, wn1, wn2, q);
         bn[a] = SUM9(wy0, wy1, wy2, dn0, dn1, dn2, q);
         d[a] = SUM9(wy0, wy1, wy2, wn0, wn1, wn2, q + LAT_PLANE);
@@ -608,8 +798,11 @@ static void lat_final(const zm_response *m, const latpt *l, double v[3], double 
         rv[a] = SUM9(wy0, wy1, wy2, wn0, wn1, wn2, q + 3 * LAT_PLANE);
     }
     double uw = l->uw;
-    *beta_y = by[0] + uw * (by[1] - by[0]);
-    *beta_n = bn[0] + uw * (bn[1] - bn[0]);
+    /* beta = s h(s a, s b): its slopes in (a, b) are even */
+    double ha = by[0] + uw * (by[1] - by[0]), hb = bn[0] + uw * (bn[1] - bn[0]);
+    *beta_y = ha * l->M[0] + hb * l->M[2];
+    *beta_n = ha * l->M[1] + hb * l->M[3];
+    *beta_u_extra = ha * l->a_u + hb * l->b_u;
     v[0] = l->s * (d[0] + uw * (d[1] - d[0])); /* rudder angle: odd in the loads */
     v[1] = pw[0] + uw * (pw[1] - pw[0]);
     v[2] = rv[0] + uw * (rv[1] - rv[0]);
@@ -623,6 +816,7 @@ typedef struct state {
     double yp_u, np_u; /* dY'/dU, dN'/dU */
     double yp_b, np_b; /* dY'/dbeta_in, dN'/dbeta_in */
     latpt lat;
+    int g;       /* the binding engine regime */
     int outside; /* ZM_OUTSIDE_SPEED, _LATERAL, _LIMIT_ONSET at this U */
 } state;
 
@@ -631,7 +825,8 @@ typedef struct state {
  * relative wind, dR/dU [N s/m] and dR/dbeta: derivatives of the
  * interpolated tables themselves (calm surge, waves, wind through the
  * relative wind's speed and angle, and the lateral cost through U, Y' and
- * N'), so that Newton's method converges quadratically on them. */
+ * N'), so that Newton's method converges quadratically on them. Of the two
+ * engine regimes the one with the lower net surge binds. */
 static void residual(evalctx *e, double U, double beta, state *st)
 {
     const zm_response *m = e->m;
@@ -639,10 +834,6 @@ static void residual(evalctx *e, double U, double beta, state *st)
     st->outside = 0;
     double a_w;
     int a_i = locate(U, m->u_lo, m->inv_a, NA, &a_w, &o_speed);
-    if (m->a_limit[a_i] != m->a_limit[a_i + 1])
-        st->outside |= ZM_OUTSIDE_LIMIT_ONSET; /* onset of an engine limit between the rows */
-    double A = m->a_surge[a_i] + a_w * (m->a_surge[a_i + 1] - m->a_surge[a_i]);
-    double dA = (m->a_surge[a_i + 1] - m->a_surge[a_i]) * m->inv_a;
     double fw[3], dfw[3];
     wave_at(e, U, fw, dfw, &o_speed);
     /* relative wind from the ship's ground velocity (as the core does) */
@@ -667,9 +858,9 @@ static void residual(evalctx *e, double U, double beta, state *st)
     double wn = sg * (c0[2] + pw * (c1[2] - c0[2])), swn = (c1[2] - c0[2]) * m->inv_p;
     /* x: C_AA(psi) V_R^2 term minus the still-air term at the speed through water */
     double w00 = m->wind[0][0];
-    double X = A + fw[0] + wx * vr2 - w00 * U * U;
+    double X = fw[0] + wx * vr2 - w00 * U * U;
     double Y = fw[1] + wy * vr2, N = fw[2] + wn * vr2;
-    double X_u = dA + dfw[0] + swx * psi_u * vr2 + wx * vr2_u - 2 * w00 * U;
+    double X_u = dfw[0] + swx * psi_u * vr2 + wx * vr2_u - 2 * w00 * U;
     double Y_u = dfw[1] + swy * psi_u * vr2 + wy * vr2_u;
     double N_u = dfw[2] + swn * psi_u * vr2 + wn * vr2_u;
     double X_b = swx * psi_b * vr2 + wx * vr2_b;
@@ -677,22 +868,49 @@ static void residual(evalctx *e, double U, double beta, state *st)
     double N_b = swn * psi_b * vr2 + wn * vr2_b;
     double iu = 1 / U, iq = m->inv_q_coef * iu * iu, iqn = m->inv_q_lpp * iu * iu;
     double yp = Y * iq, np = N * iqn;
-    double lx, lx_u, lx_y, lx_n;
-    lateral_at(m, U, yp, np, &st->lat, &lx, &lx_u, &lx_y, &lx_n, &st->beta, &st->beta_u, &o_lat);
+    double yp_u = (Y_u - 2 * Y * iu) * iq, np_u = (N_u - 2 * N * iu) * iqn;
+    latpt *l = &st->lat;
+    lateral_locate(m, U, yp, np, l, &o_lat);
+    /* the regimes to compare: those of the stencil, both where it is unusable */
+    int use = l->ok ? l->code & 3 : 3;
+    double best = INFINITY;
+    int first = 1;
+    for (int g = 0; g < NREG; g++) {
+        if (!(use & (1 << g)))
+            continue;
+        const double *as = m->a_surge[g];
+        double A = as[a_i] + a_w * (as[a_i + 1] - as[a_i]);
+        double dA = (as[a_i + 1] - as[a_i]) * m->inv_a;
+        double lx = 0, lx_u = 0, lx_y = 0, lx_n = 0, bt = 0, bt_u = 0;
+        if (l->ok)
+            lateral_values(m, l, g, &lx, &lx_u, &lx_y, &lx_n, &bt, &bt_u);
+        double r = A + X + lx;
+        if (!first && !(r < best))
+            continue;
+        first = 0;
+        best = r;
+        st->g = g;
+        st->a = A;
+        st->a_slope = dA;
+        st->resid = r;
+        st->slope = dA + X_u + lx_u + lx_y * yp_u + lx_n * np_u;
+        st->r_beta = X_b + lx_y * Y_b * iq + lx_n * N_b * iqn;
+        st->beta = bt;
+        st->beta_u = bt_u;
+    }
+    /* an onset of the limit regime's binding line between the rows */
+    if (st->g == 1 && m->a_limit[1][a_i] != m->a_limit[1][a_i + 1])
+        st->outside |= ZM_OUTSIDE_LIMIT_ONSET;
+    if (!l->ok)
+        st->outside |= l->code & ~3 ? l->code & ~3 : ZM_OUTSIDE_LATERAL;
     if (o_speed)
         st->outside |= ZM_OUTSIDE_SPEED;
     if (o_lat)
         st->outside |= ZM_OUTSIDE_LATERAL;
-    st->a = A;
-    st->a_slope = dA;
-    st->resid = X + lx;
-    double yp_u = (Y_u - 2 * Y * iu) * iq, np_u = (N_u - 2 * N * iu) * iqn;
-    st->slope = X_u + lx_u + lx_y * yp_u + lx_n * np_u;
     st->yp_u = yp_u;
     st->np_u = np_u;
     st->yp_b = Y_b * iq;
     st->np_b = N_b * iqn;
-    st->r_beta = X_b + lx_y * Y_b * iq + lx_n * N_b * iqn;
 }
 
 /* Steps below this [m/s] end the iteration: the next step is of the order
@@ -721,9 +939,10 @@ static void residual(evalctx *e, double U, double beta, state *st)
  * piecewise linear, so inner Newton steps on it end in a few steps at
  * about 20 instructions each. Falls back to the plain step (V - U = -r/slope)
  * where A + E' does not fall with V. */
-static double calm_exact_step(const zm_response *m, double U, double r, double slope, double a,
-                              double a_slope)
+static double calm_exact_step(const zm_response *m, int g, double U, double r, double slope,
+                              double a, double a_slope)
 {
+    const double *as = m->a_surge[g];
     double plain = U - r / (slope < 0 ? slope : m->a_slope_calm);
     /* short steps: A's own curvature leaves under 0.5 (0.02)^2 / U, 3e-5 m/s */
     if (fabs(plain - U) < 0.02)
@@ -733,12 +952,12 @@ static double calm_exact_step(const zm_response *m, double U, double r, double s
         V = V < m->u_lo ? m->u_lo : V > m->u_hi ? m->u_hi : V;
         int i = (int)((V - m->u_lo) * m->inv_a);
         i = i > NA - 2 ? NA - 2 : i;
-        double x0 = m->u_lo + i * m->a_du, d = m->a_surge[i + 1] - m->a_surge[i];
+        double x0 = m->u_lo + i * m->a_du, d = as[i + 1] - as[i];
         double Gs = d * m->inv_a + e1;
         if (!(Gs < 0))
             break;
         /* the root of the linear piece in cell i: the answer if it lies there */
-        double Vn = V - (m->a_surge[i] + (V - x0) * m->inv_a * d + e0 + e1 * (V - U)) / Gs;
+        double Vn = V - (as[i] + (V - x0) * m->inv_a * d + e0 + e1 * (V - U)) / Gs;
         if (Vn >= x0 - 1e-9 && Vn <= x0 + m->a_du + 1e-9)
             return Vn < m->u_lo ? m->u_lo : Vn > m->u_hi ? m->u_hi : Vn;
         if ((Vn < x0 && i == 0) || (Vn > x0 && i == NA - 2))
@@ -755,8 +974,8 @@ static double calm_exact_step(const zm_response *m, double U, double r, double s
  * slightly where its stencil moves). Fills out at the heading of e; with
  * quick, after the first step (an estimate, for eval_track's first crab
  * angle). */
-static void solve(evalctx *e, double U0, double beta0, double heading_rad, int quick,
-                  zm_response_point *out)
+static int solve(evalctx *e, double U0, double beta0, double heading_rad, int quick,
+                 zm_response_point *out)
 {
     const zm_response *m = e->m;
     double U = U0 < m->u_lo ? m->u_lo : U0 > m->u_hi ? m->u_hi : U0, beta = beta0, Unext = U;
@@ -765,6 +984,8 @@ static void solve(evalctx *e, double U0, double beta0, double heading_rad, int q
     double db_end = 0;
     int have_lo = 0, have_hi = 0, converged = 0, pinned = 0;
     state s;
+    s.g = 0; /* set by residual (the compiler cannot see that it always is) */
+    s.a = s.a_slope = s.resid = s.slope = s.r_beta = s.beta = s.beta_u = 0;
     for (int it = 0; it < 40; it++) {
         residual(e, U, beta, &s);
         /* The drift found here feeds the relative wind (a fixed point
@@ -786,7 +1007,7 @@ static void solve(evalctx *e, double U0, double beta0, double heading_rad, int q
             Unext = U;
             break;
         }
-        Unext = calm_exact_step(m, U, r, s.slope, s.a, s.a_slope);
+        Unext = calm_exact_step(m, s.g, U, r, s.slope, s.a, s.a_slope);
         /* A root beyond an end of the table: pinned there. */
         if (Unext <= m->u_lo) {
             if (U <= m->u_lo) {
@@ -835,17 +1056,17 @@ static void solve(evalctx *e, double U0, double beta0, double heading_rad, int q
         beta *= (U * U) / (Unext * Unext);
         U = Unext;
     }
-    int outside = s.outside;
-    /* The table reaches 1.1 x the side force of DRIFT_MAX; beyond DRIFT_MAX
-     * itself the hull regressions no longer hold (the solver warns). */
-    if (fabs(s.beta) > DRIFT_MAX)
-        outside |= ZM_OUTSIDE_LATERAL;
+    int outside = s.outside, decisive = 0;
     if (e->period_outside)
         outside |= ZM_OUTSIDE_PERIOD;
     /* At the low end the resistance still exceeds the thrust (hove-to
-     * weather). */
-    if (pinned < 0)
+     * weather): decisive, the ship makes no useful headway on this heading
+     * (the lateral cost only adds resistance, and where the lateral table
+     * did not answer the residual is without it). */
+    if (pinned < 0) {
         outside |= ZM_OUTSIDE_SPEED | ZM_OUTSIDE_SLOW;
+        decisive |= ZM_OUTSIDE_SLOW;
+    }
     if (pinned > 0)
         outside |= ZM_OUTSIDE_SPEED;
     /* Not settled, or settled on a jump of the interpolated residual larger
@@ -853,7 +1074,8 @@ static void solve(evalctx *e, double U0, double beta0, double heading_rad, int q
     if (!converged)
         Unext = U;
     double r_end = s.resid + s.r_beta * db_end + s.slope * (Unext - U);
-    if ((!converged && !pinned) || fabs(r_end) > 1e-2 * fabs(m->a_surge[0]) + 1.0)
+    int settled = (converged || pinned) && !(fabs(r_end) > 1e-2 * fabs(m->a_surge[0][0]) + 1.0);
+    if (!settled)
         outside |= ZM_OUTSIDE_NOCONV;
     /* The drift at the answer: the last fixed-point step's remainder,
      * db F'/(1 - F') with F' = dbeta/dbeta_in (an Aitken step, so that the
@@ -861,9 +1083,10 @@ static void solve(evalctx *e, double U0, double beta0, double heading_rad, int q
      * compares courses to 1e-7 rad), with its effect on U, then the change
      * from the last residual's U to the answer, to first order. */
     double lv[3] = {0, 0, 0};
+    int g = s.g;
     if (s.lat.ok) {
-        double b_y, b_n;
-        lat_final(m, &s.lat, lv, &b_y, &b_n);
+        double b_y, b_n, b_u;
+        lat_final(m, &s.lat, g, lv, &b_y, &b_n, &b_u);
         double fb = b_y * s.yp_b + b_n * s.np_b;
         if (converged && fabs(fb) < 0.5) {
             double extra = db_end * fb / (1 - fb);
@@ -871,7 +1094,16 @@ static void solve(evalctx *e, double U0, double beta0, double heading_rad, int q
             Unext -= s.r_beta * extra / (s.slope < 0 ? s.slope : m->a_slope_calm);
             Unext = Unext < m->u_lo ? m->u_lo : Unext > m->u_hi ? m->u_hi : Unext;
         }
-        s.beta += (s.beta_u + b_y * s.yp_u + b_n * s.np_u) * (Unext - U);
+        s.beta += (s.beta_u + b_u + b_y * s.yp_u + b_n * s.np_u) * (Unext - U);
+        /* Beyond DRIFT_MAX the hull regressions no longer hold (the solver
+         * warns); beyond the rudder's maximum angle the full solver says
+         * RUDDER_LIMIT. Both found on the tables at a settled balance:
+         * decisive (the router blocks the course for steering). */
+        if (fabs(s.beta) > DRIFT_MAX || fabs(lv[0]) > m->rudder_max) {
+            outside |= ZM_OUTSIDE_LATERAL;
+            if (settled && !pinned && !(outside & ~(ZM_OUTSIDE_LATERAL | ZM_OUTSIDE_LIMIT_ONSET)))
+                decisive |= ZM_OUTSIDE_LATERAL;
+        }
     }
     out->outside = outside;
     out->status = outside ? ZM_RESPONSE_OUTSIDE : ZM_RESPONSE_OK;
@@ -883,17 +1115,18 @@ static void solve(evalctx *e, double U0, double beta0, double heading_rad, int q
     double w;
     int dummy = 0;
     int i = locate(Unext, m->u_lo, m->inv_a, NA, &w, &dummy);
-    zm_engine_limit lim = m->a_limit[w < 0.5 ? i : i + 1];
+    zm_engine_limit lim = m->a_limit[g][w < 0.5 ? i : i + 1];
     if (lim != ZM_LIMIT_NONE && out->status == ZM_RESPONSE_OK) {
         out->status = ZM_RESPONSE_ENGINE_LIMIT;
         out->limit = lim;
     }
+    const double *ap = m->a_power[g], *ar = m->a_rev[g];
     out->stw_mps = Unext;
     out->heading_rad = heading_rad;
     out->drift_rad = s.beta;
     out->rudder_rad = delta;
-    out->power_w = m->a_power[i] + w * (m->a_power[i + 1] - m->a_power[i]) + dpower;
-    out->prop_rev_s = m->a_rev[i] + w * (m->a_rev[i + 1] - m->a_rev[i]) + drev;
+    out->power_w = ap[i] + w * (ap[i + 1] - ap[i]) + dpower;
+    out->prop_rev_s = ar[i] + w * (ar[i + 1] - ar[i]) + drev;
     out->fuel_kg_s = zm_engine_fuel_rate(&m->ship->engine, out->power_w);
     double sb, cb;
     small_sincos(s.beta, &sb, &cb);
@@ -901,6 +1134,7 @@ static void solve(evalctx *e, double U0, double beta0, double heading_rad, int q
     out->sog_mps = sqrt(gu * gu + gv * gv);
     double cog = acc_atan2(gu * e->sp + gv * e->cp, gu * e->cp - gv * e->sp);
     out->cog_rad = cog < 0 ? cog + 2 * M_PI : cog;
+    return decisive;
 }
 
 void zm_response_eval(const zm_response *m, const zm_sea_state *sea, double heading_rad,
@@ -910,7 +1144,7 @@ void zm_response_eval(const zm_response *m, const zm_sea_state *sea, double head
     evalctx e;
     sea_setup(m, sea, &c);
     heading_setup(m, &c, heading_rad, &e);
-    solve(&e, m->u_calm, 0, heading_rad, 0, out);
+    (void)solve(&e, m->u_calm, 0, heading_rad, 0, out);
 }
 
 void zm_response_eval_track(const zm_response *m, const zm_sea_state *sea, double track_rad,
@@ -932,15 +1166,26 @@ void zm_response_eval_track(const zm_response *m, const zm_sea_state *sea, doubl
     zm_response_point best;          /* the full solve with the smallest |d| */
     double best_d = INFINITY;
     int have_prev = 0, converged = 0, n_outside = 0;
+    /* The decisive reasons (ZM_OUTSIDE_SLOW, a settled balance beyond the
+     * drift or rudder limit) common to every heading that was outside: a
+     * course that does not settle there is reported with them, so that the
+     * router blocks it instead of asking the full solver, which finds no
+     * steady state either. */
+    int decisive = ZM_OUTSIDE_SLOW | ZM_OUTSIDE_LATERAL;
     for (int it = 0; it < 12; it++) {
         heading_setup(m, &c, h, &e);
         int quick = it == 0;
-        solve(&e, U, beta, h, quick, out);
+        int dec = solve(&e, U, beta, h, quick, out);
         /* A warm start can settle where the tables end (the residual
          * without its lateral part has roots there too): the cold start of
-         * zm_response_eval decides. */
-        if (!quick && out->status == ZM_RESPONSE_OUTSIDE && U != m->u_calm)
-            solve(&e, m->u_calm, 0, h, 0, out);
+         * zm_response_eval decides, unless it settles nowhere (then the
+         * warm start's decisive reason stands). */
+        if (!quick && out->status == ZM_RESPONSE_OUTSIDE && U != m->u_calm) {
+            int dec_cold = solve(&e, m->u_calm, 0, h, 0, out);
+            dec = out->outside & ZM_OUTSIDE_NOCONV ? dec | dec_cold : dec_cold;
+        }
+        if (!quick && out->status == ZM_RESPONSE_OUTSIDE)
+            decisive &= dec;
         /* outside twice: the router asks the full solver anyway */
         if (!quick && out->status == ZM_RESPONSE_OUTSIDE && ++n_outside >= 2)
             break;
@@ -997,6 +1242,8 @@ void zm_response_eval_track(const zm_response *m, const zm_sea_state *sea, doubl
         } else {
             out->status = ZM_RESPONSE_OUTSIDE;
             out->outside |= ZM_OUTSIDE_NOCONV;
+            if (n_outside)
+                out->outside |= decisive;
         }
     }
     h = out->heading_rad;

@@ -738,8 +738,9 @@ out:
     return rc;
 }
 
-int zm_speed_probe_at(const zm_ship *ship, int condition, const zm_engine_setting *setting,
-                      double stw_mps, const zm_force *ext, zm_speed_probe *out, zm_error *err)
+static int probe(const zm_ship *ship, int condition, const zm_engine_setting *setting,
+                 double stw_mps, const zm_force *ext, int limits, zm_speed_probe *out,
+                 zm_error *err)
 {
     zm_init();
     if (condition < 0 || condition >= ship->ncond)
@@ -764,7 +765,8 @@ int zm_speed_probe_at(const zm_ship *ship, int condition, const zm_engine_settin
     if ((rc = balance_at_speed(&c)))
         return rc;
     /* Load-diagram limits at this speed, as the full solver applies them. */
-    zm_engine_limit lim = zm_engine_check(c.e, engine_rev(&c), c.power, c.overload);
+    zm_engine_limit lim =
+        limits ? zm_engine_check(c.e, engine_rev(&c), c.power, c.overload) : ZM_LIMIT_NONE;
     out->limit = ZM_LIMIT_NONE;
     if (lim == ZM_LIMIT_REVS) {
         c.mode = MODE_REVS;
@@ -791,6 +793,18 @@ int zm_speed_probe_at(const zm_ship *ship, int condition, const zm_engine_settin
     out->power_w = c.power;
     out->thrust_n = c.thrust;
     return ZM_OK;
+}
+
+int zm_speed_probe_at(const zm_ship *ship, int condition, const zm_engine_setting *setting,
+                      double stw_mps, const zm_force *ext, zm_speed_probe *out, zm_error *err)
+{
+    return probe(ship, condition, setting, stw_mps, ext, 1, out, err);
+}
+
+int zm_speed_probe_free(const zm_ship *ship, int condition, const zm_engine_setting *setting,
+                        double stw_mps, const zm_force *ext, zm_speed_probe *out, zm_error *err)
+{
+    return probe(ship, condition, setting, stw_mps, ext, 0, out, err);
 }
 
 zm_engine_setting zm_speed_default_setting(const zm_ship *ship)
