@@ -218,3 +218,63 @@ Test(response, track_matches_solver, .timeout = 120)
     zm_response_destroy(m);
     zm_ship_destroy(s);
 }
+
+/* Near the onset of an engine limit: head and bow seas of Hs 7.1-7.4 m at
+ * the default setting, where the bulker slows to about 45 % of its calm
+ * speed and the torque limit of its load diagram sets in (weather of four
+ * pieces of the demo voyage's 0.1 deg search that the earlier model sent to
+ * the full solver, /work/helper-data/fb.txt of the response-model brief),
+ * and a fan of headings of +-24 deg around the first. The model must
+ * answer every one (free and limit regimes tabulated separately, the lower
+ * net surge binding) with the accuracy bounds of the tests above. */
+Test(response, answers_at_engine_limit_onset, .timeout = 120)
+{
+    zm_ship *s = load_ship("bulker-185.ship");
+    zm_engine_setting set = zm_speed_default_setting(s);
+    zm_response *m = NULL;
+    zm_error err = {0};
+    cr_assert_eq(zm_response_build(s, 0, &set, &m, &err), ZM_OK, "%s", err.msg);
+    /* hs, t1, wave from, wind, wind from [rad], track [rad] */
+    static const double w[4][6] = {
+        {7.2415471, 11.4594517, 2.9372589, 18.4338202, 2.9006417, 3.5438109},
+        {7.3648849, 11.6172295, 2.8728825, 18.4020028, 2.8470574, 3.3490015},
+        {7.1472778, 11.2724342, 3.2828399, 18.3621747, 3.1851353, 3.9173705},
+        {7.0797415, 11.2231274, 3.3775366, 18.0466578, 3.2496803, 3.9213756}};
+    int n_limit = 0, n_free = 0;
+    for (int k = 0; k < 4 + 13; k++) {
+        const double *x = w[k < 4 ? k : 0];
+        zm_sea_state sea = {x[0], x[1], x[2], x[3], x[4], 0, 0};
+        int track = k < 4;
+        double dir = track ? x[5] : x[5] + (k - 10) * 4 * DEG;
+        zm_response_point p;
+        if (track)
+            zm_response_eval_track(m, &sea, dir, &p);
+        else
+            zm_response_eval(m, &sea, dir, &p);
+        zm_speed_request q;
+        memset(&q, 0, sizeof q);
+        q.ship = s;
+        q.engine = set;
+        q.sea = sea;
+        q.heading_rad = dir;
+        q.solve_track = track;
+        zm_speed_result r;
+        cr_assert_eq(zm_speed_solve(&q, &r, &err), ZM_OK, "case %d: %s", k, err.msg);
+        cr_assert(p.status != ZM_RESPONSE_OUTSIDE, "case %d: outside (bits %d), solver %.3f kn",
+                  k, p.outside, r.stw_mps / KN);
+        n_limit += r.status == ZM_SPEED_ENGINE_LIMIT;
+        n_free += r.status == ZM_SPEED_OK;
+        cr_assert_eq(p.status == ZM_RESPONSE_ENGINE_LIMIT, r.status == ZM_SPEED_ENGINE_LIMIT,
+                     "case %d: model status %d, solver %d", k, (int)p.status, (int)r.status);
+        double tol_v = fmax(0.005 * r.stw_mps, 0.05 * KN);
+        cr_assert(fabs(p.stw_mps - r.stw_mps) <= tol_v, "case %d: model %.4f kn, solver %.4f kn",
+                  k, p.stw_mps / KN, r.stw_mps / KN);
+        cr_assert(fabs(p.fuel_kg_s - r.fuel_kg_s) <= 0.01 * r.fuel_kg_s, "case %d: fuel", k);
+    }
+    /* (in this weather the solver's engine stays just inside its limits;
+     * at 15 % more wave height some headings are still outside the model's
+     * tables: see the report of the resp-fallbacks branch) */
+    cr_log_info("limit onset: %d at the limit, %d free", n_limit, n_free);
+    zm_response_destroy(m);
+    zm_ship_destroy(s);
+}

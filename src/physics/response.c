@@ -36,6 +36,7 @@
  * rudder's effect per dynamic pressure grows as the ship slows at constant
  * power); the margin of 25 % takes the balance's nonlinearity (nodes
  * beyond what the rudder can hold are marked unusable). */
+#define LAT_EXTRAP 0.25 /* node steps a shifted stencil may extrapolate */
 #define LAT_AMAX 1.25
 #define LAT_BMAX 1.25
 #define T1_MIN 1.0
@@ -96,7 +97,7 @@ struct zm_response {
      * by -1..1 in a and in b, coded (da + 1) 3 + db + 1) whose stencil is
      * usable, 4 if none: next to where the rudder can no longer hold the
      * course the point is read from the shifted stencil (extrapolating by
-     * at most half a node step) */
+     * at most LAT_EXTRAP node steps) */
     unsigned char *lat_alt;
     /* inverse grid steps */
     double inv_a, inv_w, inv_l, inv_y, inv_n, inv_t, inv_m, inv_p, inv_q_coef, inv_q_lpp;
@@ -724,10 +725,17 @@ static inline void lateral_locate(const zm_response *m, double U, double yp, dou
         int alt = m->lat_alt[l->base], dy = alt / 3 - 1, dn = alt % 3 - 1;
         yi += dy;
         ni += dn;
-        lag_weights(a * m->inv_y - yi, m->inv_y, l->wy, l->dwy);
-        lag_weights((b + LAT_BMAX) * m->inv_n - ni, m->inv_n, l->wn, l->dwn);
+        double ty = a * m->inv_y - yi, tn = (b + LAT_BMAX) * m->inv_n - ni;
+        lag_weights(ty, m->inv_y, l->wy, l->dwy);
+        lag_weights(tn, m->inv_n, l->wn, l->dwn);
         l->base = LAT_NODE(ui, yi, ni);
         l->code = m->lat_code[l->base];
+        /* further beyond the last balanced nodes the lateral loads are
+         * beyond what the rudder holds (on lat.txt of the demo voyage the
+         * full solver finds no steady state for 26 of 33 such points) */
+        if (!(ty >= -LAT_EXTRAP && ty <= 2 + LAT_EXTRAP && tn >= -LAT_EXTRAP &&
+              tn <= 2 + LAT_EXTRAP))
+            l->code = ZM_OUTSIDE_LATERAL;
     }
     l->ok = !o && (l->code & 3) && !(l->code & ~3);
     *outside |= o;
