@@ -218,6 +218,25 @@ static int sail_piece(const zm_leg_evaluator *ev, int setting, const zm_sea_stat
         *why = ZM_BLOCK_SLOW;
         return ZM_OK;
     }
+    /* The course did not settle and the model cannot settle the balance at
+     * the track's own heading either: in the demo voyage's storm (Hs 5-10 m
+     * on the beam or quarter) the full solver then finds no steady state
+     * for 28 of 30 such pieces (no headway, or drift beyond 15 deg) after 5
+     * to 25 ms each, and asking it took more than half the search's time
+     * without changing the route at 0.1, 0.25 or 1 deg. Such a piece is
+     * blocked: as steering where the model's balance needs more rudder or
+     * drift than the tables hold, else as outside the model. The full
+     * solver still takes the pieces the model answers at the track heading
+     * but not along the track, and the other reasons (period, speed range). */
+    if ((p->outside & ZM_OUTSIDE_NOCONV) &&
+        !(p->outside & (ZM_OUTSIDE_PERIOD | ZM_OUTSIDE_SPEED))) {
+        zm_response_point h;
+        zm_response_eval(ev->model[setting], sea, track, &h);
+        if (h.status == ZM_RESPONSE_OUTSIDE && (h.outside & (ZM_OUTSIDE_NOCONV | ZM_OUTSIDE_LATERAL))) {
+            *why = (h.outside & ZM_OUTSIDE_LATERAL) ? ZM_BLOCK_STEERING : ZM_BLOCK_MODEL;
+            return ZM_OK;
+        }
+    }
     if (flags & ZM_LEG_MODEL_ONLY) {
         *why = ZM_BLOCK_MODEL;
         return ZM_OK;
