@@ -74,6 +74,10 @@ int zm_leg_evaluator_nsettings(const zm_leg_evaluator *ev);
 const zm_ship *zm_leg_evaluator_ship(const zm_leg_evaluator *ev);
 double zm_leg_evaluator_max_sog(const zm_leg_evaluator *ev);
 
+/* The land mask the evaluator checks legs against (NULL: none) and its
+ * safety distance from the coast (m), when coast_distance_m is non-NULL. */
+const zm_landmask *zm_leg_evaluator_land(const zm_leg_evaluator *ev, double *coast_distance_m);
+
 /* Fuel rate of a ship waiting out weather [kg/s]: hove-to, head to sea at
  * the lowest setting; taken as that setting's rate in calm water (an
  * assumption: in a seaway the governor holds the setting's power, so the

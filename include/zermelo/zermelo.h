@@ -20,6 +20,7 @@
 #include "zermelo/route_io.h"
 #include "zermelo/route_search.h"
 #include "zermelo/seakeeping.h"
+#include "zermelo/seapath.h"
 #include "zermelo/seastate.h"
 #include "zermelo/speed.h"
 #include "zermelo/ship.h"

@@ -129,6 +129,13 @@ double zm_leg_evaluator_idle_fuel_rate(const zm_leg_evaluator *ev) { return ev->
 
 const zm_ship *zm_leg_evaluator_ship(const zm_leg_evaluator *ev) { return ev->cfg.ship; }
 
+const zm_landmask *zm_leg_evaluator_land(const zm_leg_evaluator *ev, double *coast_distance_m)
+{
+    if (coast_distance_m)
+        *coast_distance_m = ev->cfg.coast_distance_m;
+    return ev->cfg.land;
+}
+
 double zm_leg_evaluator_max_sog(const zm_leg_evaluator *ev)
 {
     double v = 0;

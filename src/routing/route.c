@@ -10,6 +10,7 @@
 #include <time.h>
 
 #include "zermelo/route_search.h"
+#include "zermelo/seapath.h"
 #include "blocks.h"
 
 /* Per-thread counters of the edge callback (merged after the search; the
@@ -779,6 +780,65 @@ int zm_route_great_circle(const zm_leg_evaluator *ev, double lat1, double lon1, 
                              err);
 }
 
+/* The great-circle baseline where the evaluator has a land mask: each
+ * segment between waypoints is the shortest path clear of land at the
+ * evaluator's coast distance (zm_seapath_find: the geodesic itself where it
+ * is clear), as a planner draws a great-circle route round a cape. */
+static int sea_baseline(const zm_route_request *q, const zm_landmask *land, double coast_m,
+                        const double *wl, const double *wo, int nw, int setting, double leg_m,
+                        zm_voyage *v, zm_error *err)
+{
+    int np = 0, rc = ZM_OK;
+    double *lat = NULL, *lon = NULL;
+    zm_seapath_opts so;
+    memset(&so, 0, sizeof so);
+    so.safety_m = coast_m;
+    for (int k = 0; k + 1 < nw && !rc; k++) {
+        zm_seapath p;
+        if ((rc = zm_seapath_find(land, wl[k], wo[k], wl[k + 1], wo[k + 1], &so, &p, err))) {
+            char why[ZM_ERROR_MSG_LEN];
+            snprintf(why, sizeof why, "%s", err->msg);
+            if (nw > 2)
+                zm_error_set(err, rc, "great circle, segment %d of %d: %s", k + 1, nw - 1, why);
+            else
+                zm_error_set(err, rc, "great circle: %s", why);
+            break;
+        }
+        double *a = realloc(lat, (size_t)(np + p.n) * sizeof *a), *b;
+        if (a)
+            lat = a;
+        b = realloc(lon, (size_t)(np + p.n) * sizeof *b);
+        if (b)
+            lon = b;
+        if (!a || !b) {
+            zm_seapath_free(&p);
+            rc = zm_error_set(err, ZM_ENOMEM, "great circle: out of memory");
+            break;
+        }
+        int skip = np > 0; /* the joint is the previous segment's last point */
+        double shift = skip ? lon[np - 1] - p.lon_deg[0] : 0;
+        for (int i = skip; i < p.n; i++) {
+            lat[np] = p.lat_deg[i];
+            lon[np++] = p.lon_deg[i] + shift;
+        }
+        zm_seapath_free(&p);
+    }
+    if (!rc) {
+        int turns = np - nw;
+        char name[96];
+        if (turns > 0)
+            snprintf(name, sizeof name, "great circle (clear of land, %d turning point%s)",
+                     turns, turns == 1 ? "" : "s");
+        else
+            snprintf(name, sizeof name, "great circle");
+        rc = zm_route_polyline(q->ev, lat, lon, np, q->t_depart_s, setting, leg_m, q->max_wait_s,
+                               name, v, err);
+    }
+    free(lat);
+    free(lon);
+    return rc;
+}
+
 int zm_route_baseline(const zm_route_request *q, zm_baseline kind, int setting, double leg_m,
                       zm_voyage *v, zm_error *err)
 {
@@ -799,6 +859,10 @@ int zm_route_baseline(const zm_route_request *q, zm_baseline kind, int setting, 
     wl[nw] = q->lat_to_deg;
     wo[nw++] = q->lon_to_deg;
     const char *name = kind == ZM_BASELINE_RHUMB ? "rhumb line" : "great circle";
+    double coast_m = 0;
+    const zm_landmask *land = zm_leg_evaluator_land(q->ev, &coast_m);
+    if (kind == ZM_BASELINE_GREAT_CIRCLE && land)
+        return sea_baseline(q, land, coast_m, wl, wo, nw, setting, leg_m, v, err);
     if (kind == ZM_BASELINE_GREAT_CIRCLE)
         return zm_route_polyline(q->ev, wl, wo, nw, q->t_depart_s, setting, leg_m, q->max_wait_s,
                                  name, v, err);
