@@ -37,6 +37,10 @@ extern "C" {
  *    spacing down to a quarter of a mask cell) while that shortens the path
  *    and both its segments stay clear; a turning point whose neighbours see
  *    each other is dropped.
+ * Steps 1, 4 and 5 ask more than safety_m away from the endpoints (within
+ * 4 cell diagonals of them, safety_m only): safety_m plus 1.05 cell
+ * diagonals, so that the shorter legs a route cuts a segment into, whose
+ * raster walks may touch a neighbouring cell, pass at safety_m too.
  * Every segment of the result passes zm_landmask_segment at safety_m, and
  * length_m <= pulled_m <= grid_m.
  * Limits: the answer is a local optimum near the grid path: it is the
@@ -47,7 +51,8 @@ extern "C" {
  * everything: a shore cell is land (zm_landmask_opts), so channels narrower
  * than a few cells plus twice the safety distance are closed. Cost: grows
  * with the area the A* explores, i.e. with the detour; the demo voyage
- * (Land's End to New York round Newfoundland) takes tens of milliseconds. */
+ * (Land's End to New York round Newfoundland, mask cell 0.05 deg) takes
+ * about 0.07 s. */
 
 typedef struct zm_seapath_opts {
     double safety_m; /* distance to keep from the coast (>= 0), as zm_landmask_segment */

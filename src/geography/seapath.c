@@ -58,6 +58,7 @@ typedef struct ctx {
     /* flood fill over mask cells rows fi0.., columns fj0.. (fni x fnj) */
     int fi0, fj0, fni, fnj;
     uint8_t *reach;
+    double la1, lo1, la2, lo2; /* departure and destination */
 } ctx;
 
 static double frame_lon(const ctx *c, double lon)
@@ -71,6 +72,34 @@ static double frame_lon(const ctx *c, double lon)
 static int clear(const ctx *c, double la1, double lo1, double la2, double lo2)
 {
     return zm_landmask_segment(c->m, la1, lo1, la2, lo2, c->safety_m, NULL, NULL) ==
+           ZM_GEO_WATER;
+}
+
+/* clear(), and with a margin: away from the departure and destination the
+ * segment must pass at safety_m plus 1.05 cell diagonals. The route sails
+ * each segment cut into legs, whose chords in the raster differ from the
+ * segment's by up to a tenth of a cell and so may touch a neighbouring
+ * cell; the coast-distance field changes by at most the distance between
+ * cell centres, so with the margin every such neighbour passes at safety_m.
+ * Within 4 cell diagonals of the endpoints, whose own cells may lie on the
+ * edge of the safety distance, only safety_m is asked. */
+static int clear_strict(const ctx *c, double la1, double lo1, double la2, double lo2)
+{
+    if (!clear(c, la1, lo1, la2, lo2))
+        return 0;
+    const double diag_m = c->mi.cell_deg * DEG_M * M_SQRT2, r = 4 * diag_m;
+    int e1 = (la1 == c->la1 && lo1 == c->lo1) || (la1 == c->la2 && lo1 == c->lo2);
+    int e2 = (la2 == c->la1 && lo2 == c->lo1) || (la2 == c->la2 && lo2 == c->lo2);
+    struct geod_geodesicline line;
+    geod_inverseline(&line, wgs84(), la1, lo1, la2, lo2, GEOD_LATITUDE | GEOD_LONGITUDE |
+                                                             GEOD_DISTANCE_IN | GEOD_LONG_UNROLL);
+    double s0 = e1 ? r : 0, s1 = e2 ? line.s13 - r : line.s13;
+    if (!(s1 > s0))
+        return 1;
+    double a1, b1, a2, b2;
+    geod_genposition(&line, GEOD_LONG_UNROLL, s0, &a1, &b1, NULL, NULL, NULL, NULL, NULL, NULL);
+    geod_genposition(&line, GEOD_LONG_UNROLL, s1, &a2, &b2, NULL, NULL, NULL, NULL, NULL, NULL);
+    return zm_landmask_segment(c->m, a1, b1, a2, b2, c->safety_m + 1.05 * diag_m, NULL, NULL) ==
            ZM_GEO_WATER;
 }
 
@@ -362,8 +391,8 @@ static void shorten(const ctx *c, double *la, double *lo, int *np, double step0_
                             continue;
                         double l = dist_m(la[k - 1], lo[k - 1], a, b) +
                                    dist_m(a, b, la[k + 1], lo[k + 1]);
-                        if (l < best_len - 1e-3 && clear(c, la[k - 1], lo[k - 1], a, b) &&
-                            clear(c, a, b, la[k + 1], lo[k + 1])) {
+                        if (l < best_len - 1e-3 && clear_strict(c, la[k - 1], lo[k - 1], a, b) &&
+                            clear_strict(c, a, b, la[k + 1], lo[k + 1])) {
                             best = e;
                             best_len = l;
                         }
@@ -377,7 +406,7 @@ static void shorten(const ctx *c, double *la, double *lo, int *np, double step0_
                 }
             }
             for (int k = 1; k + 1 < n;) {
-                if (clear(c, la[k - 1], lo[k - 1], la[k + 1], lo[k + 1])) {
+                if (clear_strict(c, la[k - 1], lo[k - 1], la[k + 1], lo[k + 1])) {
                     memmove(la + k, la + k + 1, (size_t)(n - k - 1) * sizeof *la);
                     memmove(lo + k, lo + k + 1, (size_t)(n - k - 1) * sizeof *lo);
                     n--;
@@ -527,7 +556,11 @@ int zm_seapath_find(const zm_landmask *m, double lat1_deg, double lon1_deg, doub
         return rc;
     out->geodesic_m = dist_m(lat1_deg, lo1, lat2_deg, lo2);
     /* 1. the geodesic itself */
-    if (clear(&c, lat1_deg, lo1, lat2_deg, lo2)) {
+    c.la1 = lat1_deg;
+    c.lo1 = lo1;
+    c.la2 = lat2_deg;
+    c.lo2 = lo2;
+    if (clear_strict(&c, lat1_deg, lo1, lat2_deg, lo2)) {
         double la[2] = {lat1_deg, lat2_deg}, lo[2] = {lo1, lo2};
         if (set_points(out, la, lo, 2, shift)) {
             zm_seapath_free(out);
@@ -648,7 +681,7 @@ int zm_seapath_find(const zm_landmask *m, double lat1_deg, double lon1_deg, doub
     int n = 1;
     for (int cur = 0; cur < npath - 1;) {
         int j = npath - 1;
-        while (j > cur + 1 && !clear(&c, la[cur], lo[cur], la[j], lo[j]))
+        while (j > cur + 1 && !clear_strict(&c, la[cur], lo[cur], la[j], lo[j]))
             j--;
         la[n] = la[j]; /* n <= j: overwriting in place is safe */
         lo[n] = lo[j];
