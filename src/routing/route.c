@@ -181,6 +181,11 @@ static int append_leg(const zm_leg_evaluator *ev, const wait_policy *w, int casc
     if (rc)
         return rc;
     if (r.block != ZM_BLOCK_NONE) {
+        /* the reason at the nominal setting, where the ship would sail:
+         * the lower settings (slower, with less rudder flow) often block
+         * earlier on the leg and for reasons of their own */
+        if (top.block != ZM_BLOCK_NONE)
+            r = top;
         char p0[40], when[32];
         zm_format_utc_minute(when, sizeof when, r.block_time_s);
         return zm_error_set(err, ZM_ENOTATTAINABLE, "%s%s%s at %s at %s%s",
