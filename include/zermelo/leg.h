@@ -91,6 +91,8 @@ typedef struct zm_leg_result {
     double block_lat_deg, block_lon_deg, block_time_s;
     zm_leg leg;
     int solver_fallbacks; /* pieces where the response model sent us to the full solver */
+    int given_up;         /* zm_leg_evaluate_bounded stopped at its bound: block is NONE but
+                             the leg is incomplete (only the pieces sailed are summed) */
 } zm_leg_result;
 
 /* Evaluates the leg along the geodesic from (lat1, lon1) to (lat2, lon2),
@@ -113,6 +115,24 @@ enum { ZM_LEG_MODEL_ONLY = 1 };
 int zm_leg_evaluate_ex(const zm_leg_evaluator *ev, double lat1_deg, double lon1_deg,
                        double lat2_deg, double lon2_deg, double t_depart_s, int setting,
                        int flags, zm_leg_result *res, zm_error *err);
+
+/* A bound on what a leg may cost the caller: fuel + lambda x time
+ * (lambda_kg_per_s < 0: time alone) [kg, or s]. */
+typedef struct zm_leg_bound {
+    double lambda_kg_per_s;
+    double max_cost;     /* the leg is given up once a lower bound of its cost reaches this */
+    double max_sog_mps;  /* bound of the speed over ground on the rest of the leg (<= 0: none;
+                            then the rest counts as free) */
+} zm_leg_bound;
+
+/* zm_leg_evaluate_ex with a bound (NULL: none): after each piece, if the
+ * fuel so far plus lambda times (the time so far plus the rest of the leg
+ * at max_sog_mps) reaches max_cost, the leg stops with res->given_up = 1.
+ * For a search that only wants legs cheaper than a bound. */
+int zm_leg_evaluate_bounded(const zm_leg_evaluator *ev, double lat1_deg, double lon1_deg,
+                            double lat2_deg, double lon2_deg, double t_depart_s, int setting,
+                            int flags, const zm_leg_bound *bound, zm_leg_result *res,
+                            zm_error *err);
 
 #ifdef __cplusplus
 }

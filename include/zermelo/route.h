@@ -58,6 +58,8 @@ typedef struct zm_route_stats {
     int nlat, nlon;
     long expansions, edges_evaluated;
     long edges_pruned;       /* grid edges whose lower bound showed they could not help */
+    long edges_given_up;     /* lower settings of minimum fuel stopped part-way along their
+                                edge, once they could not beat its best setting */
     long solver_fallbacks;   /* sub-steps the response model left to the full solver */
     int searches;            /* grid searches run (several for minimum fuel) */
     long corridor_nodes;     /* nodes of the fine grids inside their corridors */

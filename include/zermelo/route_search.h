@@ -27,9 +27,16 @@ static inline double zm_grid_lon(const zm_grid *g, int id) { return g->lon0_deg 
 /* What an edge costs when the ship leaves `from` at t_depart_s with engine
  * setting number `setting` (0 .. nsettings-1, 0 the highest). */
 typedef struct zm_edge {
-    int blocked;        /* 1: impossible (land, depth, seakeeping, outside the forecast) */
+    int blocked;        /* 1: impossible (land, depth, seakeeping, outside the forecast), or
+                           given up as unable to help (max_cost) */
     double t_arrive_s;  /* arrival at `to` */
     double fuel_kg;     /* fuel burnt on the edge */
+    double max_cost;    /* in: the search's cost (time, or fuel + lambda time) at or beyond
+                           which the edge cannot help; the evaluator may stop as soon as a
+                           lower bound of the edge's cost reaches it and report blocked.
+                           INFINITY: no such bound. Set only for a lower setting of an edge
+                           whose higher setting was feasible, so that giving up cannot hide
+                           a wait (route.c waits only where every setting is blocked). */
 } zm_edge;
 
 /* Edge evaluator: returns ZM_OK (blocked edges are ZM_OK with blocked = 1),

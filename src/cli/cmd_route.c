@@ -718,11 +718,12 @@ static int route_main(int argc, char **argv, int compare)
         else
         fprintf(cli_get(o, n, "stats")->count ? stdout : stderr,
                 "search: %.2f deg grid %d x %d%s, %d searches, %ld nodes expanded, %ld edges "
-                "evaluated (%ld sub-steps by the full solver; %ld more pruned by their bound), "
-                "%.2f s wall; peak memory %.0f MB\n",
+                "evaluated (%ld sub-steps by the full solver; %ld more pruned by their bound, "
+                "%ld given up part-way), %.2f s wall; peak memory %.0f MB\n",
                 q.resolution_deg, st.nlat, st.nlon,
                 st.corridor_nodes ? " (coarse pass, then a corridor)" : "", st.searches,
-                st.expansions, st.edges_evaluated, st.solver_fallbacks, st.edges_pruned, st.wall_s,
+                st.expansions, st.edges_evaluated, st.solver_fallbacks, st.edges_pruned,
+                st.edges_given_up, st.wall_s,
                 (double)peak_kb / 1024.0);
     }
     /* Baselines through the same waypoints: for minimum time at the same

@@ -298,6 +298,14 @@ int zm_leg_evaluate_ex(const zm_leg_evaluator *ev, double lat1, double lon1, dou
                        double lon2, double t_depart_s, int setting, int flags,
                        zm_leg_result *res, zm_error *err)
 {
+    return zm_leg_evaluate_bounded(ev, lat1, lon1, lat2, lon2, t_depart_s, setting, flags, NULL,
+                                   res, err);
+}
+
+int zm_leg_evaluate_bounded(const zm_leg_evaluator *ev, double lat1, double lon1, double lat2,
+                            double lon2, double t_depart_s, int setting, int flags,
+                            const zm_leg_bound *bound, zm_leg_result *res, zm_error *err)
+{
     memset(res, 0, sizeof *res);
     const zm_leg_config *cfg = &ev->cfg;
     if (setting < 0 || setting >= cfg->nsettings)
@@ -407,6 +415,17 @@ int zm_leg_evaluate_ex(const zm_leg_evaluator *ev, double lat1, double lon1, dou
         if (k == n / 2) {
             leg->current_east_mps = sea->current_east_mps;
             leg->current_north_mps = sea->current_north_mps;
+        }
+        if (bound && k + 1 < n) {
+            double rest = bound->max_sog_mps > 0 ? (n - k - 1) * piece / bound->max_sog_mps : 0;
+            double tb = t - t_depart_s + rest;
+            double lb = bound->lambda_kg_per_s >= 0 ? leg->fuel_kg + bound->lambda_kg_per_s * tb
+                                                    : tb;
+            if (lb >= bound->max_cost) {
+                res->given_up = 1;
+                leg->t_end_s = t;
+                return ZM_OK;
+            }
         }
     }
     double T = t - t_depart_s;

@@ -20,6 +20,7 @@ typedef struct edge_tls {
     long fallbacks;
     double max_sog_mps; /* fastest edge seen (A* bound check) */
     int higher_weather_blocked; /* the edge's higher settings were all blocked by weather */
+    long given_up;              /* lower settings stopped at the edge's bound (max_cost) */
     char pad[64];
 } edge_tls;
 
@@ -32,6 +33,8 @@ typedef struct edge_ctx {
     const zm_leg_evaluator *ev;
     const zm_grid *grid;
     int first_feasible, nsettings;
+    double lambda;      /* the search's weight (< 0: minimum time) */
+    double max_sog_mps; /* the search's speed bound (0: none) */
     wait_policy wait;
     edge_tls tls[ZM_SEARCH_MAX_THREADS];
 } edge_ctx;
@@ -53,10 +56,10 @@ static int weather_block(zm_block b)
  * blocked leg at the first time. Without delay only s_lo0..s_hi are tried
  * (the caller knows the others are blocked then), with flags0. One function for the search and for the
  * legs it reports, so that the two agree. */
-static int judge_leg(const zm_leg_evaluator *ev, const wait_policy *w, int flags0, double lat1,
-                     double lon1, double lat2, double lon2, double t, int s_lo0, int s_lo,
-                     int s_hi, zm_leg_result *r, int *setting, double *wait_s, long *fallbacks,
-                     zm_error *err)
+static int judge_leg(const zm_leg_evaluator *ev, const wait_policy *w, int flags0,
+                     const zm_leg_bound *bound, double lat1, double lon1, double lat2,
+                     double lon2, double t, int s_lo0, int s_lo, int s_hi, zm_leg_result *r,
+                     int *setting, double *wait_s, long *fallbacks, zm_error *err)
 {
     zm_leg_result first;
     *wait_s = 0;
@@ -69,11 +72,16 @@ static int judge_leg(const zm_leg_evaluator *ev, const wait_policy *w, int flags
              * heavy weather that made the ship wait the full solver would be
              * asked for thousands of pieces; where the model's tables end
              * the ship keeps waiting (conservative) */
-            int rc = zm_leg_evaluate_ex(ev, lat1, lon1, lat2, lon2, t + d, s,
-                                        k ? ZM_LEG_MODEL_ONLY : flags0, r, err);
+            int rc = zm_leg_evaluate_bounded(ev, lat1, lon1, lat2, lon2, t + d, s,
+                                             k ? ZM_LEG_MODEL_ONLY : flags0, k ? NULL : bound,
+                                             r, err);
             if (rc)
                 return rc;
             *fallbacks += r->solver_fallbacks;
+            if (r->given_up) { /* the caller's bound: neither blocked nor a leg */
+                *setting = s;
+                return ZM_OK;
+            }
             if (k == 0 && s == s_lo0)
                 first = *r;
             if (r->block == ZM_BLOCK_NONE) {
@@ -125,13 +133,25 @@ static int grid_edge(void *ctx, int thread, int from, int to, double t_dep, int 
     double wait;
     const double la1 = zm_grid_lat(c->grid, from), lo1 = zm_grid_lon(c->grid, from);
     const double la2 = zm_grid_lat(c->grid, to), lo2 = zm_grid_lon(c->grid, to);
-    int rc = judge_leg(c->ev, &none, setting_flags(c->first_feasible, setting), la1, lo1, la2,
-                       lo2, t_dep, setting, setting, setting, &r, &used, &wait, &tl->fallbacks,
-                       &err);
+    /* a lower setting of minimum fuel may stop once it cannot beat the best
+     * setting found on the edge (route_search.c sets max_cost) */
+    zm_leg_bound bound = {c->lambda, out->max_cost, c->max_sog_mps};
+    int rc = judge_leg(c->ev, &none, setting_flags(c->first_feasible, setting),
+                       isfinite(out->max_cost) ? &bound : NULL, la1, lo1, la2, lo2, t_dep,
+                       setting, setting, setting, &r, &used, &wait, &tl->fallbacks, &err);
+    if (!rc && r.given_up) {
+        tl->higher_weather_blocked = 0;
+        tl->given_up++;
+        out->blocked = 1;
+        out->t_arrive_s = r.leg.t_end_s;
+        out->fuel_kg = r.leg.fuel_kg;
+        return ZM_OK;
+    }
     if (!rc && last && tl->higher_weather_blocked && r.block != ZM_BLOCK_NONE &&
         weather_block(r.block) && c->wait.max_s > 0)
-        rc = judge_leg(c->ev, &c->wait, setting_flags(c->first_feasible, setting), la1, lo1, la2,
-                       lo2, t_dep, setting, 0, setting, &r, &used, &wait, &tl->fallbacks, &err);
+        rc = judge_leg(c->ev, &c->wait, setting_flags(c->first_feasible, setting), NULL, la1, lo1,
+                       la2, lo2, t_dep, setting, 0, setting, &r, &used, &wait, &tl->fallbacks,
+                       &err);
     if (rc)
         return rc;
     tl->higher_weather_blocked &= r.block != ZM_BLOCK_NONE && weather_block(r.block);
@@ -170,13 +190,13 @@ static int append_leg(const zm_leg_evaluator *ev, const wait_policy *w, int casc
     if ((rc = zm_leg_evaluate(ev, lat1, lon1, lat2, lon2, t, nominal, &top, err)))
         return rc;
     /* without waiting first */
-    rc = judge_leg(ev, &none, setting_flags(cascade, s0), lat1, lon1, lat2, lon2, t, s0, s0,
+    rc = judge_leg(ev, &none, setting_flags(cascade, s0), NULL, lat1, lon1, lat2, lon2, t, s0, s0,
                    cascade ? ns - 1 : s0, &r, &used, &wait, &fb, err);
     /* the search waits only where its lowest setting is blocked by weather
      * (after every higher one was): then all settings again, fastest first */
     if (!rc && r.block != ZM_BLOCK_NONE && weather_block(r.block) && w && w->max_s > 0 &&
         (cascade || s0 == ns - 1))
-        rc = judge_leg(ev, w, setting_flags(cascade, ns - 1), lat1, lon1, lat2, lon2, t, ns - 1,
+        rc = judge_leg(ev, w, setting_flags(cascade, ns - 1), NULL, lat1, lon1, lat2, lon2, t, ns - 1,
                        nominal, ns - 1, &r, &used, &wait, &fb, err);
     if (rc)
         return rc;
@@ -375,6 +395,8 @@ static int grid_segment(const zm_route_request *q, double lambda, const zm_voyag
     ec.wait.step_s = q->wait_step_s > 0 ? q->wait_step_s : 3 * 3600.0;
     ec.wait.max_s = q->max_wait_s;
     o.max_sog_mps = q->max_sog_mps > 0 ? q->max_sog_mps : zm_leg_evaluator_max_sog(q->ev);
+    ec.lambda = lambda;
+    ec.max_sog_mps = o.max_sog_mps;
     o.threads = zm_route_threads(q->threads);
     progress_relay pr;
     if (q->progress) {
@@ -407,6 +429,7 @@ static int grid_segment(const zm_route_request *q, double lambda, const zm_voyag
         for (int k = 0; k < ZM_SEARCH_MAX_THREADS; k++) {
             zm_block_stats_merge(&bs, &ec.tls[k].bs);
             stats->solver_fallbacks += ec.tls[k].fallbacks;
+            stats->edges_given_up += ec.tls[k].given_up;
             fastest = fmax(fastest, ec.tls[k].max_sog_mps);
         }
         stats->expansions += sr.expansions;
@@ -421,7 +444,7 @@ static int grid_segment(const zm_route_request *q, double lambda, const zm_voyag
             zm_search_result_free(&sr);
         zm_error_clear(err);
         memset(ec.tls, 0, sizeof ec.tls);
-        o.max_sog_mps = 0;
+        o.max_sog_mps = ec.max_sog_mps = 0;
     }
     free(mask);
     if (rc == ZM_ENOTATTAINABLE)

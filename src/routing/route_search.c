@@ -114,23 +114,36 @@ static double heuristic(const zm_grid *g, int node, int goal, const zm_search_op
  * (stopping at the first feasible one when asked), possibly in parallel. */
 typedef struct cand {
     int v;
+    double budget;
     int rc;
     int nev;                      /* settings evaluated */
     zm_edge e[ZM_SEARCH_MAX_SETTINGS];
 } cand;
 
-static void eval_cand(cand *c, int thread, int u, double t_u, const zm_search_opts *o,
-                      zm_edge_fn edge, void *ctx)
+/* budget: the cost of the edge at or beyond which it cannot improve its
+ * end node (INFINITY when that has no label). Minimum fuel tries every
+ * setting: a lower one may stop as soon as it cannot beat the best setting
+ * already found on the edge (nor the budget). */
+static void eval_cand(cand *c, int thread, int u, double t_u, double budget,
+                      const zm_search_opts *o, zm_edge_fn edge, void *ctx)
 {
     c->rc = ZM_OK;
     c->nev = 0;
+    double best = INFINITY;
     for (int s = 0; s < o->nsettings; s++) {
         zm_edge *e = &c->e[s];
         c->nev++;
+        e->max_cost = isfinite(best) ? fmin(best, budget) : (double)INFINITY;
         if ((c->rc = edge(ctx, thread, u, c->v, t_u, s, e)))
             return;
-        if (!e->blocked && o->first_feasible)
+        if (e->blocked)
+            continue;
+        if (o->first_feasible)
             return;
+        double dt = e->t_arrive_s - t_u;
+        double cost = o->lambda_kg_per_s >= 0 ? e->fuel_kg + o->lambda_kg_per_s * dt : dt;
+        if (cost < best)
+            best = cost;
     }
 }
 
@@ -233,16 +246,17 @@ int zm_search_run(const zm_grid *g, int start, int goal, double t0_s, const zm_s
                 out->edges_pruned++;
                 continue;
             }
+            cands[nc].budget = L[v].cost - L[u].cost; /* INFINITY when unlabelled */
             cands[nc++].v = v;
         }
         double t_u = L[u].time_s;
         if (nthreads > 1 && nc > 1) {
 #pragma omp parallel for num_threads(nthreads) schedule(dynamic, 1)
             for (int k = 0; k < nc; k++)
-                eval_cand(&cands[k], zm_search_thread(), u, t_u, o, edge, ctx);
+                eval_cand(&cands[k], zm_search_thread(), u, t_u, cands[k].budget, o, edge, ctx);
         } else {
             for (int k = 0; k < nc; k++)
-                eval_cand(&cands[k], 0, u, t_u, o, edge, ctx);
+                eval_cand(&cands[k], 0, u, t_u, cands[k].budget, o, edge, ctx);
         }
         /* relax in neighbour order: the same result for any thread count */
         for (int k = 0; k < nc; k++) {
