@@ -219,6 +219,53 @@ Test(response, track_matches_solver, .timeout = 120)
     zm_ship_destroy(s);
 }
 
+/* Calm patches of a forecast: wind sea of Hs 0.02-0.16 m with T1 0.5-1 s,
+ * below the wave table's 1 s (response.c, SHORT_WAVE_HS_M), with light wind.
+ * The model answers at the table's first row; the full solver integrates
+ * the real spectrum. Bounds as in the tests above. */
+Test(response, answers_in_short_low_waves, .timeout = 120)
+{
+    zm_ship *s = load_ship("bulker-185.ship");
+    zm_engine_setting set = zm_speed_default_setting(s);
+    zm_response *m = NULL;
+    zm_error err = {0};
+    cr_assert_eq(zm_response_build(s, 0, &set, &m, &err), ZM_OK, "%s", err.msg);
+    for (int k = 0; k < 12; k++) {
+        zm_sea_state sea;
+        memset(&sea, 0, sizeof sea);
+        sea.hs_m = 0.02 + 0.14 * (k % 4) / 3.0;
+        sea.t1_s = 0.5 + 0.5 * (k % 3) / 2.0;
+        sea.wave_from_rad = k * 30 * DEG;
+        sea.wind_speed_mps = 3;
+        sea.wind_from_rad = sea.wave_from_rad;
+        double track = 1.0;
+        zm_response_point p;
+        zm_response_eval_track(m, &sea, track, &p);
+        cr_assert_neq(p.status, ZM_RESPONSE_OUTSIDE, "case %d: outside (bits %d)", k, p.outside);
+        zm_speed_request q;
+        memset(&q, 0, sizeof q);
+        q.ship = s;
+        q.engine = set;
+        q.sea = sea;
+        q.heading_rad = track;
+        q.solve_track = 1;
+        zm_speed_result r;
+        cr_assert_eq(zm_speed_solve(&q, &r, &err), ZM_OK, "case %d: %s", k, err.msg);
+        double tol_v = fmax(0.005 * r.stw_mps, 0.05 * KN);
+        cr_assert(fabs(p.stw_mps - r.stw_mps) <= tol_v, "case %d: model %.4f kn, solver %.4f kn",
+                  k, p.stw_mps / KN, r.stw_mps / KN);
+        cr_assert(fabs(p.fuel_kg_s - r.fuel_kg_s) <= 0.01 * r.fuel_kg_s, "case %d: fuel", k);
+    }
+    /* higher waves of such a period are not a sea: left to the full solver */
+    zm_sea_state steep = {0.5, 0.7, 0, 0, 0, 0, 0};
+    zm_response_point p;
+    zm_response_eval(m, &steep, 0, &p);
+    cr_assert_eq(p.status, ZM_RESPONSE_OUTSIDE);
+    cr_assert(p.outside & ZM_OUTSIDE_PERIOD);
+    zm_response_destroy(m);
+    zm_ship_destroy(s);
+}
+
 /* Near the onset of an engine limit: head and bow seas of Hs 7.1-7.4 m at
  * the default setting, where the bulker slows to about 45 % of its calm
  * speed and the torque limit of its load diagram sets in (weather of four

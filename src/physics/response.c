@@ -574,12 +574,21 @@ typedef struct evalctx {
     int period_outside;
 } evalctx;
 
+/* Periods below the table with at most this Hs [m]: the wave table's first
+ * row. Waves of T1 < 1 s are at most about 0.16 m high (a steepness Hs/L of
+ * 1/10 at L = g T1^2 / 2 pi), and their mean load per Hs^2 at T1 0.5-1 s is
+ * at most 2 x the table's (SNNM's short-wave term, bulk carrier at 14 kn):
+ * under 0.3 % of the calm-water resistance, under 0.1 % in speed. Calm
+ * patches of a forecast (coasts, the start of the demo voyage) have them. */
+#define SHORT_WAVE_HS_M 0.16
+
 static void sea_setup(const zm_response *m, const zm_sea_state *sea, seactx *c)
 {
     int dummy = 0;
     c->hs2 = sea->hs_m * sea->hs_m;
     c->period_outside = 0;
-    c->t_i = locate(sea->t1_s, T1_MIN, m->inv_t, NT, &c->t_w,
+    double t1 = sea->t1_s < T1_MIN && sea->hs_m <= SHORT_WAVE_HS_M ? T1_MIN : sea->t1_s;
+    c->t_i = locate(t1, T1_MIN, m->inv_t, NT, &c->t_w,
                     c->hs2 > 0 ? &c->period_outside : &dummy);
     double sw, cw;
     fast_sincos(sea->wind_from_rad, &sw, &cw);
