@@ -328,7 +328,7 @@ static int route_main(int argc, char **argv, int compare)
                "--objective time (default): the earliest arrival at the engine setting (default:\n"
                "the ship's service rating). --objective fuel: the least fuel arriving by --eta,\n"
                "the setting chosen leg by leg among 100, 80, 60, 45 and 30 %% of it (Lagrangian\n"
-               "relaxation of the deadline, bisection on the weight of time). --objective pareto:\n"
+               "relaxation of the deadline, regula falsi on the weight of time). --objective pareto:\n"
                "the front of arrival time against fuel (N routes, default 6, each minimising\n"
                "fuel + lambda time). --via: waypoints to pass in order. Baselines: the great\n"
                "circle and the rhumb line through the same waypoints. --max-wait H (default 24):\n"
