@@ -94,18 +94,19 @@ demo: deps all
 	    --from 49.3,-6.0 --to 40.45,-73.8 --depart 2026-01-10T12:00Z --resolution 2 \
 	    --eta 2026-01-19T18:00Z
 
-# The demo voyage at three resolutions (minimum time) and minimum fuel at a
-# deadline at 1 deg, each with its search statistics (wall time, edges,
-# peak memory): reported, not timed tests.
+# The demo voyage at three resolutions, minimum time and minimum fuel at a
+# deadline, each with its search statistics (wall time, edges, peak
+# memory): reported, not timed tests.
 bench: all
 	./$(CLI) bench
 	@test -f forecasts/north-atlantic-storm.nc || ./$(CLI) synth --scenario north-atlantic-storm --out forecasts/north-atlantic-storm.nc
 	@for r in 1 0.25 0.1; do ./$(CLI) route --ship ships/bulker-185.ship \
 	    --forecast forecasts/north-atlantic-storm.nc --from 49.3,-6.0 --to 40.45,-73.8 \
 	    --depart 2026-01-10T12:00Z --resolution $$r --stats --quiet | grep -E '^(search|minimum)'; done
-	@./$(CLI) route --ship ships/bulker-185.ship --forecast forecasts/north-atlantic-storm.nc \
-	    --from 49.3,-6.0 --to 40.45,-73.8 --depart 2026-01-10T12:00Z --resolution 1 \
-	    --objective fuel --eta 2026-01-19T18:00Z --stats --quiet | grep -E '^(search|minimum)'
+	@for r in 1 0.25 0.1; do ./$(CLI) route --ship ships/bulker-185.ship \
+	    --forecast forecasts/north-atlantic-storm.nc --from 49.3,-6.0 --to 40.45,-73.8 \
+	    --depart 2026-01-10T12:00Z --resolution $$r --objective fuel --eta 2026-01-19T18:00Z \
+	    --stats --quiet | grep -E '^(search|minimum)'; done
 
 format:
 	clang-format -i $(LIB_SRC) $(CLI_SRC) $(TEST_SRC) include/zermelo/*.h src/*/*.h

@@ -6,6 +6,7 @@
 #include <stdlib.h>
 #include <string.h>
 #include <sys/resource.h>
+#include <time.h>
 #include <unistd.h>
 
 #include "cli.h"
@@ -281,9 +282,18 @@ static int pareto_front(const char *cmd, const zm_route_request *q, int npoints,
     return EXIT_OK;
 }
 
+static double seconds_since(const struct timespec *t0)
+{
+    struct timespec t1;
+    clock_gettime(CLOCK_MONOTONIC, &t1);
+    return (double)(t1.tv_sec - t0->tv_sec) + 1e-9 * (double)(t1.tv_nsec - t0->tv_nsec);
+}
+
 static int route_main(int argc, char **argv, int compare)
 {
     const char *cmd = compare ? "compare" : "route";
+    struct timespec t_start;
+    clock_gettime(CLOCK_MONOTONIC, &t_start);
     cli_opt o[] = {{"ship", 1, 0, 0, {0}, 0},         {"condition", 1, 0, 0, {0}, 0},
                    {"forecast", 1, 1, 0, {0}, 0},     {"from", 1, 0, 0, {0}, 0},
                    {"to", 1, 0, 0, {0}, 0},           {"depart", 1, 0, 0, {0}, 0},
@@ -681,6 +691,7 @@ static int route_main(int argc, char **argv, int compare)
         goto done;
     }
     zm_isochrone_opts iso;
+    double setup_s = seconds_since(&t_start); /* forecast, coastline, response models */
     rc = fuel_objective ? zm_route_min_fuel(&q, eta, &best, &st, &err)
          : isochrone    ? zm_route_isochrone(&q, NULL, &iso, &best, &st, &err)
                         : zm_route_min_time(&q, &best, &st, &err);
@@ -719,12 +730,12 @@ static int route_main(int argc, char **argv, int compare)
         fprintf(cli_get(o, n, "stats")->count ? stdout : stderr,
                 "search: %.2f deg grid %d x %d%s, %d searches, %ld nodes expanded, %ld edges "
                 "evaluated (%ld sub-steps by the full solver; %ld more pruned by their bound, "
-                "%ld given up part-way), %.2f s wall; peak memory %.0f MB\n",
+                "%ld given up part-way), %.2f s wall after %.2f s of set-up; peak memory "
+                "%.0f MB\n",
                 q.resolution_deg, st.nlat, st.nlon,
                 st.corridor_nodes ? " (coarse pass, then a corridor)" : "", st.searches,
                 st.expansions, st.edges_evaluated, st.solver_fallbacks, st.edges_pruned,
-                st.edges_given_up, st.wall_s,
-                (double)peak_kb / 1024.0);
+                st.edges_given_up, st.wall_s, setup_s, (double)peak_kb / 1024.0);
     }
     /* Baselines through the same waypoints: for minimum time at the same
      * setting; for minimum fuel at the lowest constant setting that arrives
