@@ -77,7 +77,7 @@ $(TESTS): $(TEST_OBJ) $(LIB)
 # Run the suite once (in this BUILD/SANITIZE configuration).
 test: $(TESTS) $(CLI)
 	@echo "== tests ($(if $(SANITIZE),sanitize=$(SANITIZE),plain)) in $(BUILD)"
-	ASAN_OPTIONS=detect_leaks=1 LSAN_OPTIONS=suppressions=$(CURDIR)/tests/lsan.supp UBSAN_OPTIONS=print_stacktrace=1 ./$(TESTS) --jobs=2
+	OMP_NUM_THREADS=1 ASAN_OPTIONS=detect_leaks=1 LSAN_OPTIONS=suppressions=$(CURDIR)/tests/lsan.supp UBSAN_OPTIONS=print_stacktrace=1 ./$(TESTS) --jobs=2
 
 # What CI and the README call: plain build and tests, then the sanitizer build.
 check: deps

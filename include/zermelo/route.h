@@ -47,8 +47,8 @@ typedef struct zm_route_request {
                                 study the search itself, e.g. its refinement); 0: never worse
                                 than the great circle and rhumb line */
     int threads;             /* threads evaluating the edges of each expansion (0: 1); the
-                                route does not depend on it. One node's edges are little work
-                                (~0.3 ms): more threads help only on an otherwise idle machine */
+                                route does not depend on it. The helpers claim edges one at a
+                                time (route_search.c), so a busy machine costs no waiting */
 } zm_route_request;
 
 /* The thread count a request's `threads` stands for (1 .. ZM_SEARCH_MAX_THREADS). */

@@ -354,9 +354,9 @@ static int route_main(int argc, char **argv, int compare)
                "NetCDF, z positive up) avoids water shallower than the deepest draught plus the\n"
                "under-keel clearance --ukc (default 2 m). --stats prints the search's\n"
                "size, wall time and peak memory (make bench uses it). --threads N: threads\n"
-               "evaluating the edges of each grid node (default 1; the route does not depend on\n"
-               "it; worth it only on an idle machine). The response models of the settings are\n"
-               "built in parallel on every processor. --method isochrone: minimum time by\n"
+               "evaluating the edges of each grid node (default: OMP_NUM_THREADS, else every\n"
+               "processor online; the route does not depend on it). The response models of the\n"
+               "settings are built in parallel as OpenMP allows. --method isochrone: minimum time by\n"
                "modified isochrones with sector pruning (Hagiwara 1989), continuous headings,\n"
                "steps and sectors derived from RESOLUTION; --method graph (default): the grid\n"
                "search.\n"
@@ -455,7 +455,16 @@ static int route_main(int argc, char **argv, int compare)
         return EXIT_USAGE;
     }
     q.neighbourhood = (int)nb;
+    /* default: OMP_NUM_THREADS where set (as for the response-model builds),
+     * else every processor online */
     double nthreads = 1;
+    const char *omp = getenv("OMP_NUM_THREADS");
+    long online = sysconf(_SC_NPROCESSORS_ONLN);
+    if (omp && atoi(omp) >= 1)
+        nthreads = atoi(omp);
+    else if (online >= 1)
+        nthreads = (double)online;
+    nthreads = fmin(nthreads, ZM_SEARCH_MAX_THREADS);
     if (cli_get(o, n, "threads")->value &&
         (rc = cli_number(cmd, "threads", cli_get(o, n, "threads")->value, &nthreads)))
         return rc;

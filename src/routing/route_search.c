@@ -4,17 +4,13 @@
 #include "zermelo/route_search.h"
 
 #include <math.h>
+#include <pthread.h>
+#include <sched.h>
+#include <stdatomic.h>
 #include <stdlib.h>
 #include <string.h>
 
 #include "zermelo/geography.h"
-
-#ifdef _OPENMP
-#include <omp.h>
-static int zm_search_thread(void) { return omp_get_thread_num(); }
-#else
-static int zm_search_thread(void) { return 0; }
-#endif
 
 /* Neighbour offsets (dj, di): 8 king moves, 8 knight moves, 16 (1,3)/(2,3)
  * moves. Longer moves reduce the angular error of a grid path (the 16
@@ -147,6 +143,111 @@ static void eval_cand(cand *c, int thread, int u, double t_u, double budget,
     }
 }
 
+/* Helpers for the edges of one expansion. The searching thread publishes a
+ * batch (a new generation), then it and the helpers claim candidates one
+ * at a time until none is left; the searcher waits only for candidates a
+ * helper has claimed and not finished. Unlike a fork-join barrier, a
+ * helper that the machine's other work keeps off a core costs nothing:
+ * the searcher takes its share. Helpers spin between batches (yielding the
+ * core), the gap being the few microseconds of one node's relaxation. */
+typedef struct pool {
+    pthread_t th[ZM_SEARCH_MAX_THREADS];
+    int nhelpers;
+    /* slot: the batch's generation (high 32 bits) and its next unclaimed
+     * candidate (low 32): a claim is a compare-and-swap within one
+     * generation, so a helper late from the previous batch can neither take
+     * nor skip a candidate of the next */
+    _Atomic unsigned long long slot;
+    atomic_int done, quit;
+    /* the batch */
+    cand *cands;
+    int nc, u;
+    double t_u;
+    const zm_search_opts *o;
+    zm_edge_fn edge;
+    void *ctx;
+} pool;
+
+typedef struct helper_arg {
+    pool *p;
+    int thread;
+} helper_arg;
+
+static void pool_work(pool *p, unsigned long long gen, int thread)
+{
+    unsigned long long c = atomic_load_explicit(&p->slot, memory_order_acquire);
+    for (;;) {
+        if ((c >> 32) != gen || (long long)(c & 0xffffffffULL) >= p->nc)
+            return;
+        if (!atomic_compare_exchange_weak_explicit(&p->slot, &c, c + 1, memory_order_acq_rel,
+                                                   memory_order_acquire))
+            continue; /* c now holds the slot's value */
+        int k = (int)(c & 0xffffffffULL);
+        eval_cand(&p->cands[k], thread, p->u, p->t_u, p->cands[k].budget, p->o, p->edge,
+                  p->ctx);
+        atomic_fetch_add_explicit(&p->done, 1, memory_order_acq_rel);
+        c = atomic_load_explicit(&p->slot, memory_order_acquire);
+    }
+}
+
+static void *pool_helper(void *arg)
+{
+    helper_arg *a = arg;
+    pool *p = a->p;
+    unsigned long long seen = 0;
+    for (;;) {
+        unsigned long long g;
+        while ((g = atomic_load_explicit(&p->slot, memory_order_acquire) >> 32) == seen) {
+            if (atomic_load_explicit(&p->quit, memory_order_acquire))
+                return NULL;
+            sched_yield();
+        }
+        seen = g;
+        pool_work(p, g, a->thread);
+    }
+}
+
+static void pool_run(pool *p, cand *cands, int nc, int u, double t_u, const zm_search_opts *o,
+                     zm_edge_fn edge, void *ctx)
+{
+    p->cands = cands;
+    p->nc = nc;
+    p->u = u;
+    p->t_u = t_u;
+    p->o = o;
+    p->edge = edge;
+    p->ctx = ctx;
+    atomic_store_explicit(&p->done, 0, memory_order_relaxed);
+    unsigned long long gen = (atomic_load_explicit(&p->slot, memory_order_relaxed) >> 32) + 1;
+    atomic_store_explicit(&p->slot, gen << 32, memory_order_release); /* publishes the batch */
+    pool_work(p, gen, 0);
+    while (atomic_load_explicit(&p->done, memory_order_acquire) < nc)
+        sched_yield();
+}
+
+static int pool_start(pool *p, int nthreads, helper_arg *args)
+{
+    memset(p, 0, sizeof *p);
+    atomic_init(&p->slot, 0);
+    atomic_init(&p->done, 0);
+    atomic_init(&p->quit, 0);
+    for (int k = 1; k < nthreads; k++) {
+        args[k].p = p;
+        args[k].thread = k;
+        if (pthread_create(&p->th[k - 1], NULL, pool_helper, &args[k]))
+            break;
+        p->nhelpers++;
+    }
+    return p->nhelpers;
+}
+
+static void pool_stop(pool *p)
+{
+    atomic_store_explicit(&p->quit, 1, memory_order_release);
+    for (int k = 0; k < p->nhelpers; k++)
+        pthread_join(p->th[k], NULL);
+}
+
 int zm_search_run(const zm_grid *g, int start, int goal, double t0_s, const zm_search_opts *o,
                   zm_edge_fn edge, void *ctx, zm_search_result *out, zm_error *err)
 {
@@ -213,6 +314,9 @@ int zm_search_run(const zm_grid *g, int start, int goal, double t0_s, const zm_s
     int rc = ZM_OK;
     long max_exp = o->max_expansions > 0 ? o->max_expansions : 4 * nn;
     cand cands[32];
+    pool pl;
+    helper_arg hargs[ZM_SEARCH_MAX_THREADS];
+    int helpers = nthreads > 1 ? pool_start(&pl, nthreads, hargs) : 0;
     if (heap_push(&h, heuristic(g, start, goal, o, hd), start)) {
         rc = zm_error_set(err, ZM_ENOMEM, "route search: out of memory");
         goto done;
@@ -250,10 +354,8 @@ int zm_search_run(const zm_grid *g, int start, int goal, double t0_s, const zm_s
             cands[nc++].v = v;
         }
         double t_u = L[u].time_s;
-        if (nthreads > 1 && nc > 1) {
-#pragma omp parallel for num_threads(nthreads) schedule(dynamic, 1)
-            for (int k = 0; k < nc; k++)
-                eval_cand(&cands[k], zm_search_thread(), u, t_u, cands[k].budget, o, edge, ctx);
+        if (helpers > 0 && nc > 1) {
+            pool_run(&pl, cands, nc, u, t_u, o, edge, ctx);
         } else {
             for (int k = 0; k < nc; k++)
                 eval_cand(&cands[k], 0, u, t_u, cands[k].budget, o, edge, ctx);
@@ -323,6 +425,8 @@ int zm_search_run(const zm_grid *g, int start, int goal, double t0_s, const zm_s
         out->cost = L[goal].cost;
     }
 done:
+    if (helpers > 0)
+        pool_stop(&pl);
     free(h.a);
     free(L);
     free(hd);
