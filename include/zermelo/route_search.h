@@ -58,8 +58,9 @@ typedef struct zm_search_opts {
     int first_feasible;     /* 1: per edge, only the first setting that is not blocked (settings
                                ordered fastest first; right for minimum time) */
     int threads;            /* edges of one node evaluated by this many threads (0, 1: the
-                               calling thread only; at most ZM_SEARCH_MAX_THREADS). The result
-                               does not depend on it: edges are relaxed in a fixed order. */
+                               calling thread only; at most ZM_SEARCH_MAX_THREADS), started
+                               for the run and claiming edges one at a time. The result does
+                               not depend on it: edges are relaxed in a fixed order. */
     const unsigned char *allowed; /* nlat*nlon flags: 0 = node not in the search (a corridor);
                                      NULL: every node. Start and goal must be allowed. */
     /* Called every 4096 expansions (may be NULL) with the share of the
