@@ -49,7 +49,7 @@ LIB   := $(BUILD)/libzermelo.a
 CLI   := $(BUILD)/zermelo
 TESTS := $(BUILD)/zermelo-tests
 
-.PHONY: all deps check test demo bench clean format format-check
+.PHONY: all deps check test demo bench clean format format-check tsan
 all: $(LIB) $(CLI)
 
 deps:
@@ -107,6 +107,15 @@ bench: all
 	    --forecast forecasts/north-atlantic-storm.nc --from 49.3,-6.0 --to 40.45,-73.8 \
 	    --depart 2026-01-10T12:00Z --resolution $$r --objective fuel --eta 2026-01-19T18:00Z \
 	    --stats --quiet | grep -E '^(search|minimum)'; done
+
+# ThreadSanitizer on the route search's helper threads (not part of check:
+# Criterion's runner cannot start under ThreadSanitizer).
+tsan:
+	@mkdir -p build-tsan
+	$(CC) -std=c11 -D_DEFAULT_SOURCE -O1 -g -fsanitize=thread -Iinclude $(PKG_CFLAGS) \
+	    tests/tsan_route_search.c src/routing/route_search.c src/geography/geodesic.c \
+	    src/core/error.c -o build-tsan/tsan_route_search $(PKG_LIBS) -lpthread
+	TSAN_OPTIONS=halt_on_error=1 ./build-tsan/tsan_route_search
 
 format:
 	clang-format -i $(LIB_SRC) $(CLI_SRC) $(TEST_SRC) include/zermelo/*.h src/*/*.h

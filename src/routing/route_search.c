@@ -153,10 +153,11 @@ static void eval_cand(cand *c, int thread, int u, double t_u, double budget,
 typedef struct pool {
     pthread_t th[ZM_SEARCH_MAX_THREADS];
     int nhelpers;
-    /* slot: the batch's generation (high 32 bits) and its next unclaimed
-     * candidate (low 32): a claim is a compare-and-swap within one
-     * generation, so a helper late from the previous batch can neither take
-     * nor skip a candidate of the next */
+    /* slot: the batch's generation (bits 16-63), its size (8-15) and its
+     * next unclaimed candidate (0-7): a claim is a compare-and-swap within
+     * one generation, so a helper late from the previous batch can neither
+     * take nor skip a candidate of the next, and reads nothing else of the
+     * batch until its claim has succeeded */
     _Atomic unsigned long long slot;
     atomic_int done, quit;
     /* the batch */
@@ -177,12 +178,12 @@ static void pool_work(pool *p, unsigned long long gen, int thread)
 {
     unsigned long long c = atomic_load_explicit(&p->slot, memory_order_acquire);
     for (;;) {
-        if ((c >> 32) != gen || (long long)(c & 0xffffffffULL) >= p->nc)
+        if ((c >> 16) != gen || (c & 0xffULL) >= ((c >> 8) & 0xffULL))
             return;
         if (!atomic_compare_exchange_weak_explicit(&p->slot, &c, c + 1, memory_order_acq_rel,
                                                    memory_order_acquire))
             continue; /* c now holds the slot's value */
-        int k = (int)(c & 0xffffffffULL);
+        int k = (int)(c & 0xffULL);
         eval_cand(&p->cands[k], thread, p->u, p->t_u, p->cands[k].budget, p->o, p->edge,
                   p->ctx);
         atomic_fetch_add_explicit(&p->done, 1, memory_order_acq_rel);
@@ -197,7 +198,7 @@ static void *pool_helper(void *arg)
     unsigned long long seen = 0;
     for (;;) {
         unsigned long long g;
-        while ((g = atomic_load_explicit(&p->slot, memory_order_acquire) >> 32) == seen) {
+        while ((g = atomic_load_explicit(&p->slot, memory_order_acquire) >> 16) == seen) {
             if (atomic_load_explicit(&p->quit, memory_order_acquire))
                 return NULL;
             sched_yield();
@@ -218,8 +219,9 @@ static void pool_run(pool *p, cand *cands, int nc, int u, double t_u, const zm_s
     p->edge = edge;
     p->ctx = ctx;
     atomic_store_explicit(&p->done, 0, memory_order_relaxed);
-    unsigned long long gen = (atomic_load_explicit(&p->slot, memory_order_relaxed) >> 32) + 1;
-    atomic_store_explicit(&p->slot, gen << 32, memory_order_release); /* publishes the batch */
+    unsigned long long gen = (atomic_load_explicit(&p->slot, memory_order_relaxed) >> 16) + 1;
+    atomic_store_explicit(&p->slot, gen << 16 | (unsigned long long)nc << 8,
+                          memory_order_release); /* publishes the batch */
     pool_work(p, gen, 0);
     while (atomic_load_explicit(&p->done, memory_order_acquire) < nc)
         sched_yield();
