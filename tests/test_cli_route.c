@@ -51,6 +51,11 @@ Test(cli_route, via_rhumb_pareto_and_bad_values, .init = setup, .fini = teardown
               "no leg starts at the waypoint:\n%s", r->out);
     cr_assert(strstr(r->out, "\"wait_h\":"), "%s", r->out);
     free(r);
+    /* another NORDFORSK set than the ship's: in calm water the same route */
+    r = route("--criteria naval --json");
+    cr_assert_eq(r->code, 0, "%s", r->err);
+    cr_assert(strstr(r->out, "\"duration_h\": "), "%s", r->out);
+    free(r);
     /* the front: fastest first, later ones burn less */
     r = route("--objective pareto --pareto-points 4 --json");
     cr_assert_eq(r->code, 0, "%s", r->err);
@@ -79,6 +84,7 @@ Test(cli_route, via_rhumb_pareto_and_bad_values, .init = setup, .fini = teardown
                {"--objective pareto --pareto-points 1", "--pareto-points", 2},
                {"--max-wait -3", "--max-wait", 4},
                {"--threads 0", "--threads", 2},
+               {"--criteria sailing", "--criteria", 2},
                {"--method isochrone --via 43,-25", "isochrone", 2},
                {"--objective best", "--objective", 2}};
     for (size_t k = 0; k < sizeof bad / sizeof bad[0]; k++) {

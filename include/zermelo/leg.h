@@ -57,6 +57,9 @@ typedef struct zm_leg_config {
     double substep_m;               /* longest piece evaluated with one weather sample (> 0) */
     int seakeeping;                 /* 1: block pieces where a criterion of the ship's set is
                                        beyond its limit, mark warnings (fast seakeeping tables) */
+    int criteria_set;               /* 0: the set of the ship file's [seakeeping] section;
+                                       1 + a zm_criteria_set: that set instead (the ship's
+                                       own levels still applied) */
 } zm_leg_config;
 
 typedef struct zm_leg_evaluator zm_leg_evaluator;

@@ -303,6 +303,7 @@ static int route_main(int argc, char **argv, int compare)
                    {"out", 1, 1, 0, {0}, 0},          {"json", 0, 0, 0, {0}, 0},
                    {"quiet", 0, 0, 0, {0}, 0},        {"objective", 1, 0, 0, {0}, 0},
                    {"no-land", 0, 0, 0, {0}, 0},      {"no-seakeeping", 0, 0, 0, {0}, 0},
+                   {"criteria", 1, 0, 0, {0}, 0},
                    {"var", 1, 1, 0, {0}, 0},          {"vars", 1, 0, 0, {0}, 0},
                    {"stats", 0, 0, 0, {0}, 0},        {"bathymetry", 1, 0, 0, {0}, 0},
                    {"ukc", 1, 0, 0, {0}, 0},          {"eta", 1, 0, 0, {0}, 0},
@@ -331,7 +332,8 @@ static int route_main(int argc, char **argv, int compare)
                "          --objective pareto [--pareto-points N]] [--via LAT,LON ...]\n"
                "         [--resolution DEG] [--neighbourhood 16|32]\n"
                "         [--max-hs M] [--max-wind MPS] [--coast-distance NM] [--no-land]\n"
-               "         [--no-seakeeping] [--var ROLE=NAME ...] [--vars FILE] [--stats]\n"
+               "         [--no-seakeeping] [--criteria merchant|naval|fast] [--var ROLE=NAME ...]\n"
+               "         [--vars FILE] [--stats]\n"
                "         [--bathymetry FILE.nc [--ukc M]] [--method graph|isochrone] [--refine]\n"
                "         [--max-wait H] [--out FILE.csv|.geojson|.gpx|.rtz ...] [--json] [--quiet]\n"
                "         [--threads N]\n"
@@ -348,7 +350,7 @@ static int route_main(int argc, char **argv, int compare)
                "through the forecast, avoiding land (GSHHG) with a safety distance (default\n"
                "2 nm), on a grid of RESOLUTION degrees (default 0.25) with 32 directions, and the\n"
                "great-circle baseline at the same setting. Legs where a seakeeping criterion of\n"
-               "the ship's set would be beyond its limit are retried at 80, 60, 45 and 30 %% of\n"
+               "the ship's set (--criteria: a NORDFORSK set instead) would be beyond its limit are retried at 80, 60, 45 and 30 %% of\n"
                "the setting (voluntary speed reduction) and pruned when none is safe. Positions\n"
                "in degrees (north, east positive); times ISO 8601 UTC. --bathymetry (ETOPO/GEBCO\n"
                "NetCDF, z positive up) avoids water shallower than the deepest draught plus the\n"
@@ -526,6 +528,16 @@ static int route_main(int argc, char **argv, int compare)
         }
     }
     cfg.seakeeping = !cli_get(o, n, "no-seakeeping")->count;
+    if (cli_get(o, n, "criteria")->value) {
+        zm_criteria_set set;
+        zm_error cerr = {0};
+        if (zm_criteria_set_parse(cli_get(o, n, "criteria")->value, &set, &cerr)) {
+            fprintf(stderr, "zermelo %s: --criteria: %s\n", cmd, cerr.msg);
+            zm_ship_destroy(ship);
+            return EXIT_USAGE;
+        }
+        cfg.criteria_set = 1 + (int)set;
+    }
     cfg.max_hs_m = max_hs;
     cfg.max_wind_mps = max_wind;
     cfg.coast_distance_m = coast_nm * NM_M;

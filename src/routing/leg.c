@@ -100,7 +100,9 @@ int zm_leg_evaluator_create(const zm_leg_config *cfg, zm_leg_evaluator **out, zm
          * every 0.5 m/s: the fast tables of seakeeping_response.c */
         int rc = zm_seakeeping_config_default(cfg->ship, cfg->condition, &ev->sk_cfg, err);
         if (!rc)
-            rc = zm_criteria_for_ship(cfg->ship, cfg->condition, -1, &ev->criteria, err);
+            rc = zm_criteria_for_ship(cfg->ship, cfg->condition,
+                                      cfg->criteria_set > 0 ? cfg->criteria_set - 1 : -1,
+                                      &ev->criteria, err);
         if (!rc)
             rc = zm_sk_table_build(&ev->sk_cfg, 1.0, 25.0, 97, 1.2 * vmax,
                                    (int)ceil(1.2 * vmax / 0.5) + 1, &ev->sk, err);
