@@ -12,6 +12,8 @@
 #include <string.h>
 #include <time.h>
 
+#include "../core/heap.h"
+
 #define DEG_M (6371008.8 * M_PI / 180.0) /* mean Earth radius (IUGG), for margins only */
 #define MAX_NODES 4000000L               /* ~70 MB of search state */
 
@@ -178,56 +180,6 @@ static int flood(ctx *c, double lat, double lon, zm_error *err)
 
 /* ---- A* on a grid ------------------------------------------------------- */
 
-typedef struct heap_item {
-    double f;
-    int node;
-} heap_item;
-
-typedef struct heap {
-    heap_item *a;
-    size_t n, cap;
-} heap;
-
-static int heap_push(heap *h, double f, int node)
-{
-    if (h->n == h->cap) {
-        size_t cap = h->cap ? 2 * h->cap : 1024;
-        heap_item *a = realloc(h->a, cap * sizeof *a);
-        if (!a)
-            return -1;
-        h->a = a;
-        h->cap = cap;
-    }
-    size_t k = h->n++;
-    while (k > 0 && h->a[(k - 1) / 2].f > f) {
-        h->a[k] = h->a[(k - 1) / 2];
-        k = (k - 1) / 2;
-    }
-    h->a[k].f = f;
-    h->a[k].node = node;
-    return 0;
-}
-
-static heap_item heap_pop(heap *h)
-{
-    heap_item top = h->a[0], last = h->a[--h->n];
-    size_t k = 0;
-    for (;;) {
-        size_t c = 2 * k + 1;
-        if (c >= h->n)
-            break;
-        if (c + 1 < h->n && h->a[c + 1].f < h->a[c].f)
-            c++;
-        if (h->a[c].f >= last.f)
-            break;
-        h->a[k] = h->a[c];
-        k = c;
-    }
-    if (h->n > 0)
-        h->a[k] = last;
-    return top;
-}
-
 enum { NDIR = 16 };
 static const int DI[NDIR] = {0, 1, 0, -1, 1, 1, -1, -1, 1, 2, -1, -2, 1, 2, -1, -2};
 static const int DJ[NDIR] = {1, 0, -1, 0, 1, -1, 1, -1, 2, 1, 2, 1, -2, -1, -2, -1};
@@ -251,7 +203,7 @@ static int astar(const ctx *c, const grid *g, int s, int t, int fast, int **path
     int *par = malloc(N * sizeof *par);
     uint8_t *st = calloc(N, 1); /* 0 unseen, 1 open, 2 closed, 3 unusable */
     double *cost = malloc((size_t)g->nlat * NDIR * sizeof *cost);
-    heap h = {NULL, 0, 0};
+    zm_heap h = {NULL, 0, 0};
     int rc = ZM_OK;
     if (!gc || !par || !st || !cost) {
         rc = zm_error_set(err, ZM_ENOMEM, "sea path: out of memory for a %d x %d grid", g->nlat,
@@ -269,13 +221,13 @@ static int astar(const ctx *c, const grid *g, int s, int t, int fast, int **path
     gc[s] = 0;
     par[s] = -1;
     st[s] = 1;
-    if (heap_push(&h, dist_m(glat(g, s), glon(g, s), tl, to), s)) {
+    if (zm_heap_push(&h, dist_m(glat(g, s), glon(g, s), tl, to), s)) {
         rc = zm_error_set(err, ZM_ENOMEM, "sea path: out of memory");
         goto out;
     }
     int found = 0;
     while (h.n > 0) {
-        heap_item it = heap_pop(&h);
+        zm_heap_item it = zm_heap_pop(&h);
         int u = it.node;
         if (st[u] == 2)
             continue;
@@ -320,7 +272,7 @@ static int astar(const ctx *c, const grid *g, int s, int t, int fast, int **path
                 st[v] = 1;
             gc[v] = gc[u] + w;
             par[v] = u;
-            if (heap_push(&h, gc[v] + dist_m(vla, vlo, tl, to), v)) {
+            if (zm_heap_push(&h, gc[v] + dist_m(vla, vlo, tl, to), v)) {
                 rc = zm_error_set(err, ZM_ENOMEM, "sea path: out of memory");
                 goto out;
             }

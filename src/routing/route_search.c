@@ -12,6 +12,8 @@
 
 #include "zermelo/geography.h"
 
+#include "../core/heap.h"
+
 /* Neighbour offsets (dj, di): 8 king moves, 8 knight moves, 16 (1,3)/(2,3)
  * moves. Longer moves reduce the angular error of a grid path (the 16
  * directions keep it below 13.3 deg, 32 below 7.1 deg). */
@@ -25,59 +27,6 @@ int zm_search_offsets(int neighbourhood, const int (**offsets)[2])
 {
     *offsets = OFFSETS;
     return neighbourhood == 8 || neighbourhood == 16 || neighbourhood == 32 ? neighbourhood : 0;
-}
-
-typedef struct heap_item {
-    double key;
-    int node;
-} heap_item;
-
-typedef struct heap {
-    heap_item *a;
-    long n, cap;
-} heap;
-
-static int heap_push(heap *h, double key, int node)
-{
-    if (h->n == h->cap) {
-        long cap = h->cap ? 2 * h->cap : 1024;
-        heap_item *a = realloc(h->a, (size_t)cap * sizeof *a);
-        if (!a)
-            return -1;
-        h->a = a;
-        h->cap = cap;
-    }
-    long k = h->n++;
-    while (k > 0) {
-        long p = (k - 1) / 2;
-        if (h->a[p].key <= key)
-            break;
-        h->a[k] = h->a[p];
-        k = p;
-    }
-    h->a[k].key = key;
-    h->a[k].node = node;
-    return 0;
-}
-
-static heap_item heap_pop(heap *h)
-{
-    heap_item top = h->a[0], last = h->a[--h->n];
-    long k = 0;
-    for (;;) {
-        long c = 2 * k + 1;
-        if (c >= h->n)
-            break;
-        if (c + 1 < h->n && h->a[c + 1].key < h->a[c].key)
-            c++;
-        if (h->a[c].key >= last.key)
-            break;
-        h->a[k] = h->a[c];
-        k = c;
-    }
-    if (h->n > 0)
-        h->a[k] = last;
-    return top;
 }
 
 typedef struct label {
@@ -282,7 +231,7 @@ int zm_search_run(const zm_grid *g, int start, int goal, double t0_s, const zm_s
      * the bound A* uses; the fuel counts as 0. An edge whose bound cannot
      * improve its end node's label is not evaluated (0: no bound). */
     double *lb = calloc((size_t)g->nlat * (size_t)noff, sizeof *lb);
-    heap h = {0};
+    zm_heap h = {NULL, 0, 0};
     if (!L || !hd || !lb) {
         free(L);
         free(hd);
@@ -319,12 +268,12 @@ int zm_search_run(const zm_grid *g, int start, int goal, double t0_s, const zm_s
     pool pl;
     helper_arg hargs[ZM_SEARCH_MAX_THREADS];
     int helpers = nthreads > 1 ? pool_start(&pl, nthreads, hargs) : 0;
-    if (heap_push(&h, heuristic(g, start, goal, o, hd), start)) {
+    if (zm_heap_push(&h, heuristic(g, start, goal, o, hd), start)) {
         rc = zm_error_set(err, ZM_ENOMEM, "route search: out of memory");
         goto done;
     }
     while (h.n > 0) {
-        heap_item it = heap_pop(&h);
+        zm_heap_item it = zm_heap_pop(&h);
         int u = it.node;
         if (L[u].done)
             continue;
@@ -388,7 +337,7 @@ int zm_search_run(const zm_grid *g, int start, int goal, double t0_s, const zm_s
                     L[v].fuel_kg = L[u].fuel_kg + e->fuel_kg;
                     L[v].pred = u;
                     L[v].setting = s;
-                    if (heap_push(&h, c + heuristic(g, v, goal, o, hd), v)) {
+                    if (zm_heap_push(&h, c + heuristic(g, v, goal, o, hd), v)) {
                         rc = zm_error_set(err, ZM_ENOMEM, "route search: out of memory");
                         goto done;
                     }
