@@ -40,15 +40,31 @@ static zm_sea_state random_sea(double hs_max, double wind_max, double cur_max)
     return s;
 }
 
-static void check_model(const char *shipfile, const char *cond, zm_engine_setting set, int n,
-                        double hs_max, double wind_max, double cur_max, double min_inside)
+/* in_set > 0: the model is number in_set - 1 of a zm_response_build_set of
+ * the router's settings (set x 1, 0.8, 0.6, 0.45, 0.3), sharing their wave
+ * table; set is then the full setting of the set. */
+static void check_model_ex(const char *shipfile, const char *cond, zm_engine_setting set, int n,
+                           double hs_max, double wind_max, double cur_max, double min_inside,
+                           int in_set)
 {
     zm_ship *s = load_ship(shipfile);
     int ci;
     zm_error err = {0};
     cr_assert_eq(zm_ship_find_condition(s, cond, &ci, &err), ZM_OK);
-    zm_response *m = NULL;
-    cr_assert_eq(zm_response_build(s, ci, &set, &m, &err), ZM_OK, "%s", err.msg);
+    zm_response *m = NULL, *all[5] = {NULL};
+    if (in_set > 0) {
+        const double frac[] = {1, 0.8, 0.6, 0.45, 0.3};
+        zm_engine_setting sets[5];
+        for (int k = 0; k < 5; k++) {
+            sets[k] = set;
+            sets[k].value *= frac[k];
+        }
+        cr_assert_eq(zm_response_build_set(s, ci, sets, 5, all, &err), ZM_OK, "%s", err.msg);
+        m = all[in_set - 1];
+        set = sets[in_set - 1];
+    } else {
+        cr_assert_eq(zm_response_build(s, ci, &set, &m, &err), ZM_OK, "%s", err.msg);
+    }
     double worst_v = 0, worst_f = 0;
     int inside = 0;
     for (int k = 0; k < n; k++) {
@@ -97,8 +113,18 @@ static void check_model(const char *shipfile, const char *cond, zm_engine_settin
                 shipfile, cond, inside, n, worst_v, 100 * worst_f);
     cr_assert((double)inside >= min_inside * n, "only %d of %d cases inside the tables", inside,
               n);
-    zm_response_destroy(m);
+    if (in_set > 0)
+        for (int k = 0; k < 5; k++)
+            zm_response_destroy(all[k]);
+    else
+        zm_response_destroy(m);
     zm_ship_destroy(s);
+}
+
+static void check_model(const char *shipfile, const char *cond, zm_engine_setting set, int n,
+                        double hs_max, double wind_max, double cur_max, double min_inside)
+{
+    check_model_ex(shipfile, cond, set, n, hs_max, wind_max, cur_max, min_inside, 0);
 }
 
 /* Everyday weather (Hs up to 8 m, wind up to 25 m/s, current up to 1.5 m/s):
@@ -124,6 +150,21 @@ Test(response, matches_solver_over_full_range, .timeout = 120)
 }
 
 /* Constant revolutions: power and fuel vary with the weather. */
+/* The router's models (zm_response_build_set: one wave table over the five
+ * settings' speeds, 0.25 x the lowest to 1.12 x the highest calm speed):
+ * the highest and the lowest setting in everyday weather, with the bounds
+ * of a model of its own. */
+Test(response, set_of_settings_matches_solver, .timeout = 180)
+{
+    zm_ship *s = load_ship("bulker-185.ship");
+    zm_engine_setting set = zm_speed_default_setting(s);
+    zm_ship_destroy(s);
+    check_model_ex("bulker-185.ship", "loaded", set, 120, 8, 25, 1.5, 0.9, 1);
+    /* at 30 % of the service power more of these seas leave the ship under a
+     * quarter of its calm speed (outside, as hove-to): 85 % answered here */
+    check_model_ex("bulker-185.ship", "loaded", set, 120, 8, 25, 1.5, 0.75, 5);
+}
+
 Test(response, matches_solver_at_constant_rpm, .timeout = 120)
 {
     zm_ship *s = load_ship("bulker-185.ship");

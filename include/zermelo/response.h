@@ -51,6 +51,17 @@ int zm_response_build(const zm_ship *ship, int condition, const zm_engine_settin
                       zm_response **out, zm_error *err);
 void zm_response_destroy(zm_response *m);
 
+/* Models of one condition at n settings (1-64) into out[0..n-1], sharing
+ * one wave table (per Hs^2 over T1, heading and speed, most of a build's
+ * work, and the same for every setting) over all their speed ranges, at no
+ * coarser a speed step than a model of its own; the T1 rows and then the
+ * settings' other tables are built in parallel. The same answers as
+ * zm_response_build to within the interpolation in speed (tested). On an
+ * error every model is freed and out[] is NULL. Destroy each model with
+ * zm_response_destroy (the table goes with the last). */
+int zm_response_build_set(const zm_ship *ship, int condition, const zm_engine_setting *settings,
+                          int n, zm_response **out, zm_error *err);
+
 /* Attainable speed and engine state at true heading heading_rad in sea
  * (not validated here: the caller checks sea states once with
  * zm_sea_state_check). Never fails; out->status says whether the point lies

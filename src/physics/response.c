@@ -75,9 +75,13 @@ struct zm_response {
     double a_du;
     double a_surge[NREG][NA], a_power[NREG][NA], a_rev[NREG][NA];
     zm_engine_limit a_limit[NREG][NA];
-    /* wave loads per Hs^2 [N/m^2]: index ((t*NM)+m)*NU+u, 3 components */
-    double w_du;
+    /* wave loads per Hs^2 [N/m^2]: index ((t*NM)+m)*w_nu+u, 3 components,
+     * over w_nu speeds from w_u0 every w_du; shared by the models of
+     * zm_response_build_set (wave_refs counts them) */
+    double w_u0, w_du;
+    int w_nu;
     double *wave;
+    int *wave_refs;
     /* wind loads per V_R^2 */
     double wind[NP][3];
     /* lateral: value k of regime r at node (u, y, n) at LAT_VAL(r, k) +
@@ -325,8 +329,151 @@ fail:
     return rc;
 }
 
+/* Wave loads per Hs^2 for T1 row t at nu speeds from u0 every du into v
+ * (the row's NM x nu x 3 values). */
+static int wave_row(const zm_ship *ship, int condition, int t, double u0, double du, int nu,
+                    double *v, zm_error *err)
+{
+    const zm_hull *h = &ship->cond[condition].hull;
+    const double dt = (T1_MAX - T1_MIN) / (NT - 1), dm = M_PI / (NM - 1);
+    for (int a = 0; a < NM; a++)
+        for (int u = 0; u < nu; u++) {
+            zm_force f;
+            int rc = zm_wave_loads(h, &ship->water, &ship->waves, u0 + u * du, 1.0,
+                                   T1_MIN + t * dt, a * dm, &f, NULL, err);
+            if (rc)
+                return rc;
+            zm_force_scale(&f, ship->corrections.waves); /* ship.h: zm_corrections */
+            double *w = &v[(((size_t)t * NM + a) * nu + u) * 3];
+            w[0] = f.x_n;
+            w[1] = f.y_n;
+            w[2] = f.mz_nm;
+        }
+    return ZM_OK;
+}
+
+/* The whole wave table, its T1 rows in parallel; *out owned by the caller. */
+static int wave_table(const zm_ship *ship, int condition, double u0, double du, int nu,
+                      double **out, zm_error *err)
+{
+    double *v = malloc(sizeof(double) * NT * NM * (size_t)nu * 3);
+    if (!v)
+        return zm_error_set(err, ZM_ENOMEM, "response model: out of memory");
+    int rcs[NT];
+    zm_error errs[NT];
+#pragma omp parallel for schedule(dynamic, 1)
+    for (int t = 0; t < NT; t++) {
+        zm_error_clear(&errs[t]);
+        rcs[t] = wave_row(ship, condition, t, u0, du, nu, v, &errs[t]);
+    }
+    for (int t = 0; t < NT; t++)
+        if (rcs[t]) {
+            if (err)
+                *err = errs[t];
+            free(v);
+            return rcs[t];
+        }
+    *out = v;
+    return ZM_OK;
+}
+
+typedef struct shared_waves {
+    double *v, u0, du;
+    int nu;
+    int *refs;
+} shared_waves;
+
+static int build_one(const zm_ship *ship, int condition, const zm_engine_setting *setting,
+                     const shared_waves *sw, zm_response **out, zm_error *err);
+
 int zm_response_build(const zm_ship *ship, int condition, const zm_engine_setting *setting,
                       zm_response **out, zm_error *err)
+{
+    return build_one(ship, condition, setting, NULL, out, err);
+}
+
+/* Calm-water speed of a setting, by the full solver. */
+static int calm_speed(const zm_ship *ship, int condition, const zm_engine_setting *setting,
+                      double *u, zm_error *err)
+{
+    zm_speed_request q;
+    memset(&q, 0, sizeof q);
+    q.ship = ship;
+    q.condition = condition;
+    q.engine = *setting;
+    zm_speed_result r;
+    int rc = zm_speed_solve(&q, &r, err);
+    *u = r.stw_mps;
+    return rc;
+}
+
+int zm_response_build_set(const zm_ship *ship, int condition, const zm_engine_setting *settings,
+                          int n, zm_response **out, zm_error *err)
+{
+    for (int s = 0; s < n; s++)
+        out[s] = NULL;
+    if (n < 1 || n > 64)
+        return zm_error_set(err, ZM_EINVAL, "response model set: 1-64 settings, got %d", n);
+    if (condition < 0 || condition >= ship->ncond)
+        return zm_error_set(err, ZM_EINVAL, "loading condition index %d out of range", condition);
+    for (int s = 0; s < n; s++)
+        if (settings[s].mode == ZM_MODE_SPEED)
+            return zm_error_set(err, ZM_EINVAL,
+                                "the response model takes rpm, power, sfoc or fuel settings, not "
+                                "a constant speed");
+    /* The shared speed axis: every setting's range (0.25-1.12 x its calm
+     * speed) at no coarser a step than a model of its own would have. */
+    double lo = INFINITY, hi = 0, du = INFINITY;
+    for (int s = 0; s < n; s++) {
+        double u;
+        int rc = calm_speed(ship, condition, &settings[s], &u, err);
+        if (rc)
+            return rc;
+        lo = fmin(lo, U_LO_FRAC * u);
+        hi = fmax(hi, U_HI_FRAC * u);
+        du = fmin(du, (U_HI_FRAC - U_LO_FRAC) * u / (NU - 1));
+    }
+    if (!(hi > lo && du > 0))
+        return zm_error_set(err, ZM_ENOCONV, "response model set: no calm-water speed");
+    int nu = (int)ceil((hi - lo) / du - 1e-9) + 1;
+    shared_waves sw = {NULL, lo, (hi - lo) / (nu - 1), nu, NULL};
+    sw.refs = malloc(sizeof *sw.refs);
+    if (!sw.refs)
+        return zm_error_set(err, ZM_ENOMEM, "response model: out of memory");
+    int rc = wave_table(ship, condition, sw.u0, sw.du, sw.nu, &sw.v, err);
+    if (rc) {
+        free(sw.refs);
+        return rc;
+    }
+    *sw.refs = 0;
+    int rcs[64];
+    zm_error errs[64];
+#pragma omp parallel for schedule(dynamic, 1)
+    for (int s = 0; s < n; s++) {
+        zm_error_clear(&errs[s]);
+        rcs[s] = build_one(ship, condition, &settings[s], &sw, &out[s], &errs[s]);
+    }
+    for (int s = 0; s < n; s++)
+        *sw.refs += out[s] != NULL;
+    if (*sw.refs == 0) {
+        free(sw.v);
+        free(sw.refs);
+    }
+    for (int s = 0; s < n; s++)
+        if (rcs[s]) {
+            if (err)
+                *err = errs[s];
+            for (int k = 0; k < n; k++) {
+                zm_response_destroy(out[k]);
+                out[k] = NULL;
+            }
+            return rcs[s];
+        }
+    return ZM_OK;
+}
+
+static int build_one(const zm_ship *ship, int condition, const zm_engine_setting *setting,
+                     const shared_waves *sw, zm_response **out, zm_error *err)
 {
     *out = NULL;
     if (setting->mode == ZM_MODE_SPEED)
@@ -338,11 +485,6 @@ int zm_response_build(const zm_ship *ship, int condition, const zm_engine_settin
     zm_response *m = calloc(1, sizeof *m);
     if (!m)
         return zm_error_set(err, ZM_ENOMEM, "response model: out of memory");
-    m->wave = malloc(sizeof(double) * NT * NM * NU * 3);
-    if (!m->wave) {
-        zm_response_destroy(m);
-        return zm_error_set(err, ZM_ENOMEM, "response model: out of memory");
-    }
     m->ship = ship;
     m->cond = condition;
     m->set = *setting;
@@ -404,24 +546,30 @@ int zm_response_build(const zm_ship *ship, int condition, const zm_engine_settin
                                 "point");
         }
     }
-    m->w_du = (m->u_hi - m->u_lo) / (NU - 1);
-    const double dt = (T1_MAX - T1_MIN) / (NT - 1), dm = M_PI / (NM - 1);
-    for (int t = 0; t < NT; t++)
-        for (int a = 0; a < NM; a++)
-            for (int u = 0; u < NU; u++) {
-                zm_force f;
-                rc = zm_wave_loads(h, &ship->water, &ship->waves, m->u_lo + u * m->w_du, 1.0,
-                                   T1_MIN + t * dt, a * dm, &f, NULL, err);
-                if (rc) {
-                    zm_response_destroy(m);
-                    return rc;
-                }
-                zm_force_scale(&f, ship->corrections.waves); /* ship.h: zm_corrections */
-                double *w = &m->wave[(((size_t)t * NM + a) * NU + u) * 3];
-                w[0] = f.x_n;
-                w[1] = f.y_n;
-                w[2] = f.mz_nm;
-            }
+    if (sw) { /* zm_response_build_set's table, over every setting's speeds */
+        m->wave = sw->v;
+        m->wave_refs = sw->refs;
+        m->w_u0 = sw->u0;
+        m->w_du = sw->du;
+        m->w_nu = sw->nu;
+    } else {
+        m->w_u0 = m->u_lo;
+        m->w_du = (m->u_hi - m->u_lo) / (NU - 1);
+        m->w_nu = NU;
+        /* its own table, rows one after another: zm_response_build_set
+         * builds several models in parallel */
+        m->wave = malloc(sizeof(double) * NT * NM * NU * 3);
+        if (!m->wave) {
+            zm_response_destroy(m);
+            return zm_error_set(err, ZM_ENOMEM, "response model: out of memory");
+        }
+        for (int t = 0; t < NT && !rc; t++)
+            rc = wave_row(ship, condition, t, m->w_u0, m->w_du, NU, m->wave, err);
+        if (rc) {
+            zm_response_destroy(m);
+            return rc;
+        }
+    }
 
     for (int i = 0; i < NP; i++) {
         zm_force f;
@@ -460,7 +608,10 @@ void zm_response_destroy(zm_response *m)
 {
     if (!m)
         return;
-    free(m->wave);
+    if (!m->wave_refs || --*m->wave_refs == 0) {
+        free(m->wave);
+        free(m->wave_refs);
+    }
     free(m->lat);
     free(m->lat_code);
     free(m->lat_alt);
@@ -608,7 +759,7 @@ static void heading_setup(const zm_response *m, const seactx *c, double heading_
     e->sgn_wave = mu < 0 ? -1 : 1;
     int dummy = 0;
     int m_i = locate(fabs(mu), 0, m->inv_m, NM, &m_w, &dummy);
-    e->wave0 = &m->wave[((size_t)c->t_i * NM + m_i) * NU * 3];
+    e->wave0 = &m->wave[((size_t)c->t_i * NM + m_i) * m->w_nu * 3];
     e->ww[0] = (1 - c->t_w) * (1 - m_w);
     e->ww[1] = (1 - c->t_w) * m_w;
     e->ww[2] = c->t_w * (1 - m_w);
@@ -628,10 +779,10 @@ static inline void wave_at(evalctx *e, double U, double f[3], double df[3], int 
 {
     const zm_response *m = e->m;
     double uw;
-    int ui = locate(U, m->u_lo, m->inv_w, NU, &uw, outside);
+    int ui = locate(U, m->w_u0, m->inv_w, m->w_nu, &uw, outside);
     if (ui != e->w_ui) { /* the iteration's later speeds often share the cell */
         const double *p = e->wave0 + ui * 3;
-        const size_t om = NU * 3, ot = (size_t)NM * NU * 3;
+        const size_t om = (size_t)m->w_nu * 3, ot = (size_t)NM * m->w_nu * 3;
         const double *p0 = p, *p1 = p + om, *p2 = p + ot, *p3 = p + ot + om;
         const double w0 = e->ww[0], w1 = e->ww[1], w2 = e->ww[2], w3 = e->ww[3];
         double sy = e->hs2 * e->sgn_wave;

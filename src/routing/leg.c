@@ -66,25 +66,17 @@ int zm_leg_evaluator_create(const zm_leg_config *cfg, zm_leg_evaluator **out, zm
     const zm_hull *h = &cfg->ship->cond[cfg->condition].hull;
     ev->draught_m = fmax(h->draught_fore_m, h->draught_aft_m);
     ev->max_current_mps = zm_forecast_max_current(cfg->forecast);
-    /* One response model per setting, built in parallel (each about a
-     * second, independent); the first failing setting's error is reported. */
-    int rcs[ZM_MAX_SETTINGS] = {0};
-    zm_error errs[ZM_MAX_SETTINGS];
-#pragma omp parallel for schedule(dynamic, 1)
-    for (int s = 0; s < cfg->nsettings; s++) {
-        zm_error_clear(&errs[s]);
-        rcs[s] = zm_response_build(cfg->ship, cfg->condition, &cfg->settings[s], &ev->model[s],
-                                   &errs[s]);
+    /* One response model per setting, sharing their wave table, built in
+     * parallel (zm_response_build_set). */
+    int rc = zm_response_build_set(cfg->ship, cfg->condition, cfg->settings, cfg->nsettings,
+                                   ev->model, err);
+    if (rc) {
+        zm_leg_evaluator_destroy(ev);
+        return rc;
     }
     double vmax = 0;
     ev->idle_fuel_kg_s = INFINITY;
     for (int s = 0; s < cfg->nsettings; s++) {
-        if (rcs[s]) {
-            if (err)
-                *err = errs[s];
-            zm_leg_evaluator_destroy(ev);
-            return rcs[s];
-        }
         vmax = fmax(vmax, zm_response_calm_speed(ev->model[s]));
         zm_sea_state calm;
         memset(&calm, 0, sizeof calm);
@@ -98,7 +90,7 @@ int zm_leg_evaluator_create(const zm_leg_config *cfg, zm_leg_evaluator **out, zm
     if (cfg->seakeeping) {
         /* T1 1-25 s every 0.25 s, speeds up to 1.2 x the fastest calm speed
          * every 0.5 m/s: the fast tables of seakeeping_response.c */
-        int rc = zm_seakeeping_config_default(cfg->ship, cfg->condition, &ev->sk_cfg, err);
+        rc = zm_seakeeping_config_default(cfg->ship, cfg->condition, &ev->sk_cfg, err);
         if (!rc)
             rc = zm_criteria_for_ship(cfg->ship, cfg->condition,
                                       cfg->criteria_set > 0 ? cfg->criteria_set - 1 : -1,
