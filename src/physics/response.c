@@ -797,13 +797,10 @@ static void lat_final(const zm_response *m, const latpt *l, int g, double v[3], 
     const double wy0 = l->wy[0], wy1 = l->wy[1], wy2 = l->wy[2];
     const double dy0 = l->dwy[0], dy1 = l->dwy[1], dy2 = l->dwy[2];
     double by[2], bn[2], d[2], pw[2], rv[2];
+    const double *q0 = m->lat + LAT_VAL(g, 1) + l->base;
     for (int a = 0; a < 2; a++) { /* the two speed rows: neighbours, one vector operation */
-        const double *q = m->lat + LAT_VAL(g, 1) + l->base + a;
-        by[a] = SUM9(dy0, dy1, dy2, wn0, wn1, wn2, q);
-        bn[a] = SUM9(wy0, wy1, wy2, dn0, dn1, dn2, q);
-        d[a] = SUM9(wy0, wy1, wy2, wn0, wn1, wn2, q + LAT_PLANE);
-        pw[a] = SUM9(wy0, wy1, wy2, wn0, wn1, wn2, q + 2 * LAT_PLANE);
-        rv[a] = SUM9(wy0, wy1, wy2, wn0, wn1, wn2, q + 3 * LAT_PLANE);
+        by[a] = SUM9(dy0, dy1, dy2, wn0, wn1, wn2, q0 + a);
+        bn[a] = SUM9(wy0, wy1, wy2, dn0, dn1, dn2, q0 + a);
     }
     double uw = l->uw;
     /* beta = s h(s a, s b): its slopes in (a, b) are even */
@@ -811,6 +808,13 @@ static void lat_final(const zm_response *m, const latpt *l, int g, double v[3], 
     *beta_y = ha * l->M[0] + hb * l->M[2];
     *beta_n = ha * l->M[1] + hb * l->M[3];
     *beta_u_extra = ha * l->a_u + hb * l->b_u;
+    if (!v) /* the drift's slopes only (eval_track's first estimate) */
+        return;
+    for (int a = 0; a < 2; a++) {
+        d[a] = SUM9(wy0, wy1, wy2, wn0, wn1, wn2, q0 + a + LAT_PLANE);
+        pw[a] = SUM9(wy0, wy1, wy2, wn0, wn1, wn2, q0 + a + 2 * LAT_PLANE);
+        rv[a] = SUM9(wy0, wy1, wy2, wn0, wn1, wn2, q0 + a + 3 * LAT_PLANE);
+    }
     v[0] = l->s * (d[0] + uw * (d[1] - d[0])); /* rudder angle: odd in the loads */
     v[1] = pw[0] + uw * (pw[1] - pw[0]);
     v[2] = rv[0] + uw * (rv[1] - rv[0]);
@@ -939,6 +943,10 @@ static void residual(evalctx *e, double U, double beta, state *st)
  * course within TRACK_NOISE (0.006 deg) is the answer. */
 #define TRACK_TOL 1e-6
 #define TRACK_NOISE 1e-4
+/* eval_track's last secant step, taken on the line through the last two
+ * solves: at most TRACK_LIN [rad], within TRACK_LIN_SPAN of the earlier */
+#define TRACK_LIN 1e-4
+#define TRACK_LIN_SPAN 2e-2
 
 /* Newton step that keeps the calm surge exact: the root V of
  * A(V) + E + E'(V - U) = 0, where E = R - A is the external load (waves,
@@ -1094,7 +1102,7 @@ static int solve(evalctx *e, double U0, double beta0, double heading_rad, int qu
     int g = s.g;
     if (s.lat.ok) {
         double b_y, b_n, b_u;
-        lat_final(m, &s.lat, g, lv, &b_y, &b_n, &b_u);
+        lat_final(m, &s.lat, g, quick ? NULL : lv, &b_y, &b_n, &b_u);
         double fb = b_y * s.yp_b + b_n * s.np_b;
         if (converged && fabs(fb) < 0.5) {
             double extra = db_end * fb / (1 - fb);
@@ -1107,7 +1115,7 @@ static int solve(evalctx *e, double U0, double beta0, double heading_rad, int qu
          * warns); beyond the rudder's maximum angle the full solver says
          * RUDDER_LIMIT. Both found on the tables at a settled balance:
          * decisive (the router blocks the course for steering). */
-        if (fabs(s.beta) > DRIFT_MAX || fabs(lv[0]) > m->rudder_max) {
+        if (!quick && (fabs(s.beta) > DRIFT_MAX || fabs(lv[0]) > m->rudder_max)) {
             outside |= ZM_OUTSIDE_LATERAL;
             if (settled && !pinned && !(outside & ~(ZM_OUTSIDE_LATERAL | ZM_OUTSIDE_LIMIT_ONSET)))
                 decisive |= ZM_OUTSIDE_LATERAL;
@@ -1135,12 +1143,16 @@ static int solve(evalctx *e, double U0, double beta0, double heading_rad, int qu
     out->rudder_rad = delta;
     out->power_w = ap[i] + w * (ap[i + 1] - ap[i]) + dpower;
     out->prop_rev_s = ar[i] + w * (ar[i + 1] - ar[i]) + drev;
-    out->fuel_kg_s = zm_engine_fuel_rate(&m->ship->engine, out->power_w);
+    out->fuel_kg_s = NAN; /* set by the callers at their answer (eval_track's last
+                           * step changes the power) */
     double sb, cb;
     small_sincos(s.beta, &sb, &cb);
     double gu = Unext * cb + e->cur_u, gv = Unext * sb + e->cur_v;
     out->sog_mps = sqrt(gu * gu + gv * gv);
-    double cog = acc_atan2(gu * e->sp + gv * e->cp, gu * e->cp - gv * e->sp);
+    /* the estimate (quick) needs only the crab angle to the next heading's
+     * accuracy: the polynomial atan2 (1e-6 rad) */
+    double cog = quick ? fast_atan2(gu * e->sp + gv * e->cp, gu * e->cp - gv * e->sp)
+                       : acc_atan2(gu * e->sp + gv * e->cp, gu * e->cp - gv * e->sp);
     out->cog_rad = cog < 0 ? cog + 2 * M_PI : cog;
     return decisive;
 }
@@ -1153,6 +1165,7 @@ void zm_response_eval(const zm_response *m, const zm_sea_state *sea, double head
     sea_setup(m, sea, &c);
     heading_setup(m, &c, heading_rad, &e);
     (void)solve(&e, m->u_calm, 0, heading_rad, 0, out);
+    out->fuel_kg_s = zm_engine_fuel_rate(&m->ship->engine, out->power_w);
 }
 
 void zm_response_eval_track(const zm_response *m, const zm_sea_state *sea, double track_rad,
@@ -1172,6 +1185,8 @@ void zm_response_eval_track(const zm_response *m, const zm_sea_state *sea, doubl
     double h = track_rad, U = m->u_calm, beta = 0, hp = 0, dp = 0;
     double h_neg = NAN, h_pos = NAN; /* headings with d < 0 and d > 0 */
     zm_response_point best;          /* the full solve with the smallest |d| */
+    zm_response_point prev;          /* the previous full solve (at hp) */
+    memset(&prev, 0, sizeof prev);   /* (set before use: the compiler cannot see it) */
     double best_d = INFINITY;
     int have_prev = 0, converged = 0, n_outside = 0;
     /* The decisive reasons (ZM_OUTSIDE_SLOW, a settled balance beyond the
@@ -1223,7 +1238,8 @@ void zm_response_eval_track(const zm_response *m, const zm_sea_state *sea, doubl
         double slope = 0;
         if (have_prev && h != hp)
             slope = (d - dp) / (h - hp);
-        if (!(slope > 0.05 && slope < 20)) {
+        int secant = slope > 0.05 && slope < 20;
+        if (!secant) {
             double sb, cb;
             small_sincos(out->drift_rad, &sb, &cb);
             double gu = U * cb + e.cur_u, gv = U * sb + e.cur_v, g2 = gu * gu + gv * gv;
@@ -1234,12 +1250,39 @@ void zm_response_eval_track(const zm_response *m, const zm_sea_state *sea, doubl
         double hn = h - d / slope;
         if (h_neg == h_neg && h_pos == h_pos) {
             double lo = fmin(h_neg, h_pos), hi = fmax(h_neg, h_pos);
-            if (!(hn > lo && hn < hi))
+            if (!(hn > lo && hn < hi)) {
                 hn = 0.5 * (lo + hi);
+                secant = 0;
+            }
+        }
+        /* A last secant step shorter than TRACK_LIN is taken without a
+         * further solve: the answer at hn lies on the line through the two
+         * solves (at h and hp, in the same regime), off the true course and
+         * speed by 1/2 f'' |hn - h| |hn - hp| (f'' of cog(h) about the crab
+         * angle, some 0.1/rad: under 1e-7 rad for the spans allowed; the
+         * speed's U'' of a few m/s per rad^2: under 1e-5 m/s). */
+        if (!quick && secant && fabs(hn - h) < TRACK_LIN && fabs(hn - hp) < TRACK_LIN_SPAN &&
+            out->status != ZM_RESPONSE_OUTSIDE && prev.status == out->status &&
+            prev.limit == out->limit) {
+            double t = (hn - h) / (hp - h);
+#define TOWARDS_PREV(f) out->f += t * (prev.f - out->f)
+            TOWARDS_PREV(stw_mps);
+            TOWARDS_PREV(sog_mps);
+            TOWARDS_PREV(drift_rad);
+            TOWARDS_PREV(rudder_rad);
+            TOWARDS_PREV(prop_rev_s);
+            TOWARDS_PREV(power_w);
+#undef TOWARDS_PREV
+            out->heading_rad = hn;
+            double cog = wrap_pi(track_rad); /* the line's zero */
+            out->cog_rad = cog < 0 ? cog + 2 * M_PI : cog;
+            converged = 1;
+            break;
         }
         if (!quick) {
             hp = h;
             dp = d;
+            prev = *out;
             have_prev = 1;
         }
         h = hn;
@@ -1254,6 +1297,7 @@ void zm_response_eval_track(const zm_response *m, const zm_sea_state *sea, doubl
                 out->outside |= decisive;
         }
     }
+    out->fuel_kg_s = zm_engine_fuel_rate(&m->ship->engine, out->power_w);
     h = out->heading_rad;
     if (h < 0)
         h += 2 * M_PI;
