@@ -278,3 +278,66 @@ Test(response, answers_at_engine_limit_onset, .timeout = 120)
     zm_response_destroy(m);
     zm_ship_destroy(s);
 }
+
+/* Large rudder angles: six heavy-weather pieces of the demo voyage's 0.1 deg
+ * search (/work/helper-data/fb.txt of the response-model brief; bow and
+ * quartering seas of Hs 6-10 m at 0.45-1 x the default setting) where the
+ * full solver holds the course with 28-30 deg of the bulker's 35 deg
+ * rudder. With the lateral table's rudder coordinate 0.125 of the maximum
+ * apart the model's speed was off by 1.05-1.85 x the bound (quadratic
+ * interpolation of the rudder's stall-bound surge cost); at 0.0625 it must
+ * answer every one within the bound of the tests above. */
+Test(response, large_rudder_angles, .timeout = 120)
+{
+    zm_ship *s = load_ship("bulker-185.ship");
+    zm_engine_setting set0 = zm_speed_default_setting(s);
+    zm_error err = {0};
+    /* setting fraction, hs, t1, wave from, wind, wind from [rad], track [rad] */
+    static const double w[6][7] = {
+        {0.8, 8.5012702941894531, 12.207000732421875, 5.9894666073086285, 21.462374520625513,
+         5.989471825965035, 3.9061256579175354},
+        {0.8, 8.7926502227783203, 12.34454345703125, 5.8602666736546274, 22.207562031241508,
+         5.8598150476384658, 3.707914162091059},
+        {0.8, 9.3990488052368164, 12.190884590148926, 4.8172553298113545, 20.92886616784125,
+         4.8426166478686294, 2.5315233784989601},
+        {0.8, 8.9007272720336914, 12.370198249816895, 4.1049784450363997, 22.249472749153814,
+         4.0847098706300837, 0},
+        {1.0, 10.292388916015625, 12.766707420349121, 4.7975730780777806, 24.438037769662184,
+         4.8090122718294745, 2.5384147824941588},
+        {0.45, 6.0067129135131836, 10.759930610656738, 1.2253900840326286, 15.533406786122953,
+         1.2191440760141607, 5.5647628171712675}};
+    double worst = 0;
+    for (int k = 0; k < 6; k++) {
+        zm_engine_setting set = set0;
+        set.value *= w[k][0];
+        zm_response *m = NULL;
+        cr_assert_eq(zm_response_build(s, 0, &set, &m, &err), ZM_OK, "%s", err.msg);
+        zm_sea_state sea = {w[k][1], w[k][2], w[k][3], w[k][4], w[k][5], 0, 0};
+        zm_response_point p;
+        zm_response_eval_track(m, &sea, w[k][6], &p);
+        zm_speed_request q;
+        memset(&q, 0, sizeof q);
+        q.ship = s;
+        q.engine = set;
+        q.sea = sea;
+        q.heading_rad = w[k][6];
+        q.solve_track = 1;
+        zm_speed_result r;
+        cr_assert_eq(zm_speed_solve(&q, &r, &err), ZM_OK, "case %d: %s", k, err.msg);
+        cr_assert_eq(r.status, ZM_SPEED_OK, "case %d: solver status %d", k, (int)r.status);
+        cr_assert(fabs(r.rudder_rad) > 27 * DEG, "case %d: rudder %.1f deg", k, r.rudder_rad / DEG);
+        cr_assert(p.status != ZM_RESPONSE_OUTSIDE, "case %d: outside (bits %d)", k, p.outside);
+        double tol_v = fmax(0.005 * r.stw_mps, 0.05 * KN);
+        double e = fabs(p.stw_mps - r.stw_mps) / tol_v;
+        worst = fmax(worst, e);
+        cr_assert(e <= 1, "case %d: model %.4f kn, solver %.4f kn (rudder %.1f deg)", k,
+                  p.stw_mps / KN, r.stw_mps / KN, r.rudder_rad / DEG);
+        cr_assert(fabs(p.fuel_kg_s - r.fuel_kg_s) <= 0.01 * r.fuel_kg_s, "case %d: fuel", k);
+        /* the rudder angle from the same table: within 1 deg */
+        cr_assert_float_eq(p.rudder_rad, r.rudder_rad, 1 * DEG, "case %d rudder %.2f vs %.2f deg",
+                           k, p.rudder_rad / DEG, r.rudder_rad / DEG);
+        zm_response_destroy(m);
+    }
+    cr_log_info("large rudder angles: worst speed error %.2f of tolerance", worst);
+    zm_ship_destroy(s);
+}

@@ -27,7 +27,12 @@
 #define NP 181     /* relative wind angle 0..180 deg, 1 deg */
 #define NIU 40     /* speed for the lateral table (linear in U: fine steps) */
 #define NY 17      /* lateral coordinate a (drift) from 0 to LAT_AMAX */
-#define NN 21      /* lateral coordinate b (rudder) from -LAT_BMAX to LAT_BMAX */
+#define NN 41      /* lateral coordinate b (rudder) from -LAT_BMAX to LAT_BMAX, 0.0625 of the
+                    * rudder's maximum apart: at 0.125 (21 nodes) the surge cost of rudder
+                    * angles beyond ~26 deg, where the rudder nears stall, was interpolated
+                    * up to 1.85 x the speed bound off on the demo voyage's storm pieces
+                    * (tests/test_response.c: large_rudder_angles); 41 nodes add about 0.4 s
+                    * to the build */
 /* The lateral table's coordinates per speed row: a and b are the drift and
  * rudder angle that the linearised lateral balance at that speed gives for
  * (Y', N'), in units of DRIFT_MAX and the rudder's maximum angle. The
