@@ -60,10 +60,12 @@ void zm_response_eval(const zm_response *m, const zm_sea_state *sea, double head
 
 /* Same, for a wanted course over ground: the heading is found by secant
  * iteration on the crab angle (current and leeway) until the course over
- * ground is within 1e-6 rad of track_rad (1e-4 rad where the speed's own
- * tolerance makes the course jitter by more); a course that does not settle
- * (the heading's solutions jump, or no heading makes good the track) is
- * ZM_RESPONSE_OUTSIDE with ZM_OUTSIDE_NOCONV. */
+ * ground is within 1e-6 rad of track_rad, or the last secant step is under
+ * 2e-3 rad and taken on the line through the last two solves (the answer
+ * interpolated there, within about 2e-6 rad of the track); 1e-4 rad where
+ * the speed's own tolerance makes the course jitter by more. A course that
+ * does not settle (the heading's solutions jump, or no heading makes good
+ * the track) is ZM_RESPONSE_OUTSIDE with ZM_OUTSIDE_NOCONV. */
 void zm_response_eval_track(const zm_response *m, const zm_sea_state *sea, double track_rad,
                             zm_response_point *out);
 

@@ -802,10 +802,13 @@ static void lat_final(const zm_response *m, const latpt *l, int g, double v[3], 
     const double wy0 = l->wy[0], wy1 = l->wy[1], wy2 = l->wy[2];
     const double dy0 = l->dwy[0], dy1 = l->dwy[1], dy2 = l->dwy[2];
     double by[2], bn[2], d[2], pw[2], rv[2];
-    const double *q0 = m->lat + LAT_VAL(g, 1) + l->base;
     for (int a = 0; a < 2; a++) { /* the two speed rows: neighbours, one vector operation */
-        by[a] = SUM9(dy0, dy1, dy2, wn0, wn1, wn2, q0 + a);
-        bn[a] = SUM9(wy0, wy1, wy2, dn0, dn1, dn2, q0 + a);
+        const double *q = m->lat + LAT_VAL(g, 1) + l->base + a;
+        by[a] = SUM9(dy0, dy1, dy2, wn0, wn1, wn2, q);
+        bn[a] = SUM9(wy0, wy1, wy2, dn0, dn1, dn2, q);
+        d[a] = SUM9(wy0, wy1, wy2, wn0, wn1, wn2, q + LAT_PLANE);
+        pw[a] = SUM9(wy0, wy1, wy2, wn0, wn1, wn2, q + 2 * LAT_PLANE);
+        rv[a] = SUM9(wy0, wy1, wy2, wn0, wn1, wn2, q + 3 * LAT_PLANE);
     }
     double uw = l->uw;
     /* beta = s h(s a, s b): its slopes in (a, b) are even */
@@ -813,13 +816,6 @@ static void lat_final(const zm_response *m, const latpt *l, int g, double v[3], 
     *beta_y = ha * l->M[0] + hb * l->M[2];
     *beta_n = ha * l->M[1] + hb * l->M[3];
     *beta_u_extra = ha * l->a_u + hb * l->b_u;
-    if (!v) /* the drift's slopes only (eval_track's first estimate) */
-        return;
-    for (int a = 0; a < 2; a++) {
-        d[a] = SUM9(wy0, wy1, wy2, wn0, wn1, wn2, q0 + a + LAT_PLANE);
-        pw[a] = SUM9(wy0, wy1, wy2, wn0, wn1, wn2, q0 + a + 2 * LAT_PLANE);
-        rv[a] = SUM9(wy0, wy1, wy2, wn0, wn1, wn2, q0 + a + 3 * LAT_PLANE);
-    }
     v[0] = l->s * (d[0] + uw * (d[1] - d[0])); /* rudder angle: odd in the loads */
     v[1] = pw[0] + uw * (pw[1] - pw[0]);
     v[2] = rv[0] + uw * (rv[1] - rv[0]);
@@ -949,8 +945,9 @@ static void residual(evalctx *e, double U, double beta, state *st)
 #define TRACK_TOL 1e-6
 #define TRACK_NOISE 1e-4
 /* eval_track's last secant step, taken on the line through the last two
- * solves: at most TRACK_LIN [rad], within TRACK_LIN_SPAN of the earlier */
-#define TRACK_LIN 1e-4
+ * solves: at most TRACK_LIN [rad], within TRACK_LIN_SPAN [rad] of the
+ * earlier solve */
+#define TRACK_LIN 2e-3
 #define TRACK_LIN_SPAN 2e-2
 
 /* Newton step that keeps the calm surge exact: the root V of
@@ -1107,7 +1104,7 @@ static int solve(evalctx *e, double U0, double beta0, double heading_rad, int qu
     int g = s.g;
     if (s.lat.ok) {
         double b_y, b_n, b_u;
-        lat_final(m, &s.lat, g, quick ? NULL : lv, &b_y, &b_n, &b_u);
+        lat_final(m, &s.lat, g, lv, &b_y, &b_n, &b_u);
         double fb = b_y * s.yp_b + b_n * s.np_b;
         if (converged && fabs(fb) < 0.5) {
             double extra = db_end * fb / (1 - fb);
@@ -1264,8 +1261,11 @@ void zm_response_eval_track(const zm_response *m, const zm_sea_state *sea, doubl
          * further solve: the answer at hn lies on the line through the two
          * solves (at h and hp, in the same regime), off the true course and
          * speed by 1/2 f'' |hn - h| |hn - hp| (f'' of cog(h) about the crab
-         * angle, some 0.1/rad: under 1e-7 rad for the spans allowed; the
-         * speed's U'' of a few m/s per rad^2: under 1e-5 m/s). */
+         * angle, some 0.1/rad: 2e-6 rad at the largest spans allowed, 1e-7
+         * in most cases; the speed's U'' of a few m/s per rad^2: under 1e-4
+         * m/s, 0.4 % of the 0.05 kn bound). Checked against zm_response_eval
+         * at the heading found: courses and speeds off by as much as before
+         * (cold and warm starts of the speed iteration differ by more). */
         if (!quick && secant && fabs(hn - h) < TRACK_LIN && fabs(hn - hp) < TRACK_LIN_SPAN &&
             out->status != ZM_RESPONSE_OUTSIDE && prev.status == out->status &&
             prev.limit == out->limit) {
