@@ -427,10 +427,32 @@ static int solve_speed(ctx *c, double U_guess, int *headway)
             lo = fmax(0.7 * lo, U_MIN_MPS);
             double glo = try_surge(c, lo, &ok);
             if (!ok) {
-                /* cannot steer at this lower speed: no steady state */
-                *headway = 0;
-                zm_error_clear(c->err);
-                return ZM_OK;
+                /* Cannot steer at this lower speed. The surge force may
+                 * still turn positive between it and hi, where the rudder
+                 * holds the heading: bisection for such a speed (the
+                 * lateral balance holds from some speed up), to 2^-12 of
+                 * the step; none, no steady state. (With the step alone,
+                 * 54 of 66 heavy-weather pieces of the demo voyage where
+                 * the response model found a balance at 25-33 deg of
+                 * rudder were "no steady state" here, and balanced when
+                 * the search started at the model's speed.) */
+                double fail = lo;
+                int pos = 0;
+                for (int k = 0; k < 12 && !pos; k++) {
+                    double mid = 0.5 * (fail + hi), gm = try_surge(c, mid, &ok);
+                    if (!ok)
+                        fail = mid;
+                    else if (gm > 0)
+                        pos = 1, lo = mid;
+                    else
+                        hi = mid;
+                }
+                if (!pos) {
+                    *headway = 0;
+                    zm_error_clear(c->err);
+                    return ZM_OK;
+                }
+                break;
             }
             if (glo > 0)
                 break;
