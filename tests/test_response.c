@@ -341,3 +341,55 @@ Test(response, large_rudder_angles, .timeout = 120)
     cr_log_info("large rudder angles: worst speed error %.2f of tolerance", worst);
     zm_ship_destroy(s);
 }
+
+/* Steering-bound storm pieces (the same source, fb.txt; 0.6-0.8 x the
+ * default setting, Hs 7.2-9.4 m on the quarter): the response model
+ * balances them at 26-33 deg of rudder, and the full solver's speed search,
+ * which used to step from the service speed down to a speed where the
+ * rudder no longer holds the heading and called them not attainable, must
+ * now find the balance in between (see solve_speed in src/physics/speed.c)
+ * and agree with the model within the bounds above. */
+Test(response, steering_bound_pieces_balance, .timeout = 120)
+{
+    zm_ship *s = load_ship("bulker-185.ship");
+    zm_engine_setting set0 = zm_speed_default_setting(s);
+    zm_error err = {0};
+    /* setting fraction, hs, t1, wave from, wind, wind from [rad], track [rad] */
+    static const double w[3][7] = {
+        {0.8, 9.3560237884521484, 12.115621566772461, 5.1908247460803967, 20.612994985905168,
+         5.1965996960205825, 2.9160865298989158},
+        {0.6, 7.2492547035217285, 11.102188110351562, 5.5798604912936556, 15.937994911501857,
+         5.5539351270043156, 3.4541745092463882},
+        {0.8, 7.3630208969116211, 10.813150405883789, 5.1093751082347767, 14.986936717272275,
+         5.1142689248707134, 3.4799365950033403}};
+    for (int k = 0; k < 3; k++) {
+        zm_engine_setting set = set0;
+        set.value *= w[k][0];
+        zm_response *m = NULL;
+        cr_assert_eq(zm_response_build(s, 0, &set, &m, &err), ZM_OK, "%s", err.msg);
+        zm_sea_state sea = {w[k][1], w[k][2], w[k][3], w[k][4], w[k][5], 0, 0};
+        zm_response_point p;
+        zm_response_eval_track(m, &sea, w[k][6], &p);
+        zm_speed_request q;
+        memset(&q, 0, sizeof q);
+        q.ship = s;
+        q.engine = set;
+        q.sea = sea;
+        q.heading_rad = w[k][6];
+        q.solve_track = 1;
+        zm_speed_result r;
+        cr_assert_eq(zm_speed_solve(&q, &r, &err), ZM_OK, "case %d: %s", k, err.msg);
+        cr_assert(r.status == ZM_SPEED_OK || r.status == ZM_SPEED_ENGINE_LIMIT,
+                  "case %d: solver status %d", k, (int)r.status);
+        cr_assert(p.status != ZM_RESPONSE_OUTSIDE, "case %d: outside (bits %d)", k, p.outside);
+        double tol_v = fmax(0.005 * r.stw_mps, 0.05 * KN);
+        cr_assert(fabs(p.stw_mps - r.stw_mps) <= tol_v,
+                  "case %d: model %.4f kn, solver %.4f kn (rudder %.1f deg)", k, p.stw_mps / KN,
+                  r.stw_mps / KN, r.rudder_rad / DEG);
+        cr_assert(fabs(p.fuel_kg_s - r.fuel_kg_s) <= 0.01 * r.fuel_kg_s, "case %d: fuel", k);
+        cr_log_info("steering-bound piece %d: %.3f kn at %.1f deg of rudder (model %.3f kn)", k,
+                    r.stw_mps / KN, r.rudder_rad / DEG, p.stw_mps / KN);
+        zm_response_destroy(m);
+    }
+    zm_ship_destroy(s);
+}
