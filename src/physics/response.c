@@ -27,7 +27,12 @@
 #define NP 181     /* relative wind angle 0..180 deg, 1 deg */
 #define NIU 40     /* speed for the lateral table (linear in U: fine steps) */
 #define NY 17      /* lateral coordinate a (drift) from 0 to LAT_AMAX */
-#define NN 21      /* lateral coordinate b (rudder) from -LAT_BMAX to LAT_BMAX */
+#define NN 41      /* lateral coordinate b (rudder) from -LAT_BMAX to LAT_BMAX, 0.0625 of the
+                    * rudder's maximum apart: at 0.125 (21 nodes) the surge cost of rudder
+                    * angles beyond ~26 deg, where the rudder nears stall, was interpolated
+                    * up to 1.85 x the speed bound off on the demo voyage's storm pieces
+                    * (tests/test_response.c: large_rudder_angles); 41 nodes add about 0.4 s
+                    * to the build */
 /* The lateral table's coordinates per speed row: a and b are the drift and
  * rudder angle that the linearised lateral balance at that speed gives for
  * (Y', N'), in units of DRIFT_MAX and the rudder's maximum angle. The
@@ -1099,6 +1104,11 @@ static void residual(evalctx *e, double U, double beta, state *st)
  * course within TRACK_NOISE (0.006 deg) is the answer. */
 #define TRACK_TOL 1e-6
 #define TRACK_NOISE 1e-4
+/* eval_track's last secant step, taken on the line through the last two
+ * solves: at most TRACK_LIN [rad], within TRACK_LIN_SPAN [rad] of the
+ * earlier solve */
+#define TRACK_LIN 2e-3
+#define TRACK_LIN_SPAN 2e-2
 
 /* Newton step that keeps the calm surge exact: the root V of
  * A(V) + E + E'(V - U) = 0, where E = R - A is the external load (waves,
@@ -1267,7 +1277,7 @@ static int solve(evalctx *e, double U0, double beta0, double heading_rad, int qu
          * warns); beyond the rudder's maximum angle the full solver says
          * RUDDER_LIMIT. Both found on the tables at a settled balance:
          * decisive (the router blocks the course for steering). */
-        if (fabs(s.beta) > DRIFT_MAX || fabs(lv[0]) > m->rudder_max) {
+        if (!quick && (fabs(s.beta) > DRIFT_MAX || fabs(lv[0]) > m->rudder_max)) {
             outside |= ZM_OUTSIDE_LATERAL;
             if (settled && !pinned && !(outside & ~(ZM_OUTSIDE_LATERAL | ZM_OUTSIDE_LIMIT_ONSET)))
                 decisive |= ZM_OUTSIDE_LATERAL;
@@ -1295,12 +1305,16 @@ static int solve(evalctx *e, double U0, double beta0, double heading_rad, int qu
     out->rudder_rad = delta;
     out->power_w = ap[i] + w * (ap[i + 1] - ap[i]) + dpower;
     out->prop_rev_s = ar[i] + w * (ar[i + 1] - ar[i]) + drev;
-    out->fuel_kg_s = zm_engine_fuel_rate(&m->ship->engine, out->power_w);
+    out->fuel_kg_s = NAN; /* set by the callers at their answer (eval_track's last
+                           * step changes the power) */
     double sb, cb;
     small_sincos(s.beta, &sb, &cb);
     double gu = Unext * cb + e->cur_u, gv = Unext * sb + e->cur_v;
     out->sog_mps = sqrt(gu * gu + gv * gv);
-    double cog = acc_atan2(gu * e->sp + gv * e->cp, gu * e->cp - gv * e->sp);
+    /* the estimate (quick) needs only the crab angle to the next heading's
+     * accuracy: the polynomial atan2 (1e-6 rad) */
+    double cog = quick ? fast_atan2(gu * e->sp + gv * e->cp, gu * e->cp - gv * e->sp)
+                       : acc_atan2(gu * e->sp + gv * e->cp, gu * e->cp - gv * e->sp);
     out->cog_rad = cog < 0 ? cog + 2 * M_PI : cog;
     return decisive;
 }
@@ -1313,6 +1327,7 @@ void zm_response_eval(const zm_response *m, const zm_sea_state *sea, double head
     sea_setup(m, sea, &c);
     heading_setup(m, &c, heading_rad, &e);
     (void)solve(&e, m->u_calm, 0, heading_rad, 0, out);
+    out->fuel_kg_s = zm_engine_fuel_rate(&m->ship->engine, out->power_w);
 }
 
 void zm_response_eval_track(const zm_response *m, const zm_sea_state *sea, double track_rad,
@@ -1332,6 +1347,8 @@ void zm_response_eval_track(const zm_response *m, const zm_sea_state *sea, doubl
     double h = track_rad, U = m->u_calm, beta = 0, hp = 0, dp = 0;
     double h_neg = NAN, h_pos = NAN; /* headings with d < 0 and d > 0 */
     zm_response_point best;          /* the full solve with the smallest |d| */
+    zm_response_point prev;          /* the previous full solve (at hp) */
+    memset(&prev, 0, sizeof prev);   /* (set before use: the compiler cannot see it) */
     double best_d = INFINITY;
     int have_prev = 0, converged = 0, n_outside = 0;
     /* The decisive reasons (ZM_OUTSIDE_SLOW, a settled balance beyond the
@@ -1383,7 +1400,8 @@ void zm_response_eval_track(const zm_response *m, const zm_sea_state *sea, doubl
         double slope = 0;
         if (have_prev && h != hp)
             slope = (d - dp) / (h - hp);
-        if (!(slope > 0.05 && slope < 20)) {
+        int secant = slope > 0.05 && slope < 20;
+        if (!secant) {
             double sb, cb;
             small_sincos(out->drift_rad, &sb, &cb);
             double gu = U * cb + e.cur_u, gv = U * sb + e.cur_v, g2 = gu * gu + gv * gv;
@@ -1394,12 +1412,42 @@ void zm_response_eval_track(const zm_response *m, const zm_sea_state *sea, doubl
         double hn = h - d / slope;
         if (h_neg == h_neg && h_pos == h_pos) {
             double lo = fmin(h_neg, h_pos), hi = fmax(h_neg, h_pos);
-            if (!(hn > lo && hn < hi))
+            if (!(hn > lo && hn < hi)) {
                 hn = 0.5 * (lo + hi);
+                secant = 0;
+            }
+        }
+        /* A last secant step shorter than TRACK_LIN is taken without a
+         * further solve: the answer at hn lies on the line through the two
+         * solves (at h and hp, in the same regime), off the true course and
+         * speed by 1/2 f'' |hn - h| |hn - hp| (f'' of cog(h) about the crab
+         * angle, some 0.1/rad: 2e-6 rad at the largest spans allowed, 1e-7
+         * in most cases; the speed's U'' of a few m/s per rad^2: under 1e-4
+         * m/s, 0.4 % of the 0.05 kn bound). Checked against zm_response_eval
+         * at the heading found: courses and speeds off by as much as before
+         * (cold and warm starts of the speed iteration differ by more). */
+        if (!quick && secant && fabs(hn - h) < TRACK_LIN && fabs(hn - hp) < TRACK_LIN_SPAN &&
+            out->status != ZM_RESPONSE_OUTSIDE && prev.status == out->status &&
+            prev.limit == out->limit) {
+            double t = (hn - h) / (hp - h);
+#define TOWARDS_PREV(f) out->f += t * (prev.f - out->f)
+            TOWARDS_PREV(stw_mps);
+            TOWARDS_PREV(sog_mps);
+            TOWARDS_PREV(drift_rad);
+            TOWARDS_PREV(rudder_rad);
+            TOWARDS_PREV(prop_rev_s);
+            TOWARDS_PREV(power_w);
+#undef TOWARDS_PREV
+            out->heading_rad = hn;
+            double cog = wrap_pi(track_rad); /* the line's zero */
+            out->cog_rad = cog < 0 ? cog + 2 * M_PI : cog;
+            converged = 1;
+            break;
         }
         if (!quick) {
             hp = h;
             dp = d;
+            prev = *out;
             have_prev = 1;
         }
         h = hn;
@@ -1414,6 +1462,7 @@ void zm_response_eval_track(const zm_response *m, const zm_sea_state *sea, doubl
                 out->outside |= decisive;
         }
     }
+    out->fuel_kg_s = zm_engine_fuel_rate(&m->ship->engine, out->power_w);
     h = out->heading_rad;
     if (h < 0)
         h += 2 * M_PI;
