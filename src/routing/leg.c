@@ -219,10 +219,11 @@ static int sail_piece(const zm_leg_evaluator *ev, int setting, const zm_sea_stat
     }
     /* The course did not settle and the model cannot settle the balance at
      * the track's own heading either: in the demo voyage's storm (Hs 5-10 m
-     * on the beam or quarter) the full solver then finds no steady state
-     * for 28 of 30 such pieces (no headway, or drift beyond 15 deg) after 5
-     * to 25 ms each, and asking it took more than half the search's time
-     * without changing the route at 0.1, 0.25 or 1 deg. Such a piece is
+     * on the beam or quarter) the full solver then holds the course within
+     * its rudder and 15 deg of drift for 2 of 40 such pieces of the 0.25 deg
+     * search (no steady state, or beyond those limits, for the others) after
+     * 5 to 25 ms each; asking it tripled that search (2 944 full-solver
+     * pieces against 516) without changing the route at 0.25 or 1 deg. Such a piece is
      * blocked: as steering where the model's balance needs more rudder or
      * drift than the tables hold, else as outside the model. The full
      * solver still takes the pieces the model answers at the track heading
