@@ -27,8 +27,9 @@ ifneq ($(WERROR),)
 WARN += -Werror
 endif
 
-# OpenMP (GCC's libgomp) parallelises the router's edge evaluations and the
-# response-model builds; results do not depend on the thread count.
+# OpenMP (GCC's libgomp) parallelises the response-model builds (and POSIX
+# threads the router's edge evaluations, route_search.c); results do not
+# depend on the thread count.
 CFLAGS_ALL := -std=c11 -D_DEFAULT_SOURCE $(OPT) -g -fopenmp $(WARN) -Iinclude $(PKG_CFLAGS) $(CFLAGS)
 LDFLAGS_ALL := -fopenmp $(LDFLAGS)
 ifneq ($(SANITIZE),)
