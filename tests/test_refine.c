@@ -28,11 +28,8 @@ static zm_leg_evaluator *evaluator(const zm_ship *s, const zm_forecast *fc, int 
     cfg.land = land;
     cfg.coast_distance_m = 2 * NM;
     cfg.substep_m = 10 * NM;
-    const double frac[] = {1.0, 0.8, 0.6, 0.45, 0.3};
-    for (int k = 0; k < nsettings; k++) {
-        cfg.settings[k] = zm_speed_default_setting(s);
-        cfg.settings[k].value *= frac[k];
-    }
+    zm_engine_setting base = zm_speed_default_setting(s);
+    zm_leg_reduced_settings(&base, cfg.settings); /* the first nsettings of them */
     cfg.nsettings = nsettings;
     zm_leg_evaluator *ev = NULL;
     zm_error err = {0};

@@ -53,12 +53,8 @@ static void check_model_ex(const char *shipfile, const char *cond, zm_engine_set
     cr_assert_eq(zm_ship_find_condition(s, cond, &ci, &err), ZM_OK);
     zm_response *m = NULL, *all[5] = {NULL};
     if (in_set > 0) {
-        const double frac[] = {1, 0.8, 0.6, 0.45, 0.3};
-        zm_engine_setting sets[5];
-        for (int k = 0; k < 5; k++) {
-            sets[k] = set;
-            sets[k].value *= frac[k];
-        }
+        zm_engine_setting sets[ZM_MAX_SETTINGS];
+        cr_assert_eq(zm_leg_reduced_settings(&set, sets), 5);
         cr_assert_eq(zm_response_build_set(s, ci, sets, 5, all, &err), ZM_OK, "%s", err.msg);
         m = all[in_set - 1];
         set = sets[in_set - 1];

@@ -183,13 +183,8 @@ Test(route, minimum_fuel_meets_the_deadline, .timeout = 120)
     cfg.ship = s;
     cfg.forecast = fc;
     cfg.substep_m = 10 * NM;
-    cfg.settings[0] = zm_speed_default_setting(s);
-    const double frac[] = {1.0, 0.8, 0.6, 0.45, 0.3};
-    for (int k = 0; k < 5; k++) {
-        cfg.settings[k] = cfg.settings[0];
-        cfg.settings[k].value = zm_speed_default_setting(s).value * frac[k];
-    }
-    cfg.nsettings = 5;
+    zm_engine_setting base = zm_speed_default_setting(s);
+    cfg.nsettings = zm_leg_reduced_settings(&base, cfg.settings);
     zm_leg_evaluator *ev = NULL;
     zm_error err = {0};
     cr_assert_eq(zm_leg_evaluator_create(&cfg, &ev, &err), ZM_OK, "%s", err.msg);
@@ -302,12 +297,8 @@ Test(route, pareto_front_is_non_dominated, .timeout = 120)
     cfg.ship = s;
     cfg.forecast = fc;
     cfg.substep_m = 10 * NM;
-    const double frac[] = {1.0, 0.8, 0.6, 0.45, 0.3};
-    for (int k = 0; k < 5; k++) {
-        cfg.settings[k] = zm_speed_default_setting(s);
-        cfg.settings[k].value *= frac[k];
-    }
-    cfg.nsettings = 5;
+    zm_engine_setting base = zm_speed_default_setting(s);
+    cfg.nsettings = zm_leg_reduced_settings(&base, cfg.settings);
     zm_leg_evaluator *ev = NULL;
     zm_error err = {0};
     cr_assert_eq(zm_leg_evaluator_create(&cfg, &ev, &err), ZM_OK, "%s", err.msg);

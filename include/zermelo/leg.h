@@ -62,6 +62,12 @@ typedef struct zm_leg_config {
                                        own levels still applied) */
 } zm_leg_config;
 
+/* The settings of voluntary speed reduction, fastest first: base and the
+ * same mode at 80, 60, 45 and 30 % of its value (what `zermelo route` and
+ * the audit offer the leg evaluator); a constant-SFOC setting alone (a lower
+ * SFOC value is no lower power). Writes them to out, returns their count. */
+int zm_leg_reduced_settings(const zm_engine_setting *base, zm_engine_setting out[ZM_MAX_SETTINGS]);
+
 typedef struct zm_leg_evaluator zm_leg_evaluator;
 
 /* Builds the response models of every setting (about a second each).

@@ -519,13 +519,9 @@ static int route_main(int argc, char **argv, int compare)
         return EXIT_USAGE;
     }
     /* Voluntary speed reduction: the same mode at lower values. */
-    if (cfg.settings[0].mode != ZM_MODE_SFOC) {
-        const double frac[] = {0.8, 0.6, 0.45, 0.3};
-        for (int k = 0; k < 4; k++) {
-            cfg.settings[cfg.nsettings] = cfg.settings[0];
-            cfg.settings[cfg.nsettings].value *= frac[k];
-            cfg.nsettings++;
-        }
+    {
+        zm_engine_setting base = cfg.settings[0];
+        cfg.nsettings = zm_leg_reduced_settings(&base, cfg.settings);
     }
     cfg.seakeeping = !cli_get(o, n, "no-seakeeping")->count;
     if (cli_get(o, n, "criteria")->value) {

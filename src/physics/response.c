@@ -388,13 +388,15 @@ typedef struct shared_waves {
     int *refs;
 } shared_waves;
 
+/* u_calm_mps > 0: the setting's calm-water speed, already solved for. */
 static int build_one(const zm_ship *ship, int condition, const zm_engine_setting *setting,
-                     const shared_waves *sw, zm_response **out, zm_error *err);
+                     double u_calm_mps, const shared_waves *sw, zm_response **out,
+                     zm_error *err);
 
 int zm_response_build(const zm_ship *ship, int condition, const zm_engine_setting *setting,
                       zm_response **out, zm_error *err)
 {
-    return build_one(ship, condition, setting, NULL, out, err);
+    return build_one(ship, condition, setting, 0, NULL, out, err);
 }
 
 /* Calm-water speed of a setting, by the full solver. */
@@ -408,7 +410,8 @@ static int calm_speed(const zm_ship *ship, int condition, const zm_engine_settin
     q.engine = *setting;
     zm_speed_result r;
     int rc = zm_speed_solve(&q, &r, err);
-    *u = r.stw_mps;
+    if (!rc)
+        *u = r.stw_mps;
     return rc;
 }
 
@@ -428,12 +431,12 @@ int zm_response_build_set(const zm_ship *ship, int condition, const zm_engine_se
                                 "a constant speed");
     /* The shared speed axis: every setting's range (0.25-1.12 x its calm
      * speed) at no coarser a step than a model of its own would have. */
-    double lo = INFINITY, hi = 0, du = INFINITY;
+    double lo = INFINITY, hi = 0, du = INFINITY, ucalm[64];
     for (int s = 0; s < n; s++) {
-        double u;
-        int rc = calm_speed(ship, condition, &settings[s], &u, err);
+        int rc = calm_speed(ship, condition, &settings[s], &ucalm[s], err);
         if (rc)
             return rc;
+        double u = ucalm[s];
         lo = fmin(lo, U_LO_FRAC * u);
         hi = fmax(hi, U_HI_FRAC * u);
         du = fmin(du, (U_HI_FRAC - U_LO_FRAC) * u / (NU - 1));
@@ -456,7 +459,7 @@ int zm_response_build_set(const zm_ship *ship, int condition, const zm_engine_se
 #pragma omp parallel for schedule(dynamic, 1)
     for (int s = 0; s < n; s++) {
         zm_error_clear(&errs[s]);
-        rcs[s] = build_one(ship, condition, &settings[s], &sw, &out[s], &errs[s]);
+        rcs[s] = build_one(ship, condition, &settings[s], ucalm[s], &sw, &out[s], &errs[s]);
     }
     for (int s = 0; s < n; s++)
         *sw.refs += out[s] != NULL;
@@ -478,7 +481,8 @@ int zm_response_build_set(const zm_ship *ship, int condition, const zm_engine_se
 }
 
 static int build_one(const zm_ship *ship, int condition, const zm_engine_setting *setting,
-                     const shared_waves *sw, zm_response **out, zm_error *err)
+                     double u_calm_mps, const shared_waves *sw, zm_response **out,
+                     zm_error *err)
 {
     *out = NULL;
     if (setting->mode == ZM_MODE_SPEED)
@@ -501,18 +505,12 @@ static int build_one(const zm_ship *ship, int condition, const zm_engine_setting
     m->wind_factor = zm_wind_height_factor(10.0, wh);
 
     /* Calm speed from the full solver. */
-    zm_speed_request q;
-    memset(&q, 0, sizeof q);
-    q.ship = ship;
-    q.condition = condition;
-    q.engine = *setting;
-    zm_speed_result r;
-    int rc = zm_speed_solve(&q, &r, err);
+    int rc = u_calm_mps > 0 ? ZM_OK : calm_speed(ship, condition, setting, &u_calm_mps, err);
     if (rc) {
         zm_response_destroy(m);
         return rc;
     }
-    m->u_calm = r.stw_mps;
+    m->u_calm = u_calm_mps;
     m->u_lo = U_LO_FRAC * m->u_calm;
     m->u_hi = U_HI_FRAC * m->u_calm;
 

@@ -321,14 +321,9 @@ static int hindsight(const zm_audit_config *cfg, const zm_track *t, zm_audit_rep
     lc.coast_distance_m = cfg->coast_distance_m;
     lc.substep_m = cfg->substep_m > 0 ? cfg->substep_m : 10 * NM_M;
     lc.seakeeping = cfg->seakeeping;
-    /* as zermelo route: the setting and 80, 60, 45, 30 % of it, for
-     * voluntary speed reduction and for the minimum-fuel choice */
-    const double frac[] = {1, 0.8, 0.6, 0.45, 0.3};
-    for (int k = 0; k < 5; k++) {
-        lc.settings[k] = h->setting;
-        lc.settings[k].value *= frac[k];
-    }
-    lc.nsettings = 5;
+    /* as zermelo route: voluntary speed reduction and the minimum-fuel
+     * choice */
+    lc.nsettings = zm_leg_reduced_settings(&h->setting, lc.settings);
     zm_leg_evaluator *ev = NULL;
     int rc = zm_leg_evaluator_create(&lc, &ev, err);
     if (rc)

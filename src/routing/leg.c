@@ -41,6 +41,17 @@ const char *zm_block_name(zm_block b)
     return "unknown";
 }
 
+int zm_leg_reduced_settings(const zm_engine_setting *base, zm_engine_setting out[ZM_MAX_SETTINGS])
+{
+    static const double frac[] = {1.0, 0.8, 0.6, 0.45, 0.3};
+    int n = base->mode == ZM_MODE_SFOC ? 1 : (int)(sizeof frac / sizeof frac[0]);
+    for (int k = 0; k < n; k++) {
+        out[k] = *base;
+        out[k].value *= frac[k];
+    }
+    return n;
+}
+
 int zm_leg_evaluator_create(const zm_leg_config *cfg, zm_leg_evaluator **out, zm_error *err)
 {
     *out = NULL;
