@@ -83,10 +83,11 @@ static inline double fast_atan2(double y, double x)
     double mx = ax > ay ? ax : ay, mn = ax > ay ? ay : ax;
     if (mx == 0)
         return 0;
-    double a = mn / mx, a2 = a * a;
-    /* atan(a), |a| <= 1: odd minimax polynomial (max error ~1e-6 rad) */
-    double r = a * (0.99997726 + a2 * (-0.33262347 + a2 * (0.19354346 +
-                   a2 * (-0.11643287 + a2 * (0.05265332 + a2 * -0.01172120)))));
+    double a = mn / mx, a2 = a * a, a4 = a2 * a2, a8 = a4 * a4;
+    /* atan(a), |a| <= 1: odd minimax polynomial (max error ~1e-6 rad), in
+     * Estrin's scheme (the evaluation's critical path runs through it) */
+    double r = a * ((0.99997726 - 0.33262347 * a2) + a4 * (0.19354346 - 0.11643287 * a2) +
+                    a8 * (0.05265332 - 0.01172120 * a2));
     if (ay > ax)
         r = M_PI_2 - r;
     if (x < 0)
@@ -94,22 +95,35 @@ static inline double fast_atan2(double y, double x)
     return y < 0 ? -r : r;
 }
 
-/* atan2 to about 1e-13 rad, for the course over ground (eval_track
- * compares courses to 1e-7 rad): octant reduction, then two halvings of the
- * angle, atan a = 2 atan(a / (1 + sqrt(1 + a^2))), leave |t| <= tan(pi/16),
- * where the Taylor series to t^15 is off by under t^17/17 = 7e-14. */
+/* atan(k/8), k = 0..8 */
+static const double ATAN_EIGHTHS[9] = {0,
+                                       0.12435499454676144,
+                                       0.24497866312686414,
+                                       0.35877067027057225,
+                                       0.46364760900080609,
+                                       0.55859931534356244,
+                                       0.64350110879328437,
+                                       0.71882999962162453,
+                                       0.78539816339744828};
+
+/* atan2 to about 1e-14 rad, for the course over ground (eval_track
+ * compares courses to 1e-7 rad): octant reduction to a = mn/mx in [0, 1],
+ * then atan a = atan c + atan t with c = k/8 the eighth nearest a (found by
+ * comparisons, so that one division remains) and t = (a - c)/(1 + a c) =
+ * (mn - c mx)/(mx + c mn), |t| <= 1/16, where the series to t^9 is off by
+ * under t^11/11 = 5e-15. */
 static inline double acc_atan2(double y, double x)
 {
     double ax = fabs(x), ay = fabs(y);
     double mx = ax > ay ? ax : ay, mn = ax > ay ? ay : ax;
     if (mx == 0)
         return 0;
-    double a = mn / mx;
-    a = a / (1 + sqrt(1 + a * a));
-    a = a / (1 + sqrt(1 + a * a));
-    double a2 = a * a;
-    double r = 4 * a * (1 + a2 * (-1.0 / 3 + a2 * (1.0 / 5 + a2 * (-1.0 / 7 + a2 * (1.0 / 9 +
-               a2 * (-1.0 / 11 + a2 * (1.0 / 13 + a2 * (-1.0 / 15))))))));
+    int k = (mn > 0.0625 * mx) + (mn > 0.1875 * mx) + (mn > 0.3125 * mx) + (mn > 0.4375 * mx) +
+            (mn > 0.5625 * mx) + (mn > 0.6875 * mx) + (mn > 0.8125 * mx) + (mn > 0.9375 * mx);
+    double c = 0.125 * k;
+    double t = (mn - c * mx) / (mx + c * mn), t2 = t * t, t4 = t2 * t2;
+    double r = ATAN_EIGHTHS[k] + t * ((1 - t2 * (1.0 / 3)) + t4 * ((1.0 / 5 - t2 * (1.0 / 7)) +
+                                                                   t4 * (1.0 / 9)));
     if (ay > ax)
         r = M_PI_2 - r;
     if (x < 0)
@@ -121,9 +135,9 @@ static inline double acc_atan2(double y, double x)
  * lateral table, where the truncation error is below 2e-9. */
 static inline void small_sincos(double b, double *s, double *c)
 {
-    double b2 = b * b;
-    *c = 1 + b2 * (-0.5 + b2 * (1.0 / 24 + b2 * (-1.0 / 720 + b2 * (1.0 / 40320))));
-    *s = b * (1 + b2 * (-1.0 / 6 + b2 * (1.0 / 120 + b2 * (-1.0 / 5040))));
+    double b2 = b * b, b4 = b2 * b2; /* Estrin's scheme: a shorter critical path */
+    *c = (1 - 0.5 * b2) + b4 * ((1.0 / 24 - b2 * (1.0 / 720)) + b4 * (1.0 / 40320));
+    *s = b * ((1 - b2 * (1.0 / 6)) + b4 * (1.0 / 120 - b2 * (1.0 / 5040)));
 }
 
 /* The sea in earth axes, the same for every heading (eval_track iterates
