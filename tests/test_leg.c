@@ -131,3 +131,83 @@ Test(leg, unsettled_pieces_blocked_only_by_the_planner, .timeout = 120)
     zm_forecast_destroy(fc);
     zm_ship_destroy(s);
 }
+
+/* A leg's geometry computed once (zm_leg_geometry_init) and sailed at
+ * several settings and departure times, as the router does, gives the
+ * results of zm_leg_evaluate_bounded bit for bit: legs of 1 to 90 pieces
+ * (beyond ZM_LEG_GEOMETRY_PIECES the midpoints are computed as sailed),
+ * with and without a bound that gives some of them up part-way. */
+Test(leg, geometry_sails_like_the_leg, .timeout = 120)
+{
+    zm_ship *s = load_ship("bulker-185.ship");
+    zm_forecast *fc = storm();
+    zm_leg_config cfg;
+    memset(&cfg, 0, sizeof cfg);
+    cfg.ship = s;
+    cfg.forecast = fc;
+    cfg.nsettings = 2;
+    cfg.settings[0] = cfg.settings[1] = zm_speed_default_setting(s);
+    cfg.settings[1].value *= 0.7;
+    cfg.substep_m = 10 * NM;
+    cfg.block_unsettled = 1;
+    zm_leg_evaluator *ev;
+    zm_error err = {0};
+    cr_assert_eq(zm_leg_evaluator_create(&cfg, &ev, &err), ZM_OK, "%s", err.msg);
+    const double lengths_nm[] = {3, 8, 45, 300, 645, 900};
+    int n = 0, blocked = 0, given_up = 0, long_legs = 0;
+    for (int li = 0; li < 6; li++)
+        for (double lon = -70; lon < 0; lon += 17.5)
+            for (int az = 0; az < 360; az += 45) {
+                double lat = 48, lat2, lon2;
+                cr_assert_eq(zm_geo_direct(lat, lon, az * DEG, lengths_nm[li] * NM, &lat2, &lon2,
+                                           NULL, NULL),
+                             ZM_OK);
+                zm_leg_geometry g;
+                cr_assert_eq(zm_leg_geometry_init(ev, lat, lon, lat2, lon2, &g, &err), ZM_OK, "%s",
+                             err.msg);
+                long_legs += g.npieces > ZM_LEG_GEOMETRY_PIECES;
+                for (int set = 0; set < 2; set++)
+                    for (int dt = 0; dt < 2; dt++)
+                        for (int b = 0; b < 2; b++) {
+                            double t = 1767225600.0 + dt * 9 * 3600;
+                            /* a bound at about the calm-water fuel of a third of the leg */
+                            zm_leg_bound bound = {0.05, 0.4 * lengths_nm[li] * NM / 7.0, 8.0};
+                            zm_leg_result r1, r2;
+                            cr_assert_eq(zm_leg_evaluate_bounded(ev, lat, lon, lat2, lon2, t, set,
+                                                                 0, b ? &bound : NULL, &r1, &err),
+                                         ZM_OK, "%s", err.msg);
+                            cr_assert_eq(zm_leg_evaluate_geometry(ev, &g, t, set, 0,
+                                                                  b ? &bound : NULL, &r2, &err),
+                                         ZM_OK, "%s", err.msg);
+                            n++;
+                            blocked += r1.block != ZM_BLOCK_NONE;
+                            given_up += r1.given_up;
+                            cr_assert_eq(r1.block, r2.block);
+                            cr_assert_eq(r1.given_up, r2.given_up);
+                            cr_assert_eq(r1.solver_fallbacks, r2.solver_fallbacks);
+                            cr_assert_eq(r1.block_time_s, r2.block_time_s);
+                            cr_assert_eq(r1.block_lat_deg, r2.block_lat_deg);
+                            cr_assert_eq(r1.block_lon_deg, r2.block_lon_deg);
+                            const zm_leg *a = &r1.leg, *c = &r2.leg;
+                            cr_assert_eq(a->t_end_s, c->t_end_s, "%g nm from %g E", lengths_nm[li],
+                                         lon);
+                            cr_assert_eq(a->fuel_kg, c->fuel_kg);
+                            cr_assert_eq(a->distance_m, c->distance_m);
+                            cr_assert_eq(a->cog_rad, c->cog_rad);
+                            cr_assert_eq(a->stw_mps, c->stw_mps);
+                            cr_assert_eq(a->power_w, c->power_w);
+                            cr_assert_eq(a->heading_rad, c->heading_rad);
+                            cr_assert_eq(a->hs_m, c->hs_m);
+                            cr_assert_eq(a->wind_speed_mps, c->wind_speed_mps);
+                            cr_assert_str_eq(a->safety_detail, c->safety_detail);
+                        }
+            }
+    cr_log_info("%d legs sailed both ways (%d blocked, %d given up at their bound, %d geometries "
+                "beyond %d pieces)",
+                n, blocked, given_up, long_legs, ZM_LEG_GEOMETRY_PIECES);
+    cr_assert_gt(long_legs, 0);
+    cr_assert_gt(given_up, 0);
+    zm_leg_evaluator_destroy(ev);
+    zm_forecast_destroy(fc);
+    zm_ship_destroy(s);
+}

@@ -25,23 +25,23 @@ extern "C" {
 /* Why a leg is blocked. */
 typedef enum zm_block {
     ZM_BLOCK_NONE = 0,
-    ZM_BLOCK_LAND,          /* the geodesic touches land or comes too near the coast */
-    ZM_BLOCK_DEPTH,         /* shallower than draught + under-keel clearance */
-    ZM_BLOCK_OUTSIDE,       /* outside the forecast in time or space */
-    ZM_BLOCK_NO_DATA,       /* the forecast has no data there (ice, coast) */
-    ZM_BLOCK_HS,            /* Hs above the operator's limit */
-    ZM_BLOCK_WIND,          /* wind above the operator's limit */
-    ZM_BLOCK_NO_HEADWAY,    /* the ship cannot make way on this course */
-    ZM_BLOCK_STEERING,      /* holding the course needs drift or rudder beyond their limits */
-    ZM_BLOCK_SLOW,          /* the ship would make less than a quarter of its calm-water speed
-                               at this setting: hove-to weather, not a leg to plan */
-    ZM_BLOCK_MODEL,         /* outside the response model's tables, and the full solver was
-                               not to be asked (zm_leg_evaluate_ex, ZM_LEG_MODEL_ONLY) */
-    ZM_BLOCK_UNSETTLED,     /* no settled balance for the course on the response model's
-                               tables, at the track's heading or along it (see
-                               zm_leg_config.block_unsettled): a course the ship can barely
-                               hold, if at all */
-    ZM_BLOCK_SEAKEEPING     /* a seakeeping criterion beyond its limit (kept last) */
+    ZM_BLOCK_LAND,       /* the geodesic touches land or comes too near the coast */
+    ZM_BLOCK_DEPTH,      /* shallower than draught + under-keel clearance */
+    ZM_BLOCK_OUTSIDE,    /* outside the forecast in time or space */
+    ZM_BLOCK_NO_DATA,    /* the forecast has no data there (ice, coast) */
+    ZM_BLOCK_HS,         /* Hs above the operator's limit */
+    ZM_BLOCK_WIND,       /* wind above the operator's limit */
+    ZM_BLOCK_NO_HEADWAY, /* the ship cannot make way on this course */
+    ZM_BLOCK_STEERING,   /* holding the course needs drift or rudder beyond their limits */
+    ZM_BLOCK_SLOW,       /* the ship would make less than a quarter of its calm-water speed
+                            at this setting: hove-to weather, not a leg to plan */
+    ZM_BLOCK_MODEL,      /* outside the response model's tables, and the full solver was
+                            not to be asked (zm_leg_evaluate_ex, ZM_LEG_MODEL_ONLY) */
+    ZM_BLOCK_UNSETTLED,  /* no settled balance for the course on the response model's
+                            tables, at the track's heading or along it (see
+                            zm_leg_config.block_unsettled): a course the ship can barely
+                            hold, if at all */
+    ZM_BLOCK_SEAKEEPING  /* a seakeeping criterion beyond its limit (kept last) */
 } zm_block;
 
 const char *zm_block_name(zm_block b);
@@ -50,34 +50,33 @@ typedef struct zm_leg_config {
     const zm_ship *ship;
     int condition;
     const zm_forecast *forecast;
-    const zm_landmask *land;        /* NULL: no land check */
-    double coast_distance_m;        /* safety distance from the coast */
-    const zm_bathymetry *bathymetry;/* NULL: no depth check */
-    double ukc_m;                   /* under-keel clearance */
-    int nsettings;                  /* engine settings, highest first */
+    const zm_landmask *land;         /* NULL: no land check */
+    double coast_distance_m;         /* safety distance from the coast */
+    const zm_bathymetry *bathymetry; /* NULL: no depth check */
+    double ukc_m;                    /* under-keel clearance */
+    int nsettings;                   /* engine settings, highest first */
     zm_engine_setting settings[ZM_MAX_SETTINGS];
-    double max_hs_m;                /* operator limits; <= 0: none */
+    double max_hs_m; /* operator limits; <= 0: none */
     double max_wind_mps;
-    double substep_m;               /* longest piece evaluated with one weather sample (> 0) */
-    int seakeeping;                 /* 1: block pieces where a criterion of the ship's set is
-                                       beyond its limit, mark warnings (fast seakeeping tables) */
-    int criteria_set;               /* 0: the set of the ship file's [seakeeping] section;
-                                       1 + a zm_criteria_set: that set instead (the ship's
-                                       own levels still applied) */
-    int block_unsettled;            /* 1: a piece whose course the response model cannot
-                                       settle is blocked (ZM_BLOCK_UNSETTLED) instead of
-                                       asked of the full solver (milliseconds each), which
-                                       on the demo voyage finds no steady state, or one
-                                       beyond the rudder, for 94 % of them (leg.c): what
-                                       the route planner uses. 0: the full solver decides
-                                       (the audit, which must sail the legs it is given) */
+    double substep_m;    /* longest piece evaluated with one weather sample (> 0) */
+    int seakeeping;      /* 1: block pieces where a criterion of the ship's set is
+                            beyond its limit, mark warnings (fast seakeeping tables) */
+    int criteria_set;    /* 0: the set of the ship file's [seakeeping] section;
+                            1 + a zm_criteria_set: that set instead (the ship's
+                            own levels still applied) */
+    int block_unsettled; /* 1: a piece whose course the response model cannot
+                            settle is blocked (ZM_BLOCK_UNSETTLED) instead of
+                            asked of the full solver (milliseconds each), which
+                            on the demo voyage finds no steady state, or one
+                            beyond the rudder, for 94 % of them (leg.c): what
+                            the route planner uses. 0: the full solver decides
+                            (the audit, which must sail the legs it is given) */
     /* Builds the settings' response models (NULL: zm_response_build_set);
      * the command line passes one that reads and writes its file cache
      * (zermelo/response_cache.h), which the library layers below it do not
      * know. Same contract as zm_response_build_set; user is passed on. */
     int (*build_models)(void *user, const zm_ship *ship, int condition,
-                        const zm_engine_setting *settings, int n, zm_response **out,
-                        zm_error *err);
+                        const zm_engine_setting *settings, int n, zm_response **out, zm_error *err);
     void *build_models_user;
 } zm_leg_config;
 
@@ -94,7 +93,6 @@ typedef struct zm_leg_evaluator zm_leg_evaluator;
  * The config's pointers must outlive the evaluator. */
 int zm_leg_evaluator_create(const zm_leg_config *cfg, zm_leg_evaluator **out, zm_error *err);
 void zm_leg_evaluator_destroy(zm_leg_evaluator *ev);
-
 
 /* Accessors: the number of settings, the ship, and an upper bound of the
  * speed over ground any leg can reach (1.15 x the fastest setting's calm
@@ -133,9 +131,9 @@ typedef struct zm_leg_result {
  * good the piece's course (heading with crab angle), and its time and fuel
  * are summed. Returns ZM_OK (also when blocked: see res->block) or an error
  * of the underlying solver. Thread-safe for distinct results. */
-int zm_leg_evaluate(const zm_leg_evaluator *ev, double lat1_deg, double lon1_deg,
-                    double lat2_deg, double lon2_deg, double t_depart_s, int setting,
-                    zm_leg_result *res, zm_error *err);
+int zm_leg_evaluate(const zm_leg_evaluator *ev, double lat1_deg, double lon1_deg, double lat2_deg,
+                    double lon2_deg, double t_depart_s, int setting, zm_leg_result *res,
+                    zm_error *err);
 
 /* Flags of zm_leg_evaluate_ex. ZM_LEG_MODEL_ONLY: where the response model
  * is outside its tables the piece is blocked (ZM_BLOCK_MODEL) instead of
@@ -144,16 +142,16 @@ int zm_leg_evaluate(const zm_leg_evaluator *ev, double lat1_deg, double lon1_deg
 enum { ZM_LEG_MODEL_ONLY = 1 };
 
 int zm_leg_evaluate_ex(const zm_leg_evaluator *ev, double lat1_deg, double lon1_deg,
-                       double lat2_deg, double lon2_deg, double t_depart_s, int setting,
-                       int flags, zm_leg_result *res, zm_error *err);
+                       double lat2_deg, double lon2_deg, double t_depart_s, int setting, int flags,
+                       zm_leg_result *res, zm_error *err);
 
 /* A bound on what a leg may cost the caller: fuel + lambda x time
  * (lambda_kg_per_s < 0: time alone) [kg, or s]. */
 typedef struct zm_leg_bound {
     double lambda_kg_per_s;
-    double max_cost;     /* the leg is given up once a lower bound of its cost reaches this */
-    double max_sog_mps;  /* bound of the speed over ground on the rest of the leg (<= 0: none;
-                            then the rest counts as free) */
+    double max_cost;    /* the leg is given up once a lower bound of its cost reaches this */
+    double max_sog_mps; /* bound of the speed over ground on the rest of the leg (<= 0: none;
+                           then the rest counts as free) */
 } zm_leg_bound;
 
 /* zm_leg_evaluate_ex with a bound (NULL: none): after each piece, if the
@@ -164,6 +162,37 @@ int zm_leg_evaluate_bounded(const zm_leg_evaluator *ev, double lat1_deg, double 
                             double lat2_deg, double lon2_deg, double t_depart_s, int setting,
                             int flags, const zm_leg_bound *bound, zm_leg_result *res,
                             zm_error *err);
+
+/* The geometry of a leg, the same at every setting and departure time: its
+ * geodesic, the coastline's and bathymetry's verdicts on it, and the
+ * midpoints and courses of its pieces (those of zm_leg_evaluate). A search
+ * that sails one edge at several settings, or again after waiting, computes
+ * it once (geodesics and the land check cost as much as the ship's
+ * response there). */
+#define ZM_LEG_GEOMETRY_PIECES 64
+typedef struct zm_leg_geometry {
+    double lat1_deg, lon1_deg, lat2_deg, lon2_deg;
+    double distance_m, cog_rad; /* the geodesic's length and initial course */
+    int npieces;
+    double piece_m;
+    zm_block block; /* ZM_BLOCK_LAND, ZM_BLOCK_DEPTH or ZM_BLOCK_NONE */
+    double block_lat_deg, block_lon_deg;
+    int nmid; /* midpoints held below: npieces, or 0 beyond ZM_LEG_GEOMETRY_PIECES (then
+                 computed as the leg is sailed) */
+    double mid_lat_deg[ZM_LEG_GEOMETRY_PIECES], mid_lon_deg[ZM_LEG_GEOMETRY_PIECES],
+        mid_cog_rad[ZM_LEG_GEOMETRY_PIECES];
+} zm_leg_geometry;
+
+/* Fills g for the leg from (lat1, lon1) to (lat2, lon2) with ev's coastline,
+ * bathymetry and piece length. Returns ZM_OK or a geodesic's error. */
+int zm_leg_geometry_init(const zm_leg_evaluator *ev, double lat1_deg, double lon1_deg,
+                         double lat2_deg, double lon2_deg, zm_leg_geometry *g, zm_error *err);
+
+/* zm_leg_evaluate_bounded on a geometry from zm_leg_geometry_init with the
+ * same evaluator: the same result, bit for bit. */
+int zm_leg_evaluate_geometry(const zm_leg_evaluator *ev, const zm_leg_geometry *g,
+                             double t_depart_s, int setting, int flags, const zm_leg_bound *bound,
+                             zm_leg_result *res, zm_error *err);
 
 #ifdef __cplusplus
 }

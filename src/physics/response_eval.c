@@ -63,15 +63,35 @@ static inline void fast_sincos(double x, double *s, double *c)
     const double PIO2_HI = 1.57079632673412561417e+00, PIO2_LO = 6.07710050650619224932e-11;
     double k = (x * M_2_PI + shift) - shift;
     double r = (x - k * PIO2_HI) - k * PIO2_LO, r2 = r * r;
-    double sr = r + r * r2 * (-1.0 / 6 + r2 * (1.0 / 120 + r2 * (-1.0 / 5040 + r2 * (1.0 / 362880 +
-                r2 * (-1.0 / 39916800 + r2 * (1.0 / 6227020800.0))))));
-    double cr = 1 + r2 * (-0.5 + r2 * (1.0 / 24 + r2 * (-1.0 / 720 + r2 * (1.0 / 40320 +
-                r2 * (-1.0 / 3628800 + r2 * (1.0 / 479001600.0 + r2 * (-1.0 / 87178291200.0)))))));
+    double sr =
+        r + r * r2 *
+                (-1.0 / 6 +
+                 r2 * (1.0 / 120 + r2 * (-1.0 / 5040 +
+                                         r2 * (1.0 / 362880 + r2 * (-1.0 / 39916800 +
+                                                                    r2 * (1.0 / 6227020800.0))))));
+    double cr =
+        1 + r2 * (-0.5 + r2 * (1.0 / 24 + r2 * (-1.0 / 720 +
+                                                r2 * (1.0 / 40320 +
+                                                      r2 * (-1.0 / 3628800 +
+                                                            r2 * (1.0 / 479001600.0 +
+                                                                  r2 * (-1.0 / 87178291200.0)))))));
     switch ((int)k & 3) {
-    case 0: *s = sr; *c = cr; break;
-    case 1: *s = cr; *c = -sr; break;
-    case 2: *s = -sr; *c = -cr; break;
-    default: *s = -cr; *c = sr; break;
+    case 0:
+        *s = sr;
+        *c = cr;
+        break;
+    case 1:
+        *s = cr;
+        *c = -sr;
+        break;
+    case 2:
+        *s = -sr;
+        *c = -cr;
+        break;
+    default:
+        *s = -cr;
+        *c = sr;
+        break;
     }
 }
 
@@ -122,8 +142,8 @@ static inline double acc_atan2(double y, double x)
             (mn > 0.5625 * mx) + (mn > 0.6875 * mx) + (mn > 0.8125 * mx) + (mn > 0.9375 * mx);
     double c = 0.125 * k;
     double t = (mn - c * mx) / (mx + c * mn), t2 = t * t, t4 = t2 * t2;
-    double r = ATAN_EIGHTHS[k] + t * ((1 - t2 * (1.0 / 3)) + t4 * ((1.0 / 5 - t2 * (1.0 / 7)) +
-                                                                   t4 * (1.0 / 9)));
+    double r = ATAN_EIGHTHS[k] +
+               t * ((1 - t2 * (1.0 / 3)) + t4 * ((1.0 / 5 - t2 * (1.0 / 7)) + t4 * (1.0 / 9)));
     if (ay > ax)
         r = M_PI_2 - r;
     if (x < 0)
@@ -156,7 +176,7 @@ typedef struct evalctx {
     const zm_response *m;
     double hs2, sgn_wave;
     const double *wave0; /* wave node (t_i, m_i) at the lowest speed */
-    double ww[4];        /* bilinear weights of the corners (t, m), (t, m+1), (t+1, m), (t+1, m+1) */
+    double ww[4]; /* bilinear weights of the corners (t, m), (t, m+1), (t+1, m), (t+1, m+1) */
     /* the wave loads at the speed nodes w_ui, w_ui + 1 of the last call (scaled
      * by Hs^2 and the side), -1 before the first */
     int w_ui;
@@ -180,8 +200,7 @@ static void sea_setup(const zm_response *m, const zm_sea_state *sea, seactx *c)
     c->hs2 = sea->hs_m * sea->hs_m;
     c->period_outside = 0;
     double t1 = sea->t1_s < T1_MIN && sea->hs_m <= SHORT_WAVE_HS_M ? T1_MIN : sea->t1_s;
-    c->t_i = locate(t1, T1_MIN, m->inv_t, NT, &c->t_w,
-                    c->hs2 > 0 ? &c->period_outside : &dummy);
+    c->t_i = locate(t1, T1_MIN, m->inv_t, NT, &c->t_w, c->hs2 > 0 ? &c->period_outside : &dummy);
     double sw, cw;
     fast_sincos(sea->wind_from_rad, &sw, &cw);
     c->air_e = -sea->wind_speed_mps * sw * m->wind_factor;
@@ -237,8 +256,7 @@ static inline void wave_at(evalctx *e, double U, double f[3], double df[3], int 
 #undef BLEND
         e->w_ui = ui;
     }
-    double d0 = e->w_hi[0] - e->w_lo[0], d1 = e->w_hi[1] - e->w_lo[1],
-           d2 = e->w_hi[2] - e->w_lo[2];
+    double d0 = e->w_hi[0] - e->w_lo[0], d1 = e->w_hi[1] - e->w_lo[1], d2 = e->w_hi[2] - e->w_lo[2];
     f[0] = e->w_lo[0] + uw * d0;
     f[1] = e->w_lo[1] + uw * d1;
     f[2] = e->w_lo[2] + uw * d2;
@@ -292,7 +310,7 @@ static inline void lag_weights(double t, double inv_dx, double w[3], double dw[3
 typedef struct latpt {
     size_t base; /* node (ui, yi, ni) */
     double uw, wy[3], wn[3], dwy[3], dwn[3];
-    double s; /* -1 where the loads were mirrored to a >= 0 */
+    double s;        /* -1 where the loads were mirrored to a >= 0 */
     double M[4];     /* the map (Y', N') -> (a, b) at U */
     double a_u, b_u; /* d(a, b)/dU at fixed Y', N' (before mirroring) */
     int code;        /* the stencil's regimes (bits 0, 1) or ZM_OUTSIDE_* bits */
@@ -300,8 +318,8 @@ typedef struct latpt {
 } latpt;
 
 /* Locates (U, Y', N') in the lateral table. */
-static inline void lateral_locate(const zm_response *m, double U, double yp, double np,
-                                  latpt *l, int *outside)
+static inline void lateral_locate(const zm_response *m, double U, double yp, double np, latpt *l,
+                                  int *outside)
 {
     int o = 0;
     int ui = locate(U, m->u_lo, m->inv_l, NIU, &l->uw, &o);
@@ -386,9 +404,9 @@ static inline void lateral_values(const zm_response *m, const latpt *l, int g, d
  * over its 18 nodes. */
 /* 9-node sum of the value at p (a node of the stencil) with weights
  * wy x wn over (a, b) */
-#define SUM9(wy0, wy1, wy2, w0, w1, w2, p)                                                      \
-    ((wy0) * DOT3(w0, w1, w2, p) + (wy1) * DOT3(w0, w1, w2, (p) + LAT_SY) +                     \
-     (wy2) * DOT3(w0, w1, w2, (p) + 2 * LAT_SY))
+#define SUM9(wy0, wy1, wy2, w0, w1, w2, p)                                                         \
+    ((wy0)*DOT3(w0, w1, w2, p) + (wy1)*DOT3(w0, w1, w2, (p) + LAT_SY) +                            \
+     (wy2)*DOT3(w0, w1, w2, (p) + 2 * LAT_SY))
 
 static void lat_final(const zm_response *m, const latpt *l, int g, double v[3], double *beta_y,
                       double *beta_n, double *beta_u_extra)
@@ -420,7 +438,7 @@ static void lat_final(const zm_response *m, const latpt *l, int g, double v[3], 
 typedef struct state {
     double resid, slope, beta;
     double a, a_slope; /* calm surge A(U) and dA/dU, parts of resid and slope */
-    double r_beta; /* dR/d(beta_in) [N/rad]: the drift's effect through the relative wind */
+    double r_beta;     /* dR/d(beta_in) [N/rad]: the drift's effect through the relative wind */
     double beta_u;     /* partial d(beta)/dU at fixed loads */
     double yp_u, np_u; /* dY'/dU, dN'/dU */
     double yp_b, np_b; /* dY'/dbeta_in, dN'/dbeta_in */
@@ -428,7 +446,6 @@ typedef struct state {
     int g;       /* the binding engine regime */
     int outside; /* ZM_OUTSIDE_SPEED, _LATERAL, _LIMIT_ONSET at this U */
 } state;
-
 
 /* Surge residual R(U) (net surge force [N]) with drift beta for the
  * relative wind, dR/dU [N s/m] and dR/dbeta: derivatives of the
@@ -594,7 +611,7 @@ static int solve(evalctx *e, double U0, double beta0, double heading_rad, int qu
     const zm_response *m = e->m;
     double U = U0 < m->u_lo ? m->u_lo : U0 > m->u_hi ? m->u_hi : U0, beta = beta0, Unext = U;
     double blo = m->u_lo, bhi = m->u_hi; /* R(blo) > 0 > R(bhi) once have_lo, have_hi */
-    double Uprev = NAN, es_prev = 0;      /* previous U and external-load slope */
+    double Uprev = NAN, es_prev = 0;     /* previous U and external-load slope */
     double db_end = 0;
     int have_lo = 0, have_hi = 0, converged = 0, pinned = 0;
     state s;

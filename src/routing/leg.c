@@ -19,7 +19,7 @@ struct zm_leg_evaluator {
     double idle_fuel_kg_s;  /* lowest setting in calm water: hove-to, waiting out weather */
     zm_seakeeping_config sk_cfg;
     zm_criteria criteria;
-    zm_sk_table *sk;  /* NULL when seakeeping is off */
+    zm_sk_table *sk; /* NULL when seakeeping is off */
 };
 
 const char *zm_block_name(zm_block b)
@@ -83,8 +83,8 @@ int zm_leg_evaluator_create(const zm_leg_config *cfg, zm_leg_evaluator **out, zm
     int rc = cfg->build_models
                  ? cfg->build_models(cfg->build_models_user, cfg->ship, cfg->condition,
                                      cfg->settings, cfg->nsettings, ev->model, err)
-                 : zm_response_build_set(cfg->ship, cfg->condition, cfg->settings,
-                                         cfg->nsettings, ev->model, err);
+                 : zm_response_build_set(cfg->ship, cfg->condition, cfg->settings, cfg->nsettings,
+                                         ev->model, err);
     if (rc) {
         zm_leg_evaluator_destroy(ev);
         return rc;
@@ -137,11 +137,20 @@ const zm_leg_config *zm_leg_evaluator_config(const zm_leg_evaluator *ev)
     return &ev->cfg;
 }
 
-int zm_leg_evaluator_nsettings(const zm_leg_evaluator *ev) { return ev->cfg.nsettings; }
+int zm_leg_evaluator_nsettings(const zm_leg_evaluator *ev)
+{
+    return ev->cfg.nsettings;
+}
 
-double zm_leg_evaluator_idle_fuel_rate(const zm_leg_evaluator *ev) { return ev->idle_fuel_kg_s; }
+double zm_leg_evaluator_idle_fuel_rate(const zm_leg_evaluator *ev)
+{
+    return ev->idle_fuel_kg_s;
+}
 
-const zm_ship *zm_leg_evaluator_ship(const zm_leg_evaluator *ev) { return ev->cfg.ship; }
+const zm_ship *zm_leg_evaluator_ship(const zm_leg_evaluator *ev)
+{
+    return ev->cfg.ship;
+}
 
 const zm_landmask *zm_leg_evaluator_land(const zm_leg_evaluator *ev, double *coast_distance_m)
 {
@@ -203,8 +212,8 @@ static int crab_fixed_point(const zm_response *m, const zm_sea_state *sea, doubl
 /* The ship on one piece: sea state there and then, and the attainable
  * state making good `track`. */
 static int sail_piece(const zm_leg_evaluator *ev, int setting, const zm_sea_state *sea,
-                      double track, int flags, zm_response_point *p, int *fallback,
-                      zm_block *why, zm_error *err)
+                      double track, int flags, zm_response_point *p, int *fallback, zm_block *why,
+                      zm_error *err)
 {
     *why = ZM_BLOCK_NONE;
     zm_response_eval_track(ev->model[setting], sea, track, p);
@@ -252,7 +261,8 @@ static int sail_piece(const zm_leg_evaluator *ev, int setting, const zm_sea_stat
         !(p->outside & (ZM_OUTSIDE_PERIOD | ZM_OUTSIDE_SPEED))) {
         zm_response_point h;
         zm_response_eval(ev->model[setting], sea, track, &h);
-        if (h.status == ZM_RESPONSE_OUTSIDE && (h.outside & (ZM_OUTSIDE_NOCONV | ZM_OUTSIDE_LATERAL))) {
+        if (h.status == ZM_RESPONSE_OUTSIDE &&
+            (h.outside & (ZM_OUTSIDE_NOCONV | ZM_OUTSIDE_LATERAL))) {
             *why = (h.outside & ZM_OUTSIDE_LATERAL) ? ZM_BLOCK_STEERING : ZM_BLOCK_UNSETTLED;
             return ZM_OK;
         }
@@ -318,68 +328,130 @@ static int sail_piece(const zm_leg_evaluator *ev, int setting, const zm_sea_stat
     return ZM_OK;
 }
 
-int zm_leg_evaluate(const zm_leg_evaluator *ev, double lat1, double lon1, double lat2,
-                    double lon2, double t_depart_s, int setting, zm_leg_result *res,
-                    zm_error *err)
+int zm_leg_evaluate(const zm_leg_evaluator *ev, double lat1, double lon1, double lat2, double lon2,
+                    double t_depart_s, int setting, zm_leg_result *res, zm_error *err)
 {
     return zm_leg_evaluate_ex(ev, lat1, lon1, lat2, lon2, t_depart_s, setting, 0, res, err);
 }
 
 int zm_leg_evaluate_ex(const zm_leg_evaluator *ev, double lat1, double lon1, double lat2,
-                       double lon2, double t_depart_s, int setting, int flags,
-                       zm_leg_result *res, zm_error *err)
+                       double lon2, double t_depart_s, int setting, int flags, zm_leg_result *res,
+                       zm_error *err)
 {
     return zm_leg_evaluate_bounded(ev, lat1, lon1, lat2, lon2, t_depart_s, setting, flags, NULL,
                                    res, err);
+}
+
+int zm_leg_geometry_init(const zm_leg_evaluator *ev, double lat1, double lon1, double lat2,
+                         double lon2, zm_leg_geometry *g, zm_error *err)
+{
+    const zm_leg_config *cfg = &ev->cfg;
+    g->lat1_deg = lat1;
+    g->lon1_deg = lon1;
+    g->lat2_deg = lat2;
+    g->lon2_deg = lon2;
+    g->block = ZM_BLOCK_NONE;
+    g->block_lat_deg = g->block_lon_deg = 0;
+    g->npieces = g->nmid = 0;
+    double dist, azi1, azi2;
+    int rc = zm_geo_inverse(lat1, lon1, lat2, lon2, &dist, &azi1, &azi2, err);
+    if (rc)
+        return rc;
+    g->distance_m = dist;
+    g->cog_rad = azi1;
+    if (cfg->land) {
+        double bl, bo;
+        zm_geo_status s =
+            zm_landmask_segment(cfg->land, lat1, lon1, lat2, lon2, cfg->coast_distance_m, &bl, &bo);
+        if (s != ZM_GEO_WATER) {
+            g->block = ZM_BLOCK_LAND;
+            g->block_lat_deg = bl;
+            g->block_lon_deg = bo;
+            return ZM_OK;
+        }
+    }
+    if (cfg->bathymetry) {
+        double bl, bo;
+        zm_geo_status s = zm_bathymetry_segment(cfg->bathymetry, lat1, lon1, lat2, lon2,
+                                                ev->draught_m, cfg->ukc_m, &bl, &bo);
+        /* beyond the user's bathymetry grid the depth is unknown, not shallow */
+        if (s != ZM_GEO_WATER && s != ZM_GEO_OUTSIDE) {
+            g->block = ZM_BLOCK_DEPTH;
+            g->block_lat_deg = bl;
+            g->block_lon_deg = bo;
+            return ZM_OK;
+        }
+    }
+    int n = (int)ceil(dist / cfg->substep_m);
+    if (n < 1)
+        n = 1;
+    g->npieces = n;
+    g->piece_m = dist / n;
+    if (n <= ZM_LEG_GEOMETRY_PIECES) {
+        for (int k = 0; k < n; k++)
+            if ((rc = zm_geo_direct(lat1, lon1, azi1, (k + 0.5) * g->piece_m, &g->mid_lat_deg[k],
+                                    &g->mid_lon_deg[k], &g->mid_cog_rad[k], err)))
+                return rc;
+        g->nmid = n;
+    }
+    return ZM_OK;
 }
 
 int zm_leg_evaluate_bounded(const zm_leg_evaluator *ev, double lat1, double lon1, double lat2,
                             double lon2, double t_depart_s, int setting, int flags,
                             const zm_leg_bound *bound, zm_leg_result *res, zm_error *err)
 {
+    const zm_leg_config *cfg = &ev->cfg;
+    if (setting < 0 || setting >= cfg->nsettings) {
+        memset(res, 0, sizeof *res);
+        return zm_error_set(err, ZM_EINVAL, "engine setting %d out of range 0-%d", setting,
+                            cfg->nsettings - 1);
+    }
+    zm_leg_geometry g;
+    int rc = zm_leg_geometry_init(ev, lat1, lon1, lat2, lon2, &g, err);
+    if (rc) {
+        memset(res, 0, sizeof *res);
+        return rc;
+    }
+    return zm_leg_evaluate_geometry(ev, &g, t_depart_s, setting, flags, bound, res, err);
+}
+
+int zm_leg_evaluate_geometry(const zm_leg_evaluator *ev, const zm_leg_geometry *g,
+                             double t_depart_s, int setting, int flags, const zm_leg_bound *bound,
+                             zm_leg_result *res, zm_error *err)
+{
     memset(res, 0, sizeof *res);
     const zm_leg_config *cfg = &ev->cfg;
     if (setting < 0 || setting >= cfg->nsettings)
         return zm_error_set(err, ZM_EINVAL, "engine setting %d out of range 0-%d", setting,
                             cfg->nsettings - 1);
+    const double lat1 = g->lat1_deg, lon1 = g->lon1_deg;
     zm_leg *leg = &res->leg;
     leg->lat_start_deg = lat1;
     leg->lon_start_deg = lon1;
-    leg->lat_end_deg = lat2;
-    leg->lon_end_deg = lon2;
+    leg->lat_end_deg = g->lat2_deg;
+    leg->lon_end_deg = g->lon2_deg;
     leg->t_start_s = leg->t_end_s = t_depart_s;
-    double dist, azi1, azi2;
-    int rc = zm_geo_inverse(lat1, lon1, lat2, lon2, &dist, &azi1, &azi2, err);
-    if (rc)
-        return rc;
+    const double dist = g->distance_m, azi1 = g->cog_rad;
     leg->distance_m = dist;
     leg->cog_rad = azi1;
-    if (cfg->land) {
-        double bl, bo;
-        zm_geo_status g =
-            zm_landmask_segment(cfg->land, lat1, lon1, lat2, lon2, cfg->coast_distance_m, &bl, &bo);
-        if (g != ZM_GEO_WATER)
-            return blocked(res, ZM_BLOCK_LAND, bl, bo, t_depart_s);
-    }
-    if (cfg->bathymetry) {
-        double bl, bo;
-        zm_geo_status g = zm_bathymetry_segment(cfg->bathymetry, lat1, lon1, lat2, lon2,
-                                                ev->draught_m, cfg->ukc_m, &bl, &bo);
-        /* beyond the user's bathymetry grid the depth is unknown, not shallow */
-        if (g != ZM_GEO_WATER && g != ZM_GEO_OUTSIDE)
-            return blocked(res, ZM_BLOCK_DEPTH, bl, bo, t_depart_s);
-    }
-    int n = (int)ceil(dist / cfg->substep_m);
-    if (n < 1)
-        n = 1;
-    double piece = dist / n, t = t_depart_s;
+    if (g->block != ZM_BLOCK_NONE)
+        return blocked(res, g->block, g->block_lat_deg, g->block_lon_deg, t_depart_s);
+    int n = g->npieces, rc;
+    double piece = g->piece_m, t = t_depart_s;
     double sog_guess = zm_response_calm_speed(ev->model[setting]);
     double stw_time = 0, power_time = 0, rev_time = 0;
     double hx = 0, hy = 0, max_wind = -1;
     for (int k = 0; k < n; k++) {
         double latm, lonm, azim;
-        if ((rc = zm_geo_direct(lat1, lon1, azi1, (k + 0.5) * piece, &latm, &lonm, &azim, err)))
+        if (k < g->nmid) {
+            latm = g->mid_lat_deg[k];
+            lonm = g->mid_lon_deg[k];
+            azim = g->mid_cog_rad[k];
+        } else if ((rc = zm_geo_direct(lat1, lon1, azi1, (k + 0.5) * piece, &latm, &lonm, &azim,
+                                       err))) {
             return rc;
+        }
         double tm = t + 0.5 * piece / fmax(sog_guess, 0.5);
         zm_sample smp;
         zm_forecast_sample(cfg->forecast, tm, latm, lonm, &smp);
@@ -450,8 +522,8 @@ int zm_leg_evaluate_bounded(const zm_leg_evaluator *ev, double lat1, double lon1
         if (bound && k + 1 < n) {
             double rest = bound->max_sog_mps > 0 ? (n - k - 1) * piece / bound->max_sog_mps : 0;
             double tb = t - t_depart_s + rest;
-            double lb = bound->lambda_kg_per_s >= 0 ? leg->fuel_kg + bound->lambda_kg_per_s * tb
-                                                    : tb;
+            double lb =
+                bound->lambda_kg_per_s >= 0 ? leg->fuel_kg + bound->lambda_kg_per_s * tb : tb;
             if (lb >= bound->max_cost) {
                 res->given_up = 1;
                 leg->t_end_s = t;

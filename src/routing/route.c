@@ -19,9 +19,13 @@
 typedef struct edge_tls {
     zm_block_stats bs; /* what blocked its edges */
     long fallbacks;
-    double max_sog_mps; /* fastest edge seen (A* bound check) */
+    double max_sog_mps;         /* fastest edge seen (A* bound check) */
     int higher_weather_blocked; /* the edge's higher settings were all blocked by weather */
     long given_up;              /* lower settings stopped at the edge's bound (max_cost) */
+    /* the last edge's geometry: the search asks for each edge's settings
+     * one after another in one thread (route_search.c eval_cand) */
+    int have_geo;
+    zm_leg_geometry geo;
     char pad[64];
 } edge_tls;
 
@@ -40,7 +44,6 @@ typedef struct edge_ctx {
     edge_tls tls[ZM_SEARCH_MAX_THREADS];
 } edge_ctx;
 
-
 /* Waiting out weather: where a leg is blocked by weather at every setting
  * it may take, the ship waits at the leg's start (hove-to, burning the
  * evaluator's idle fuel rate) in steps of wait->step_s, up to wait->max_s,
@@ -48,13 +51,12 @@ typedef struct edge_ctx {
  * each time: s_lo..s_hi, fastest first. r is the leg sailed (r->leg.t_start_s
  * after the wait), *wait_s the wait; when nothing gets through r is the
  * blocked leg at the first time. Without delay only s_lo0..s_hi are tried
- * (the caller knows the others are blocked then), with flags0. One function for the search and for the
- * legs it reports, so that the two agree. */
+ * (the caller knows the others are blocked then), with flags0. One function for the search and for
+ * the legs it reports, so that the two agree. */
 static int judge_leg(const zm_leg_evaluator *ev, const wait_policy *w, int flags0,
-                     const zm_leg_bound *bound, const zm_leg_bound *wait_bound, double lat1,
-                     double lon1, double lat2, double lon2, double t, int s_lo0, int s_lo,
-                     int s_hi, zm_leg_result *r, int *setting, double *wait_s, long *fallbacks,
-                     zm_error *err)
+                     const zm_leg_bound *bound, const zm_leg_bound *wait_bound,
+                     const zm_leg_geometry *g, double t, int s_lo0, int s_lo, int s_hi,
+                     zm_leg_result *r, int *setting, double *wait_s, long *fallbacks, zm_error *err)
 {
     zm_leg_result first;
     *wait_s = 0;
@@ -66,15 +68,9 @@ static int judge_leg(const zm_leg_evaluator *ev, const wait_policy *w, int flags
          * the leg at the bound of the speed over ground, no fuel) reaches
          * the search's budget cannot improve the end node; longer ones
          * neither (exact). */
-        if (k > 0 && wait_bound && isfinite(wait_bound->max_cost) &&
-            wait_bound->max_sog_mps > 0) {
-            if (travel_s < 0) {
-                double s12;
-                zm_error ge = {0};
-                travel_s = zm_geo_inverse(lat1, lon1, lat2, lon2, &s12, NULL, NULL, &ge) == ZM_OK
-                               ? s12 / wait_bound->max_sog_mps
-                               : 0;
-            }
+        if (k > 0 && wait_bound && isfinite(wait_bound->max_cost) && wait_bound->max_sog_mps > 0) {
+            if (travel_s < 0)
+                travel_s = g->distance_m / wait_bound->max_sog_mps;
             double lam = wait_bound->lambda_kg_per_s;
             double lb = lam >= 0 ? zm_leg_evaluator_idle_fuel_rate(ev) * d + lam * (d + travel_s)
                                  : d + travel_s;
@@ -87,9 +83,8 @@ static int judge_leg(const zm_leg_evaluator *ev, const wait_policy *w, int flags
              * heavy weather that made the ship wait the full solver would be
              * asked for thousands of pieces; where the model's tables end
              * the ship keeps waiting (conservative) */
-            int rc = zm_leg_evaluate_bounded(ev, lat1, lon1, lat2, lon2, t + d, s,
-                                             k ? ZM_LEG_MODEL_ONLY : flags0, k ? NULL : bound,
-                                             r, err);
+            int rc = zm_leg_evaluate_geometry(ev, g, t + d, s, k ? ZM_LEG_MODEL_ONLY : flags0,
+                                              k ? NULL : bound, r, err);
             if (rc)
                 return rc;
             *fallbacks += r->solver_fallbacks;
@@ -152,9 +147,18 @@ static int grid_edge(void *ctx, int thread, int from, int to, double t_dep, int 
      * setting found on the edge (route_search.c sets max_cost) */
     zm_leg_bound bound = {c->lambda, out->max_cost, c->max_sog_mps};
     zm_leg_bound wait_bound = {c->lambda, out->budget, c->max_sog_mps};
+    zm_leg_geometry *geo = &tl->geo;
+    if (!(tl->have_geo && geo->lat1_deg == la1 && geo->lon1_deg == lo1 && geo->lat2_deg == la2 &&
+          geo->lon2_deg == lo2)) {
+        tl->have_geo = 0;
+        int rc = zm_leg_geometry_init(c->ev, la1, lo1, la2, lo2, geo, &err);
+        if (rc)
+            return rc;
+        tl->have_geo = 1;
+    }
     int rc = judge_leg(c->ev, &none, setting_flags(c->first_feasible, setting),
-                       isfinite(out->max_cost) ? &bound : NULL, NULL, la1, lo1, la2, lo2, t_dep,
-                       setting, setting, setting, &r, &used, &wait, &tl->fallbacks, &err);
+                       isfinite(out->max_cost) ? &bound : NULL, NULL, geo, t_dep, setting, setting,
+                       setting, &r, &used, &wait, &tl->fallbacks, &err);
     if (!rc && r.given_up) {
         tl->higher_weather_blocked = 0;
         tl->given_up++;
@@ -165,10 +169,9 @@ static int grid_edge(void *ctx, int thread, int from, int to, double t_dep, int 
     }
     if (!rc && last && tl->higher_weather_blocked && r.block != ZM_BLOCK_NONE &&
         zm_block_is_weather(r.block) && c->wait.max_s > 0)
-        rc = judge_leg(c->ev, &c->wait, setting_flags(c->first_feasible, setting), NULL,
-                       &wait_bound, la1, lo1,
-                       la2, lo2, t_dep, setting, 0, setting, &r, &used, &wait, &tl->fallbacks,
-                       &err);
+        rc =
+            judge_leg(c->ev, &c->wait, setting_flags(c->first_feasible, setting), NULL, &wait_bound,
+                      geo, t_dep, setting, 0, setting, &r, &used, &wait, &tl->fallbacks, &err);
     if (rc)
         return rc;
     tl->higher_weather_blocked &= r.block != ZM_BLOCK_NONE && zm_block_is_weather(r.block);
@@ -204,19 +207,19 @@ static int append_leg(const zm_leg_evaluator *ev, const wait_policy *w, int casc
     long fb = 0;
     wait_policy none = {0, 0};
     int s0 = first_setting > nominal ? first_setting : nominal;
-    if ((rc = zm_leg_evaluate(ev, lat1, lon1, lat2, lon2, t, nominal, &top, err)))
+    zm_leg_geometry g;
+    if ((rc = zm_leg_geometry_init(ev, lat1, lon1, lat2, lon2, &g, err)) ||
+        (rc = zm_leg_evaluate_geometry(ev, &g, t, nominal, 0, NULL, &top, err)))
         return rc;
     /* without waiting first */
-    rc = judge_leg(ev, &none, setting_flags(cascade, s0), NULL, NULL, lat1, lon1, lat2, lon2, t,
-                   s0, s0,
+    rc = judge_leg(ev, &none, setting_flags(cascade, s0), NULL, NULL, &g, t, s0, s0,
                    cascade ? ns - 1 : s0, &r, &used, &wait, &fb, err);
     /* the search waits only where its lowest setting is blocked by weather
      * (after every higher one was): then all settings again, fastest first */
     if (!rc && r.block != ZM_BLOCK_NONE && zm_block_is_weather(r.block) && w && w->max_s > 0 &&
         (cascade || s0 == ns - 1))
-        rc = judge_leg(ev, w, setting_flags(cascade, ns - 1), NULL, NULL, lat1, lon1, lat2, lon2,
-                       t, ns - 1,
-                       nominal, ns - 1, &r, &used, &wait, &fb, err);
+        rc = judge_leg(ev, w, setting_flags(cascade, ns - 1), NULL, NULL, &g, t, ns - 1, nominal,
+                       ns - 1, &r, &used, &wait, &fb, err);
     if (rc)
         return rc;
     if (r.block != ZM_BLOCK_NONE) {
@@ -227,13 +230,12 @@ static int append_leg(const zm_leg_evaluator *ev, const wait_policy *w, int casc
             r = top;
         char p0[40], when[32];
         zm_format_utc_minute(when, sizeof when, r.block_time_s);
-        return zm_error_set(err, ZM_ENOTATTAINABLE, "%s%s%s at %s at %s%s",
-                            zm_block_name(r.block),
-                            r.block == ZM_BLOCK_SEAKEEPING && r.leg.safety_detail[0] ? ": " : "",
-                            r.block == ZM_BLOCK_SEAKEEPING ? r.leg.safety_detail : "",
-                            zm_format_position(p0, sizeof p0, r.block_lat_deg, r.block_lon_deg), when,
-                            w && w->max_s > 0 && zm_block_is_weather(r.block) ? ", and waiting does not help"
-                                                                  : "");
+        return zm_error_set(
+            err, ZM_ENOTATTAINABLE, "%s%s%s at %s at %s%s", zm_block_name(r.block),
+            r.block == ZM_BLOCK_SEAKEEPING && r.leg.safety_detail[0] ? ": " : "",
+            r.block == ZM_BLOCK_SEAKEEPING ? r.leg.safety_detail : "",
+            zm_format_position(p0, sizeof p0, r.block_lat_deg, r.block_lon_deg), when,
+            w && w->max_s > 0 && zm_block_is_weather(r.block) ? ", and waiting does not help" : "");
     }
     zm_leg *legs = realloc(v->legs, (size_t)(v->nlegs + 1) * sizeof *legs);
     if (!legs)
@@ -246,8 +248,8 @@ static int append_leg(const zm_leg_evaluator *ev, const wait_policy *w, int casc
                           ? top.leg.safety_detail
                           : zm_block_name(top.block);
     if (wait > 0)
-        snprintf(leg->reduced_because, sizeof leg->reduced_because,
-                 "waited %.0f h: %.60s", wait / 3600, why);
+        snprintf(leg->reduced_because, sizeof leg->reduced_because, "waited %.0f h: %.60s",
+                 wait / 3600, why);
     else if (used > nominal && top.block != ZM_BLOCK_NONE)
         snprintf(leg->reduced_because, sizeof leg->reduced_because, "%.70s at the higher setting",
                  why);
@@ -363,8 +365,8 @@ static int grid_segment(const zm_route_request *q, double lambda, const zm_voyag
     /* Bounding box of the geodesic, longitudes unrolled from the start. */
     enum { NP = 65 };
     double la[NP], lo[NP];
-    int rc = zm_geo_points(q->lat_from_deg, q->lon_from_deg, q->lat_to_deg, q->lon_to_deg, NP,
-                           la, lo, err);
+    int rc = zm_geo_points(q->lat_from_deg, q->lon_from_deg, q->lat_to_deg, q->lon_to_deg, NP, la,
+                           lo, err);
     if (rc)
         return rc;
     double la0 = la[0], la1 = la[0], lo0 = lo[0], lo1 = lo[0];
@@ -472,9 +474,8 @@ static int grid_segment(const zm_route_request *q, double lambda, const zm_voyag
     }
     free(mask);
     if (rc == ZM_ENOTATTAINABLE)
-        return zm_block_stats_message(&bs, "",
-                                      "no route reaches the destination within the search grid",
-                                      err);
+        return zm_block_stats_message(
+            &bs, "", "no route reaches the destination within the search grid", err);
     if (rc)
         return rc;
     for (int k = 0; k + 1 < sr.nnodes && !rc; k++)
@@ -572,8 +573,7 @@ static void keep_best_baseline(const zm_route_request *q, double eta_s, zm_voyag
     }
 }
 
-int zm_route_min_time(const zm_route_request *q, zm_voyage *v, zm_route_stats *stats,
-                      zm_error *err)
+int zm_route_min_time(const zm_route_request *q, zm_voyage *v, zm_route_stats *stats, zm_error *err)
 {
     struct timespec t0;
     clock_gettime(CLOCK_MONOTONIC, &t0);
@@ -669,16 +669,16 @@ static int lambda_upper(const zm_route_request *q, double eta_s, zm_voyage *best
  * before the deadline, when the bracket is within 1 % of its upper end, or
  * after max_iter searches. */
 static int lambda_refine(const zm_route_request *q, double eta_s, double duration_s,
-                         zm_voyage *best, lambda_bracket *br, int max_iter,
-                         zm_route_stats *stats, zm_error *err)
+                         zm_voyage *best, lambda_bracket *br, int max_iter, zm_route_stats *stats,
+                         zm_error *err)
 {
     /* aimed at the middle of the accepted window before the deadline */
     double aim_s = eta_s - 0.5 * FUEL_SLACK_FRAC * duration_s;
     double f_lo = isfinite(br->t_lo) ? br->t_lo - aim_s : (double)NAN;
     double f_hi = br->t_hi == br->t_hi ? br->t_hi - aim_s : (double)NAN;
     double prev = NAN, t_prev = NAN; /* the upper end before the last, while lo is unknown */
-    double step = 0.01;               /* relative step down from hi on a plateau */
-    int kept = 0;                     /* +1: lo kept at the last step, -1: hi */
+    double step = 0.01;              /* relative step down from hi on a plateau */
+    int kept = 0;                    /* +1: lo kept at the last step, -1: hi */
     for (int k = 0; k < max_iter; k++) {
         if (eta_s - best->t_arrive_s <= FUEL_SLACK_FRAC * duration_s ||
             br->hi - br->lo <= 1e-2 * br->hi)
@@ -756,9 +756,9 @@ static double lambda_estimate(double fuel_kg, double t_s, double duration_s)
  * a bracket upwards; if it meets the deadline, downwards (towards 0, the
  * least fuel at any speed, tried where the weights met fall below a
  * quarter of lam_est); then refined. */
-static int lambda_search(const zm_route_request *q, double eta_s, double duration_s,
-                         double lam_est, zm_voyage *best, lambda_bracket *br, int max_iter,
-                         zm_route_stats *stats, zm_error *err)
+static int lambda_search(const zm_route_request *q, double eta_s, double duration_s, double lam_est,
+                         zm_voyage *best, lambda_bracket *br, int max_iter, zm_route_stats *stats,
+                         zm_error *err)
 {
     double t;
     int late, met, rc = try_lambda(q, lam_est, eta_s, best, &t, &late, stats, err);
@@ -802,8 +802,8 @@ static int lambda_search(const zm_route_request *q, double eta_s, double duratio
  * grid is finer than that, then the grid asked for) from the last level's
  * upper end with at most six more searches (three to bracket, three to
  * refine), within a corridor of the last level's route. */
-int zm_route_min_fuel(const zm_route_request *q, double eta_s, zm_voyage *v,
-                      zm_route_stats *stats, zm_error *err)
+int zm_route_min_fuel(const zm_route_request *q, double eta_s, zm_voyage *v, zm_route_stats *stats,
+                      zm_error *err)
 {
     struct timespec t0;
     clock_gettime(CLOCK_MONOTONIC, &t0);
@@ -945,8 +945,7 @@ int zm_route_pareto(const zm_route_request *q, int npoints, zm_voyage **out, int
     *out = NULL;
     *nout = 0;
     if (npoints < 2 || npoints > 64)
-        return zm_error_set(err, ZM_EINVAL, "the Pareto front takes 2-64 points, got %d",
-                            npoints);
+        return zm_error_set(err, ZM_EINVAL, "the Pareto front takes 2-64 points, got %d", npoints);
     zm_voyage *v = calloc((size_t)npoints + 1, sizeof *v);
     if (!v)
         return zm_error_set(err, ZM_ENOMEM, "Pareto front: out of memory");
@@ -1036,8 +1035,8 @@ int zm_route_polyline(const zm_leg_evaluator *ev, const double *lat, const doubl
         double plat = lat[k], plon = lon[k];
         for (int j = 1; j <= m && !rc; j++) {
             double qlat = lat[k + 1], qlon = lon[k + 1], az;
-            if (j < m && (rc = zm_geo_direct(lat[k], lon[k], a1, s * j / m, &qlat, &qlon, &az,
-                                             err)))
+            if (j < m &&
+                (rc = zm_geo_direct(lat[k], lon[k], a1, s * j / m, &qlat, &qlon, &az, err)))
                 break;
             rc = append_leg(ev, &w, 1, plat, plon, qlat, qlon, t, setting, setting, v, err);
             if (rc == ZM_ENOTATTAINABLE) {
@@ -1062,8 +1061,8 @@ int zm_route_polyline(const zm_leg_evaluator *ev, const double *lat, const doubl
 }
 
 int zm_route_great_circle(const zm_leg_evaluator *ev, double lat1, double lon1, double lat2,
-                          double lon2, double t_depart_s, int setting, double leg_m,
-                          zm_voyage *v, zm_error *err)
+                          double lon2, double t_depart_s, int setting, double leg_m, zm_voyage *v,
+                          zm_error *err)
 {
     const double lat[2] = {lat1, lat2}, lon[2] = {lon1, lon2};
     return zm_route_polyline(ev, lat, lon, 2, t_depart_s, setting, leg_m, 0, "great circle", v,
@@ -1116,8 +1115,8 @@ static int sea_path(const zm_landmask *land, double coast_m, const double *wl, c
         int turns = np - nw;
         char name[96];
         if (turns > 0)
-            snprintf(name, sizeof name, "great circle (clear of land, %d turning point%s)",
-                     turns, turns == 1 ? "" : "s");
+            snprintf(name, sizeof name, "great circle (clear of land, %d turning point%s)", turns,
+                     turns == 1 ? "" : "s");
         else
             snprintf(name, sizeof name, "great circle");
         snprintf(out->name, sizeof out->name, "%s", name);
@@ -1224,8 +1223,8 @@ int zm_route_baseline_sail(const zm_route_request *q, const zm_baseline_path *p,
                            zm_voyage *v, zm_error *err)
 {
     memset(v, 0, sizeof *v);
-    return zm_route_polyline(q->ev, p->lat_deg, p->lon_deg, p->n, q->t_depart_s, setting,
-                             p->leg_m, q->max_wait_s, p->name, v, err);
+    return zm_route_polyline(q->ev, p->lat_deg, p->lon_deg, p->n, q->t_depart_s, setting, p->leg_m,
+                             q->max_wait_s, p->name, v, err);
 }
 
 void zm_baseline_path_free(zm_baseline_path *p)
