@@ -12,6 +12,8 @@
 
 #include "zermelo/geography.h"
 
+#include "../src/geography/landmask_internal.h"
+
 #define PI 3.14159265358979323846
 #define DEG (PI / 180.0)
 #define DATA ZM_SOURCE_DIR "/../shared/data/"
@@ -51,13 +53,12 @@ Test(geo_geodesic, karney_table5_inverse)
  * geodesic.h round trips to ~1e-9 deg / 1e-6 m (Karney 2013, sec. 9). */
 Test(geo_geodesic, round_trip)
 {
-    const double p[][4] = {{51.0, 1.5, 50.95, 1.85},      {40.6, -73.8, 51.6, -0.5},
-                           {10.0, 170.0, 12.0, -170.0},  {-33.9, 18.4, 35.9, -5.6},
-                           {89.5, 0.0, 88.0, 120.0},     {0.0, 0.0, 0.0, 90.0}};
+    const double p[][4] = {{51.0, 1.5, 50.95, 1.85},    {40.6, -73.8, 51.6, -0.5},
+                           {10.0, 170.0, 12.0, -170.0}, {-33.9, 18.4, 35.9, -5.6},
+                           {89.5, 0.0, 88.0, 120.0},    {0.0, 0.0, 0.0, 90.0}};
     for (size_t k = 0; k < sizeof p / sizeof p[0]; k++) {
         double s, a1, a2, la, lo, az, sb;
-        cr_assert_eq(zm_geo_inverse(p[k][0], p[k][1], p[k][2], p[k][3], &s, &a1, &a2, NULL),
-                     ZM_OK);
+        cr_assert_eq(zm_geo_inverse(p[k][0], p[k][1], p[k][2], p[k][3], &s, &a1, &a2, NULL), ZM_OK);
         cr_assert_eq(zm_geo_direct(p[k][0], p[k][1], a1, s, &la, &lo, &az, NULL), ZM_OK);
         double dlon = fmod(lo - p[k][3] + 540.0, 360.0) - 180.0;
         cr_assert(fabs(la - p[k][2]) < 1e-9 && fabs(dlon) < 1e-9, "pair %zu: %.12f %.12f", k, la,
@@ -107,8 +108,7 @@ Test(geo_geodesic, bad_input)
 
 /* ---- Land mask ---------------------------------------------------------- */
 
-static zm_landmask *mask(double lat0, double lat1, double lon0, double lon1, double cell,
-                         char res)
+static zm_landmask *mask(double lat0, double lat1, double lon0, double lon1, double cell, char res)
 {
     if (access(GSHHG_L, R_OK) != 0 || (res == 'h' && access(GSHHG_H, R_OK) != 0))
         cr_skip_test("GSHHG not installed in %s (Debian gmt-gshhg-low/-high)",
@@ -147,8 +147,7 @@ static void check_places(const zm_landmask *m, const place *p, size_t n)
         int lev = zm_landmask_level(m, p[k].lat, p[k].lon);
         cr_assert_eq(lev, p[k].level, "%s (%g, %g): level %d, expected %d", p[k].name, p[k].lat,
                      p[k].lon, lev, p[k].level);
-        cr_assert_eq(zm_landmask_is_water(m, p[k].lat, p[k].lon), p[k].level == 0, "%s",
-                     p[k].name);
+        cr_assert_eq(zm_landmask_is_water(m, p[k].lat, p[k].lon), p[k].level == 0, "%s", p[k].name);
     }
 }
 
@@ -156,12 +155,9 @@ Test(geo_landmask, dover_strait_points)
 {
     zm_landmask *m = mask(50.5, 51.5, 0.5, 2.5, 0.005, 'h');
     const place p[] = {
-        {"Strait of Dover, mid-channel", 51.0, 1.5, 0},
-        {"Dover town", 51.13, 1.31, 1},
-        {"Calais, inland of the port", 50.93, 1.87, 1},
-        {"Canterbury", 51.28, 1.08, 1},
-        {"Boulogne hinterland", 50.70, 1.75, 1},
-        {"Channel off Dungeness", 50.80, 1.10, 0},
+        {"Strait of Dover, mid-channel", 51.0, 1.5, 0}, {"Dover town", 51.13, 1.31, 1},
+        {"Calais, inland of the port", 50.93, 1.87, 1}, {"Canterbury", 51.28, 1.08, 1},
+        {"Boulogne hinterland", 50.70, 1.75, 1},        {"Channel off Dungeness", 50.80, 1.10, 0},
     };
     check_places(m, p, sizeof p / sizeof p[0]);
     zm_landmask_destroy(m);
@@ -288,6 +284,50 @@ Test(geo_landmask, segment_walk_vs_dense_sampling)
     zm_landmask_destroy(m);
 }
 
+/* The segment query's open-water shortcut (a verdict from the first cell's
+ * coast distance, landmask.c far_from_land) gives the full walk's verdict
+ * and blocking cell on 6 000 random segments of 1 to 450 km over the North
+ * Atlantic and its coasts (0.1 deg cells, GSHHG 'l'), at safety distances
+ * of 0, 5 and 20 km; most are in open water, and some must be far enough
+ * from land for the shortcut to answer (at least a tenth of those, or the
+ * shortcut is not tested). */
+Test(geo_landmask, open_water_shortcut_gives_the_walks_verdict, .timeout = 120)
+{
+    zm_landmask *m = mask(30.0, 65.0, -82.0, 12.0, 0.1, 'l');
+    unsigned seed = 777u;
+    int water = 0, far = 0, n = 0;
+    const double safety[3] = {0.0, 5000.0, 20000.0};
+    for (int k = 0; k < 2000; k++) {
+        double r[4];
+        for (int q = 0; q < 4; q++) {
+            seed = seed * 1103515245u + 12345u;
+            r[q] = (double)((seed >> 8) & 0xffff) / 65536.0;
+        }
+        double la1 = 31.0 + 33.0 * r[0], lo1 = -81.0 + 92.0 * r[1], la2, lo2;
+        double len = 1000.0 + 449000.0 * r[2] * r[2];
+        cr_assert_eq(zm_geo_direct(la1, lo1, 360.0 * r[3], len, &la2, &lo2, NULL, NULL), ZM_OK);
+        for (int sk = 0; sk < 3; sk++) {
+            double b1 = 0, o1 = 0, b2 = 0, o2 = 0, d;
+            zm_geo_status a = zm_landmask_segment(m, la1, lo1, la2, lo2, safety[sk], &b1, &o1);
+            zm_geo_status w = zm_landmask_segment_walk(m, la1, lo1, la2, lo2, safety[sk], &b2, &o2);
+            cr_assert_eq(a, w, "(%g, %g) to (%g, %g) at %g m: %s, the walk %s", la1, lo1, la2, lo2,
+                         safety[sk], zm_geo_status_name(a), zm_geo_status_name(w));
+            if (a != ZM_GEO_WATER) {
+                cr_assert_eq(b1, b2);
+                cr_assert_eq(o1, o2);
+            }
+            n++;
+            water += a == ZM_GEO_WATER;
+            if (a == ZM_GEO_WATER && zm_landmask_coast_distance(m, la1, lo1, &d, NULL) == ZM_OK &&
+                d > 1.1 * safety[sk] + 1.3 * len + 40000.0)
+                far++;
+        }
+    }
+    cr_log_info("%d segments: %d water, %d of them far from land", n, water, far);
+    cr_assert_gt(far, water / 10, "only %d of %d water segments far from land", far, water);
+    zm_landmask_destroy(m);
+}
+
 /* Coast distance at the narrows: half the 33.3 km South Foreland - Cap
  * Gris-Nez width is 16.65 km; the midpoint must lie between 12 km (the
  * coasts converge nowhere closer) and 16.65 km plus one 0.45 km cell. */
@@ -362,8 +402,12 @@ Test(geo_landmask, cache_file)
     int fd = mkstemp(path);
     cr_assert(fd >= 0);
     close(fd);
-    zm_landmask_opts o = {.lat_min_deg = 45.0, .lat_max_deg = 52.0, .lon_min_deg = -8.0,
-                          .lon_max_deg = 3.0, .cell_deg = 0.02, .resolution = 'i',
+    zm_landmask_opts o = {.lat_min_deg = 45.0,
+                          .lat_max_deg = 52.0,
+                          .lon_min_deg = -8.0,
+                          .lon_max_deg = 3.0,
+                          .cell_deg = 0.02,
+                          .resolution = 'i',
                           .cache_path = path};
     zm_landmask *a = NULL, *b = NULL, *c = NULL;
     zm_warnings w = {0};
@@ -391,8 +435,11 @@ Test(geo_landmask, bad_options)
 {
     zm_landmask *m = NULL;
     zm_error err = {0};
-    zm_landmask_opts o = {.lat_min_deg = 50.0, .lat_max_deg = 40.0, .lon_min_deg = 0.0,
-                          .lon_max_deg = 10.0, .cell_deg = 0.1};
+    zm_landmask_opts o = {.lat_min_deg = 50.0,
+                          .lat_max_deg = 40.0,
+                          .lon_min_deg = 0.0,
+                          .lon_max_deg = 10.0,
+                          .cell_deg = 0.1};
     cr_assert_eq(zm_landmask_create(&m, &o, NULL, &err), ZM_EINVAL);
     cr_assert(strstr(err.msg, "latitude") != NULL, "%s", err.msg);
     o.lat_max_deg = 55.0;
@@ -445,8 +492,11 @@ Test(geo_landmask, auto_resolution)
     }
     if (access(ZM_GSHHG_DEFAULT_DIR "/binned_GSHHS_f.nc", R_OK) != 0 &&
         access(GSHHG_H, R_OK) == 0) {
-        zm_landmask_opts o = {.lat_min_deg = 50.9, .lat_max_deg = 51.1, .lon_min_deg = 1.3,
-                              .lon_max_deg = 1.5, .cell_deg = 0.002};
+        zm_landmask_opts o = {.lat_min_deg = 50.9,
+                              .lat_max_deg = 51.1,
+                              .lon_min_deg = 1.3,
+                              .lon_max_deg = 1.5,
+                              .cell_deg = 0.002};
         zm_landmask *m = NULL;
         zm_warnings w = {0};
         cr_assert_eq(zm_landmask_create(&m, &o, &w, NULL), ZM_OK);
@@ -599,8 +649,12 @@ Test(geo_landmask, resolutions_agree_offshore)
     zm_landmask *h = mask(30.0, 60.0, -20.0, 30.0, 0.05, 'h');
     zm_landmask *l = mask(30.0, 60.0, -20.0, 30.0, 0.05, 'l');
     zm_landmask *i = mask(30.0, 60.0, -20.0, 30.0, 0.05, 'i');
-    zm_landmask_opts o = {.lat_min_deg = 30.0, .lat_max_deg = 60.0, .lon_min_deg = -20.0,
-                          .lon_max_deg = 30.0, .cell_deg = 0.05, .resolution = 'h',
+    zm_landmask_opts o = {.lat_min_deg = 30.0,
+                          .lat_max_deg = 60.0,
+                          .lon_min_deg = -20.0,
+                          .lon_max_deg = 30.0,
+                          .cell_deg = 0.05,
+                          .resolution = 'h',
                           .shore_cells_navigable = true};
     zm_landmask *hc = NULL;
     cr_assert_eq(zm_landmask_create(&hc, &o, NULL, NULL), ZM_OK);
@@ -637,16 +691,19 @@ Test(geo_landmask, resolutions_agree_offshore)
 Test(geo_landmask, sub_cell_islands_block)
 {
     zm_landmask *m = mask(32.0, 33.5, -17.5, -16.0, 0.05, 'h');
-    zm_landmask_opts o = {.lat_min_deg = 32.0, .lat_max_deg = 33.5, .lon_min_deg = -17.5,
-                          .lon_max_deg = -16.0, .cell_deg = 0.05, .resolution = 'h',
+    zm_landmask_opts o = {.lat_min_deg = 32.0,
+                          .lat_max_deg = 33.5,
+                          .lon_min_deg = -17.5,
+                          .lon_max_deg = -16.0,
+                          .cell_deg = 0.05,
+                          .resolution = 'h',
                           .shore_cells_navigable = true};
     zm_landmask *c = NULL;
     cr_assert_eq(zm_landmask_create(&c, &o, NULL, NULL), ZM_OK);
     double bl, bo;
     cr_assert_eq(zm_landmask_segment(c, 32.30, -16.52, 32.55, -16.45, 0.0, NULL, NULL),
                  ZM_GEO_WATER);
-    cr_assert_eq(zm_landmask_segment(m, 32.30, -16.52, 32.55, -16.45, 0.0, &bl, &bo),
-                 ZM_GEO_LAND);
+    cr_assert_eq(zm_landmask_segment(m, 32.30, -16.52, 32.55, -16.45, 0.0, &bl, &bo), ZM_GEO_LAND);
     cr_assert(fabs(bl - 32.42) < 0.1 && fabs(bo - -16.47) < 0.1, "blocked at (%g, %g)", bl, bo);
     int more = 0;
     for (double la = 32.025; la < 33.5; la += 0.05)
@@ -675,15 +732,14 @@ Test(geography, rhumb_line_matches_rhumbsolve)
     for (size_t k = 0; k < sizeof c / sizeof c[0]; k++) {
         double s, a;
         zm_error e = {0};
-        cr_assert_eq(zm_rhumb_inverse(c[k][0], c[k][1], c[k][2], c[k][3], &s, &a, &e), ZM_OK,
-                     "%s", e.msg);
+        cr_assert_eq(zm_rhumb_inverse(c[k][0], c[k][1], c[k][2], c[k][3], &s, &a, &e), ZM_OK, "%s",
+                     e.msg);
         double want = c[k][4] < 0 ? c[k][4] + 360 : c[k][4];
         cr_expect(fabs(a * 180 / M_PI - want) < 1e-8, "case %zu: azimuth %.10f, want %.10f", k,
                   a * 180 / M_PI, want);
         cr_expect(fabs(s - c[k][5]) < 1e-3, "case %zu: length %.6f, want %.6f", k, s, c[k][5]);
         double g;
-        cr_assert_eq(zm_geo_inverse(c[k][0], c[k][1], c[k][2], c[k][3], &g, NULL, NULL, &e),
-                     ZM_OK);
+        cr_assert_eq(zm_geo_inverse(c[k][0], c[k][1], c[k][2], c[k][3], &g, NULL, NULL, &e), ZM_OK);
         cr_expect(s >= g - 1e-6, "the rhumb line is never shorter than the geodesic");
     }
     double la[5], lo[5];

@@ -5,6 +5,8 @@
  * SPDX-License-Identifier: MIT */
 #include "zermelo/geography.h"
 
+#include "landmask_internal.h"
+
 #include <errno.h>
 #include <geodesic.h>
 #include <math.h>
@@ -107,7 +109,8 @@ static int read_range(int nc, const char *path, const char *name, nc_type type, 
     size_t sz = type == NC_SHORT ? sizeof(short) : type == NC_INT ? sizeof(int) : 1;
     void *buf = malloc((count ? count : 1) * sz);
     if (!buf)
-        return zm_error_set(err, ZM_ENOMEM, "%s: no memory for %zu values of %s", path, count, name);
+        return zm_error_set(err, ZM_ENOMEM, "%s: no memory for %zu values of %s", path, count,
+                            name);
     if (count) {
         if (type == NC_SHORT)
             st = nc_get_vara_short(nc, id, &start, &count, buf);
@@ -189,8 +192,8 @@ static int gshhg_load(gshhg *g, const char *path, double lat_lo, double lat_hi, 
                          (size_t)g->seg0, (size_t)g->nsegs, (void **)&g->seg_info, err)) ||
         (rc = read_range(nc, path, "Id_of_first_point_in_a_segment", NC_INT, (size_t)g->seg0,
                          (size_t)g->nsegs, (void **)&g->seg_start, err)) ||
-        (rc = read_range(nc, path, "Embedded_ANT_flag", NC_BYTE, (size_t)g->seg0,
-                         (size_t)g->nsegs, (void **)&g->seg_ant, err)))
+        (rc = read_range(nc, path, "Embedded_ANT_flag", NC_BYTE, (size_t)g->seg0, (size_t)g->nsegs,
+                         (void **)&g->seg_ant, err)))
         goto fail;
     long p_lo = npt_file, p_hi = 0;
     for (int s = 0; s < g->nsegs; s++) {
@@ -240,7 +243,10 @@ static int segment_level(const gshhg *g, int s)
 
 /* Crossing the boundary of a level-L polygon moves between its inside (L)
  * and its parent (L-1): GSHHG polygons nest without intersecting. */
-static int toggle(int cur, int L) { return cur >= L ? L - 1 : L; }
+static int toggle(int cur, int L)
+{
+    return cur >= L ? L - 1 : L;
+}
 
 typedef struct xing {
     float x; /* crossing abscissa in bin units */
@@ -682,7 +688,7 @@ static bool cache_save(const zm_landmask *m, const char *path, const cache_head 
 
 /* ---- Construction ------------------------------------------------------ */
 
-static const char RES_ORDER[] = "clihf";          /* coarse to fine */
+static const char RES_ORDER[] = "clihf";              /* coarse to fine */
 static const double RES_KM[] = {25, 5, 1, 0.2, 0.04}; /* GSHHG nominal accuracy */
 
 static const char *res_package(char r)
@@ -695,7 +701,10 @@ static void gshhg_path(char *buf, size_t n, const char *dir, char r)
     snprintf(buf, n, "%s/binned_GSHHS_%c.nc", dir, r);
 }
 
-static bool readable(const char *p, struct stat *st) { return stat(p, st) == 0; }
+static bool readable(const char *p, struct stat *st)
+{
+    return stat(p, st) == 0;
+}
 
 int zm_landmask_create(zm_landmask **out, const zm_landmask_opts *o, zm_warnings *warn,
                        zm_error *err)
@@ -705,10 +714,11 @@ int zm_landmask_create(zm_landmask **out, const zm_landmask_opts *o, zm_warnings
         return zm_error_set(err, ZM_EINVAL, "land mask: out and opts must not be NULL");
     *out = NULL;
     if (!(o->lat_min_deg >= -90.0 && o->lat_max_deg <= 90.0 && o->lat_min_deg < o->lat_max_deg))
-        return zm_error_set(err, ZM_EINVAL,
-                            "land mask: latitude range must satisfy -90 <= lat_min < lat_max <= 90, "
-                            "got %g..%g",
-                            o->lat_min_deg, o->lat_max_deg);
+        return zm_error_set(
+            err, ZM_EINVAL,
+            "land mask: latitude range must satisfy -90 <= lat_min < lat_max <= 90, "
+            "got %g..%g",
+            o->lat_min_deg, o->lat_max_deg);
     double span = o->lon_max_deg - o->lon_min_deg;
     if (!isfinite(o->lon_min_deg) || !isfinite(o->lon_max_deg) || !(span > 0.0 && span <= 360.0))
         return zm_error_set(err, ZM_EINVAL,
@@ -930,8 +940,8 @@ int zm_landmask_level(const zm_landmask *m, double lat_deg, double lon_deg)
     return m->level[(size_t)i * (size_t)m->ncols + (size_t)j] & 7;
 }
 
-int zm_landmask_coast_distance(const zm_landmask *m, double lat_deg, double lon_deg,
-                               double *dist_m, zm_error *err)
+int zm_landmask_coast_distance(const zm_landmask *m, double lat_deg, double lon_deg, double *dist_m,
+                               zm_error *err)
 {
     int i, j;
     if (!m || !dist_m)
@@ -1007,9 +1017,62 @@ static zm_geo_status walk_chord(const zm_landmask *m, double X0, double Y0, doub
     return ZM_GEO_WATER;
 }
 
+/* Whether the segment from (lat1, lon1) in cell (i, j) to (lat2, lon2) is
+ * water at safety_m by the coast distance of its first cell alone: the walk
+ * (zm_landmask_segment_walk) touches only cells within R = the geodesic's
+ * length plus two cell diagonals of the first point (its chords join points
+ * of the geodesic, each within a cell of them), and the distance transform
+ * falls by at most the distance between two cells, measured in its local
+ * metric: within 3 % of the true distance over 500 km at latitudes up to
+ * 70 deg (the east-west cell size changes by cos(lat)), and never across
+ * the raster's edge or a global raster's seam, where it does not look.
+ * So where the first cell's distance exceeds 1.1 safety_m + 1.25 R plus a
+ * cell, every touched cell is farther than safety_m from land: the walk's
+ * verdict, water, without it. The length is bounded by the great circle on
+ * the mean sphere plus 1 % (the ellipsoid's geodesics differ by under
+ * 0.6 %). Most of a route search's edges lie in open water. */
+static bool far_from_land(const zm_landmask *m, int i, int j, double lat1, double lon1, double lat2,
+                          double lon2, double safety_m)
+{
+    const double deg = M_PI / 180.0;
+    if (!(fabs(lat1) <= 70.0 && fabs(lat2) <= 70.0 && safety_m >= 0.0))
+        return false;
+    double D = (double)m->coast_m[(size_t)i * (size_t)m->ncols + (size_t)j];
+    double sl = sin(0.5 * (lat2 - lat1) * deg), so = sin(0.5 * (lon2 - lon1) * deg);
+    double h = sl * sl + cos(lat1 * deg) * cos(lat2 * deg) * so * so;
+    double L = 1.01 * 2.0 * 6371008.8 * asin(sqrt(h < 1.0 ? h : 1.0));
+    if (!(L <= 500e3))
+        return false;
+    double cell = m->dy_m + m->dx_m[i];
+    double R = L + 2.0 * cell;
+    if (!(D > 1.1 * safety_m + 1.25 * R + cell))
+        return false;
+    int di = (int)ceil(R / m->dy_m) + 1;
+    if (i - di < 0 || i + di >= m->nrows)
+        return false;
+    double dx = fmin(m->dx_m[i - di], m->dx_m[i + di]);
+    int dj = (int)ceil(R / dx) + 1;
+    return j - dj >= 0 && j + dj < m->ncols;
+}
+
 zm_geo_status zm_landmask_segment(const zm_landmask *m, double lat1_deg, double lon1_deg,
                                   double lat2_deg, double lon2_deg, double safety_m,
                                   double *block_lat_deg, double *block_lon_deg)
+{
+    int i, j;
+    if (!m || !(fabs(lat1_deg) <= 90.0) || !(fabs(lat2_deg) <= 90.0) || !isfinite(lon1_deg) ||
+        !isfinite(lon2_deg) || isnan(safety_m))
+        return ZM_GEO_OUTSIDE;
+    if (!cell_of(m, lat1_deg, lon1_deg, &i, &j) &&
+        far_from_land(m, i, j, lat1_deg, lon1_deg, lat2_deg, lon2_deg, safety_m))
+        return ZM_GEO_WATER;
+    return zm_landmask_segment_walk(m, lat1_deg, lon1_deg, lat2_deg, lon2_deg, safety_m,
+                                    block_lat_deg, block_lon_deg);
+}
+
+zm_geo_status zm_landmask_segment_walk(const zm_landmask *m, double lat1_deg, double lon1_deg,
+                                       double lat2_deg, double lon2_deg, double safety_m,
+                                       double *block_lat_deg, double *block_lon_deg)
 {
     int i, j;
     if (!m || !(fabs(lat1_deg) <= 90.0) || !(fabs(lat2_deg) <= 90.0) || !isfinite(lon1_deg) ||
@@ -1039,11 +1102,11 @@ zm_geo_status zm_landmask_segment(const zm_landmask *m, double lat1_deg, double 
         double la, lo;
         if (k == n) {
             la = lat2_deg;
-            geod_genposition(&line, GEOD_LONG_UNROLL, line.s13, NULL, &lo, NULL, NULL, NULL,
-                             NULL, NULL, NULL);
+            geod_genposition(&line, GEOD_LONG_UNROLL, line.s13, NULL, &lo, NULL, NULL, NULL, NULL,
+                             NULL, NULL);
         } else {
-            geod_genposition(&line, GEOD_LONG_UNROLL, line.s13 * k / n, &la, &lo, NULL, NULL,
-                             NULL, NULL, NULL, NULL);
+            geod_genposition(&line, GEOD_LONG_UNROLL, line.s13 * k / n, &la, &lo, NULL, NULL, NULL,
+                             NULL, NULL, NULL);
         }
         double Xb = (lo + off - m->lon0) / m->d, Yb = (la - m->lat0) / m->d;
         int bi, bj;
@@ -1068,9 +1131,9 @@ zm_geo_status zm_landmask_segment(const zm_landmask *m, double lat1_deg, double 
     return ZM_GEO_WATER;
 }
 
-int zm_landmask_nearest_water(const zm_landmask *m, double lat_deg, double lon_deg,
-                              double safety_m, double max_dist_m, double *water_lat_deg,
-                              double *water_lon_deg, double *dist_m, zm_error *err)
+int zm_landmask_nearest_water(const zm_landmask *m, double lat_deg, double lon_deg, double safety_m,
+                              double max_dist_m, double *water_lat_deg, double *water_lon_deg,
+                              double *dist_m, zm_error *err)
 {
     if (!m || !water_lat_deg || !water_lon_deg || !dist_m)
         return zm_error_set(err, ZM_EINVAL, "nearest water: mask and outputs must not be NULL");
