@@ -1018,26 +1018,29 @@ static zm_geo_status walk_chord(const zm_landmask *m, double X0, double Y0, doub
 }
 
 /* Whether the segment from (lat1, lon1) in cell (i, j) to (lat2, lon2) is
- * water at safety_m by the coast distance of its first cell alone: the walk
- * (zm_landmask_segment_walk) touches only cells within R = the geodesic's
- * length plus two cell diagonals of the first point (its chords join points
- * of the geodesic, each within a cell of them), and the distance transform
- * falls by at most the distance between two cells, measured in its local
- * metric: within 3 % of the true distance over 500 km at latitudes up to
- * 70 deg (the east-west cell size changes by cos(lat)), and never across
- * the raster's edge or a global raster's seam, where it does not look.
- * So where the first cell's distance exceeds 1.1 safety_m + 1.25 R plus a
- * cell, every touched cell is farther than safety_m from land: the walk's
- * verdict, water, without it. The length is bounded by the great circle on
- * the mean sphere plus 1 % (the ellipsoid's geodesics differ by under
- * 0.6 %). Most of a route search's edges lie in open water. */
+ * water at safety_m by the coast distance D of its first cell alone, the
+ * verdict the walk (zm_landmask_segment_walk) would give. The walk touches
+ * only cells within R = the geodesic's length plus two cell diagonals of
+ * the first point (its chords join points of the geodesic and stay within a
+ * tenth of a cell of it). The distance transform (coast_distance) measures
+ * from each cell in the metric of its own row (east-west cell size fx of
+ * that row): for a cell Q within R, by the triangle inequality in the first
+ * cell's metric, D + h <= r R + r (d(Q) + h) with r = the first row's fx
+ * over the smallest fx of the rows within R (>= 1; 1.2 over 500 km at
+ * 65 deg) and h half a cell. So D > r (safety_m + R + a cell) gives
+ * d(Q) > safety_m at every cell the walk touches, none of them land: the
+ * walk's verdict, water. The length is bounded by the great circle on the
+ * mean sphere plus 1 % (the ellipsoid's geodesics differ by under 0.6 %),
+ * and r by 2 % more (rounding, the float distances). Never across the
+ * raster's edge or a global raster's seam (the transform does not look
+ * across it), nor beyond 80 deg of latitude or 500 km. Most of a route
+ * search's edges lie in open water. */
 static bool far_from_land(const zm_landmask *m, int i, int j, double lat1, double lon1, double lat2,
                           double lon2, double safety_m)
 {
     const double deg = M_PI / 180.0;
-    if (!(fabs(lat1) <= 70.0 && fabs(lat2) <= 70.0 && safety_m >= 0.0))
+    if (!(fabs(lat1) <= 80.0 && fabs(lat2) <= 80.0 && safety_m >= 0.0))
         return false;
-    double D = (double)m->coast_m[(size_t)i * (size_t)m->ncols + (size_t)j];
     double sl = sin(0.5 * (lat2 - lat1) * deg), so = sin(0.5 * (lon2 - lon1) * deg);
     double h = sl * sl + cos(lat1 * deg) * cos(lat2 * deg) * so * so;
     double L = 1.01 * 2.0 * 6371008.8 * asin(sqrt(h < 1.0 ? h : 1.0));
@@ -1045,14 +1048,17 @@ static bool far_from_land(const zm_landmask *m, int i, int j, double lat1, doubl
         return false;
     double cell = m->dy_m + m->dx_m[i];
     double R = L + 2.0 * cell;
-    if (!(D > 1.1 * safety_m + 1.25 * R + cell))
-        return false;
     int di = (int)ceil(R / m->dy_m) + 1;
     if (i - di < 0 || i + di >= m->nrows)
         return false;
+    /* fx is largest at the equator: its smallest over the rows is at an end */
     double dx = fmin(m->dx_m[i - di], m->dx_m[i + di]);
     int dj = (int)ceil(R / dx) + 1;
-    return j - dj >= 0 && j + dj < m->ncols;
+    if (j - dj < 0 || j + dj >= m->ncols)
+        return false;
+    double r = 1.02 * fmax(1.0, m->dx_m[i] / dx);
+    double D = (double)m->coast_m[(size_t)i * (size_t)m->ncols + (size_t)j];
+    return D > r * (safety_m + R + cell);
 }
 
 zm_geo_status zm_landmask_segment(const zm_landmask *m, double lat1_deg, double lon1_deg,
