@@ -151,7 +151,10 @@ int zm_landmask_coast_distance(const zm_landmask *m, double lat_deg, double lon_
  * safety_m (>= 0) from the coast? The geodesic is cut into chords short enough
  * that the chord in latitude-longitude lies within a tenth of a cell of it,
  * and every raster cell each chord touches is checked (a supercover walk).
- * The walk costs a few microseconds per 100 cells crossed.
+ * The walk costs a few microseconds per 100 cells crossed; a segment whose
+ * first cell lies farther from the coast than the segment can reach (with
+ * margins for the distance field's metric) is water without it, the walk's
+ * verdict.
  * Returns ZM_GEO_WATER, or the status of the first offending cell from point
  * 1 (LAND, NEAR_COAST or OUTSIDE), whose centre is put in *block_lat_deg,
  * *block_lon_deg when those are non-NULL. NaN input gives ZM_GEO_OUTSIDE. */
