@@ -51,8 +51,7 @@ static const role_names lookup[ZM_ROLE_COUNT] = {
                        "frequency_moment"},
                       {"VTM02", "mp2", "t02", "tm02"}},
     [ZM_ROLE_TP] = {{"sea_surface_wave_period_at_variance_spectral_density_maximum"},
-                    {"VTPK", "pp1d", "tp", "fp", "PERPW",
-                     "Primary_wave_mean_period_surface"}},
+                    {"VTPK", "pp1d", "tp", "fp", "PERPW", "Primary_wave_mean_period_surface"}},
     [ZM_ROLE_WAVE_FROM] = {{"sea_surface_wave_from_direction", "sea_surface_wave_to_direction"},
                            {"VMDR", "mwd", "dir", "DIRPW", "Primary_wave_direction_surface"}},
     [ZM_ROLE_WIND_U] = {{"eastward_wind"},
@@ -63,11 +62,9 @@ static const role_names lookup[ZM_ROLE_COUNT] = {
                         {"v10", "vwnd", "VGRD", "northward_wind",
                          "v-component_of_wind_height_above_ground", "v-component_of_wind_surface",
                          "V_GRD_L103", "v_wind", "V10"}},
-    [ZM_ROLE_CURRENT_U] = {{"eastward_sea_water_velocity",
-                            "surface_eastward_sea_water_velocity"},
+    [ZM_ROLE_CURRENT_U] = {{"eastward_sea_water_velocity", "surface_eastward_sea_water_velocity"},
                            {"uo", "utotal", "water_u", "ucur", "u"}},
-    [ZM_ROLE_CURRENT_V] = {{"northward_sea_water_velocity",
-                            "surface_northward_sea_water_velocity"},
+    [ZM_ROLE_CURRENT_V] = {{"northward_sea_water_velocity", "surface_northward_sea_water_velocity"},
                            {"vo", "vtotal", "water_v", "vcur", "v"}},
 };
 
@@ -123,8 +120,7 @@ static int att_text(int ncid, int varid, const char *name, char *buf, size_t n)
 
 /* First value of a numeric attribute in v[0] (and the second in v[1] when
  * *len >= 2 on entry; *len returns the count); 0 if absent or not numeric. */
-static int att_double(int ncid, int varid, const char *name, double *v, nc_type *type,
-                      size_t *len)
+static int att_double(int ncid, int varid, const char *name, double *v, nc_type *type, size_t *len)
 {
     nc_type t;
     size_t n;
@@ -174,10 +170,10 @@ static int contains_ci(const char *s, const char *w)
 
 static int classify(int ncid, const char *dimname, int cvar, int *rotated, int *projected)
 {
-    static const char *const lat_units[] = {"degrees_north", "degree_north", "degree_N",
-                                            "degrees_N", "degreeN", "degreesN", NULL};
-    static const char *const lon_units[] = {"degrees_east", "degree_east", "degree_E",
-                                            "degrees_E", "degreeE", "degreesE", NULL};
+    static const char *const lat_units[] = {
+        "degrees_north", "degree_north", "degree_N", "degrees_N", "degreeN", "degreesN", NULL};
+    static const char *const lon_units[] = {"degrees_east", "degree_east", "degree_E", "degrees_E",
+                                            "degreeE",      "degreesE",    NULL};
     static const char *const lat_names[] = {"lat", "latitude", "nav_lat", "y_lat", NULL};
     static const char *const lon_names[] = {"lon", "longitude", "nav_lon", "x_lon", NULL};
     static const char *const time_names[] = {"time", "valid_time", "t", "times", NULL};
@@ -279,7 +275,10 @@ static void skip(hdr *h, uint64_t k)
         h->pos += (size_t)k;
 }
 
-static uint64_t pad4(uint64_t k) { return (k + 3) & ~(uint64_t)3; }
+static uint64_t pad4(uint64_t k)
+{
+    return (k + 3) & ~(uint64_t)3;
+}
 
 static int type_size(uint64_t t)
 {
@@ -367,7 +366,8 @@ static uint64_t classic_needed(const unsigned char *b, size_t n)
         return 0;
     if (nrecvars == 1)
         recsize = rec_last_size; /* a lone record variable is not padded */
-    if (numrecs > 0 && nrecvars > 0 && rec_begin_max + (numrecs - 1) * recsize + rec_last_size > need)
+    if (numrecs > 0 && nrecvars > 0 &&
+        rec_begin_max + (numrecs - 1) * recsize + rec_last_size > need)
         need = rec_begin_max + (numrecs - 1) * recsize + rec_last_size;
     return need;
 }
@@ -394,8 +394,8 @@ static int check_truncated(const char *path, zm_error *err)
     free(b);
     if (need > (uint64_t)sb.st_size)
         return zm_error_set(err, ZM_EIO,
-                            "%s: file is truncated: %lld bytes, the netCDF header needs %llu",
-                            path, (long long)sb.st_size, (unsigned long long)need);
+                            "%s: file is truncated: %lld bytes, the netCDF header needs %llu", path,
+                            (long long)sb.st_size, (unsigned long long)need);
     return ZM_OK;
 }
 
@@ -466,9 +466,8 @@ static int pick_level(const ctx *c, const char *vname, int cv, const char *cname
     free(z);
     if (wind && fabs(h - 10.0) > 0.01) {
         if (!(h > 0.0))
-            return zm_error_set(c->err, ZM_EPARSE,
-                                "%s: variable '%s': no positive height in '%s'", c->path, vname,
-                                cname);
+            return zm_error_set(c->err, ZM_EPARSE, "%s: variable '%s': no positive height in '%s'",
+                                c->path, vname, cname);
         /* Power law V(z) = V(z_a) (z/z_a)^(1/7), ISO 15016:2015 (physics.md
          * 2.1), the wind-profile rule the ship model itself uses. */
         *hfac = pow(10.0 / h, 1.0 / 7.0);
@@ -476,8 +475,8 @@ static int pick_level(const ctx *c, const char *vname, int cv, const char *cname
         zm_warn(c->warn, "%s: '%s' has no 10 m level: converted from %g m with the 1/7 power law",
                 c->path, vname, h);
     } else if (!wind && (n > 1 || h > 5.0))
-        zm_warn(c->warn, "%s: '%s': took the level at %g m of '%s' (nearest the surface)",
-                c->path, vname, h, cname);
+        zm_warn(c->warn, "%s: '%s': took the level at %g m of '%s' (nearest the surface)", c->path,
+                vname, h, cname);
     return ZM_OK;
 }
 
@@ -531,8 +530,8 @@ static int read_field(const ctx *c, int varid, zm_field_role role, const zm_fore
     snprintf(f->variable, sizeof f->variable, "%.127s", vname);
 
     if (vtype == NC_STRING || vtype == NC_CHAR)
-        return zm_error_set(c->err, ZM_EPARSE, "%s: variable '%s' holds text, not numbers",
-                            c->path, vname);
+        return zm_error_set(c->err, ZM_EPARSE, "%s: variable '%s' holds text, not numbers", c->path,
+                            vname);
 
     /* Filters this library cannot decode (formats.md 0 item 7: Debian has no
      * zstd/blosc); ids from the HDF Group list of registered filters. */
@@ -580,8 +579,8 @@ static int read_field(const ctx *c, int varid, zm_field_role role, const zm_fore
 
     char sn[128] = "";
     att_text(ncid, varid, "standard_name", sn, sizeof sn);
-    if (strcmp(sn, "x_wind") == 0 || strcmp(sn, "y_wind") == 0 ||
-        strncmp(sn, "grid_", 5) == 0 || strstr(sn, "x_sea_water") || strstr(sn, "y_sea_water"))
+    if (strcmp(sn, "x_wind") == 0 || strcmp(sn, "y_wind") == 0 || strncmp(sn, "grid_", 5) == 0 ||
+        strstr(sn, "x_sea_water") || strstr(sn, "y_sea_water"))
         return zm_error_set(c->err, ZM_EPARSE,
                             "%s: variable '%s' is grid-relative (standard_name '%s'); rotate it "
                             "to eastward/northward components first",
@@ -602,9 +601,9 @@ static int read_field(const ctx *c, int varid, zm_field_role role, const zm_fore
         cvar[k] = coord_var(ncid, dimids[k], dname[k]);
         kind[k] = classify(ncid, dname[k], cvar[k], &rotated, &projected);
         sel[k] = 0;
-        int *slot = kind[k] == K_LAT    ? &idim_lat
-                    : kind[k] == K_LON  ? &idim_lon
-                    : kind[k] == K_TIME ? &idim_t
+        int *slot = kind[k] == K_LAT      ? &idim_lat
+                    : kind[k] == K_LON    ? &idim_lon
+                    : kind[k] == K_TIME   ? &idim_t
                     : kind[k] == K_EXPVER ? &idim_e
                                           : NULL;
         if (slot) {
@@ -1022,7 +1021,12 @@ static int read_field(const ctx *c, int varid, zm_field_role role, const zm_fore
                 stride_of[d] = s;
                 s *= (ptrdiff_t)count[d];
             }
-            st = nc_get_vara_double(ncid, varid, start, count, tmp);
+            /* float variables (most forecasts) read as float: HDF5's own
+             * conversion to double costs as much as decompressing them; each
+             * float converts exactly, so the values are the same */
+            const float *tf = vtype == NC_FLOAT ? (const float *)(void *)tmp : NULL;
+            st = tf ? nc_get_vara_float(ncid, varid, start, count, (float *)(void *)tmp)
+                    : nc_get_vara_double(ncid, varid, start, count, tmp);
             if (st != NC_NOERR) {
                 rc = zm_error_set(c->err, ZM_EIO, "%s: variable '%s': reading failed: %s%s",
                                   c->path, vname, nc_strerror(st),
@@ -1035,11 +1039,14 @@ static int read_field(const ctx *c, int varid, zm_field_role role, const zm_fore
                 for (size_t j = 0; j < nj; j++) {
                     size_t jf = lat_flip ? nj - 1 - j : j;
                     float *row = data + (k * nj + j) * ni + ioff;
-                    const double *src = tmp + (ptrdiff_t)(k - kb) * stt + (ptrdiff_t)jf * sj;
+                    const ptrdiff_t off = (ptrdiff_t)(k - kb) * stt + (ptrdiff_t)jf * sj;
+                    const double *src = tf ? NULL : tmp + off;
+                    const float *srcf = tf ? tf + off : NULL;
                     for (size_t i = 0; i < pc[p].count; i++) {
                         double y = NAN;
                         for (size_t e = 0; e < ne; e++) {
-                            double r = src[(ptrdiff_t)i * si + (ptrdiff_t)e * se];
+                            ptrdiff_t q0 = (ptrdiff_t)i * si + (ptrdiff_t)e * se;
+                            double r = srcf ? (double)srcf[q0] : src[q0];
                             int bad = isnan(r) || r < vlo || r > vhi;
                             for (int q = 0; q < nfill && !bad; q++)
                                 bad = r == fills[q];
