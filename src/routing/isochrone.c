@@ -21,14 +21,14 @@
 /* A point of an isochrone: where and when the ship is, how it got there. */
 typedef struct iso_node {
     double lat, lon, t_s;
-    double sog_mps;   /* ground speed of the leg into this point */
-    double course_rad;/* geodesic azimuth on arrival at this point */
-    int parent;       /* index in the node array, -1 for the departure */
-    int setting;      /* setting of the leg into this point */
-    int wait;         /* 1: the ship waited here (the parent's position) until t_s */
-    int at_departure; /* 1: the departure, or waited there (the whole cone fans out) */
-    double waited_s;  /* how long it has waited at this position so far */
-    zm_block why;     /* wait: what blocked every heading */
+    double sog_mps;    /* ground speed of the leg into this point */
+    double course_rad; /* geodesic azimuth on arrival at this point */
+    int parent;        /* index in the node array, -1 for the departure */
+    int setting;       /* setting of the leg into this point */
+    int wait;          /* 1: the ship waited here (the parent's position) until t_s */
+    int at_departure;  /* 1: the departure, or waited there (the whole cone fans out) */
+    double waited_s;   /* how long it has waited at this position so far */
+    zm_block why;      /* wait: what blocked every heading */
 } iso_node;
 
 /* The best candidate of a sector while a front is built. */
@@ -85,8 +85,12 @@ static int leg_first_feasible(iso_ctx *c, const iso_node *p, double lat2, double
 {
     *ok = 0;
     c->last_block = ZM_BLOCK_NONE;
+    zm_leg_geometry g; /* the same for every setting */
+    int rc = zm_leg_geometry_init(c->ev, p->lat, p->lon, lat2, lon2, &g, err);
+    if (rc)
+        return rc;
     for (int s = 0; s < c->nsettings; s++) {
-        int rc = zm_leg_evaluate(c->ev, p->lat, p->lon, lat2, lon2, p->t_s, s, r, err);
+        rc = zm_leg_evaluate_geometry(c->ev, &g, p->t_s, s, 0, NULL, r, err);
         c->legs++;
         if (rc)
             return rc;
@@ -107,8 +111,8 @@ static int leg_first_feasible(iso_ctx *c, const iso_node *p, double lat2, double
 /* Sails from p on geodesic azimuth az towards the nominal time t_target_s:
  * the leg's length is the guessed ground speed times the time left, and is
  * rescaled once when the evaluator's time is more than 5 % off. */
-static int sail_heading(iso_ctx *c, const iso_node *p, double az, double t_target_s,
-                        double v_guess, iso_node *out, int *ok, zm_error *err)
+static int sail_heading(iso_ctx *c, const iso_node *p, double az, double t_target_s, double v_guess,
+                        iso_node *out, int *ok, zm_error *err)
 {
     double want = t_target_s - p->t_s;
     double len = v_guess * want;
@@ -160,8 +164,8 @@ static int push_node(iso_node **nodes, int *n, int *cap, const iso_node *x, zm_e
 /* The voyage along the chain of nodes ending at `last`, then to the
  * destination: each leg re-evaluated at setting 0 first and at the search's
  * setting where that is blocked (the reduction and its reason kept). */
-static int build_voyage(iso_ctx *c, const iso_node *nodes, int last, int last_setting,
-                        zm_voyage *v, zm_error *err)
+static int build_voyage(iso_ctx *c, const iso_node *nodes, int last, int last_setting, zm_voyage *v,
+                        zm_error *err)
 {
     const zm_route_request *q = c->q;
     int len = 0;
@@ -204,12 +208,12 @@ static int build_voyage(iso_ctx *c, const iso_node *nodes, int last, int last_se
             break;
         if (r.block != ZM_BLOCK_NONE) {
             char pos[40];
-            rc = zm_error_set(err, ZM_ENOTATTAINABLE,
-                              "isochrones: leg %.3f,%.3f -> %.3f,%.3f is blocked on "
-                              "re-evaluation: %s at %s",
-                              a->lat, a->lon, lat2, lon2, zm_block_name(r.block),
-                              zm_format_position(pos, sizeof pos, r.block_lat_deg,
-                                                 r.block_lon_deg));
+            rc =
+                zm_error_set(err, ZM_ENOTATTAINABLE,
+                             "isochrones: leg %.3f,%.3f -> %.3f,%.3f is blocked on "
+                             "re-evaluation: %s at %s",
+                             a->lat, a->lon, lat2, lon2, zm_block_name(r.block),
+                             zm_format_position(pos, sizeof pos, r.block_lat_deg, r.block_lon_deg));
             break;
         }
         zm_leg *leg = &v->legs[v->nlegs++];
@@ -240,8 +244,7 @@ static int build_voyage(iso_ctx *c, const iso_node *nodes, int last, int last_se
 /* One segment: from q's departure to its destination (its via points
  * are the caller's). */
 static int iso_segment(const zm_route_request *q, const zm_isochrone_opts *opts,
-                       zm_isochrone_opts *used, zm_voyage *v, zm_route_stats *stats,
-                       zm_error *err)
+                       zm_isochrone_opts *used, zm_voyage *v, zm_route_stats *stats, zm_error *err)
 {
     struct timespec t0;
     clock_gettime(CLOCK_MONOTONIC, &t0);
@@ -326,8 +329,8 @@ static int iso_segment(const zm_route_request *q, const zm_isochrone_opts *opts,
             const iso_node *p = &nodes[k];
             front_min_t = fmin(front_min_t, p->t_s);
             double d;
-            if ((rc = zm_geo_inverse(p->lat, p->lon, q->lat_to_deg, q->lon_to_deg, &d, NULL,
-                                     NULL, err)))
+            if ((rc = zm_geo_inverse(p->lat, p->lon, q->lat_to_deg, q->lon_to_deg, &d, NULL, NULL,
+                                     err)))
                 break;
             if (d > 1.5 * fmax(p->sog_mps, v_ref) * o.time_step_s)
                 continue;
@@ -369,8 +372,8 @@ static int iso_segment(const zm_route_request *q, const zm_isochrone_opts *opts,
             iso_node p = nodes[k];
             stats->expansions++;
             double dd, azd;
-            if ((rc = zm_geo_inverse(p.lat, p.lon, q->lat_to_deg, q->lon_to_deg, &dd, &azd,
-                                     NULL, err)))
+            if ((rc = zm_geo_inverse(p.lat, p.lon, q->lat_to_deg, q->lon_to_deg, &dd, &azd, NULL,
+                                     err)))
                 break;
             double t_target = fmax(t_next, p.t_s + 0.25 * o.time_step_s);
             /* The fan: from the departure over the whole cone; from a
@@ -419,8 +422,8 @@ static int iso_segment(const zm_route_request *q, const zm_isochrone_opts *opts,
                 }
                 x.parent = k;
                 double r0, a0;
-                if ((rc = zm_geo_inverse(q->lat_from_deg, q->lon_from_deg, x.lat, x.lon, &r0,
-                                         &a0, NULL, err)))
+                if ((rc = zm_geo_inverse(q->lat_from_deg, q->lon_from_deg, x.lat, x.lon, &r0, &a0,
+                                         NULL, err)))
                     break;
                 double rel = remainder(a0 - az0, 2 * M_PI);
                 if (fabs(rel) > o.cone_half_rad)
@@ -475,8 +478,7 @@ static int iso_segment(const zm_route_request *q, const zm_isochrone_opts *opts,
 /* The waypoints in turn, each segment leaving when the previous arrives
  * (as the grid search's plan, route.c). */
 int zm_route_isochrone(const zm_route_request *q, const zm_isochrone_opts *opts,
-                       zm_isochrone_opts *used, zm_voyage *v, zm_route_stats *stats,
-                       zm_error *err)
+                       zm_isochrone_opts *used, zm_voyage *v, zm_route_stats *stats, zm_error *err)
 {
     if (q->nvia < 0 || q->nvia > ZM_ROUTE_MAX_VIA)
         return zm_error_set(err, ZM_EINVAL, "between 0 and %d intermediate waypoints, got %d",
