@@ -143,8 +143,9 @@ static inline zm_forecast *passing_band_forecast(void)
     zm_forecast *fc = NULL;
     zm_error err = {0};
     cr_assert_eq(zm_forecast_create(&fc, &err), ZM_OK);
-    const zm_field_role roles[] = {ZM_ROLE_HS, ZM_ROLE_T1, ZM_ROLE_WAVE_FROM, ZM_ROLE_WIND_U,
-                                   ZM_ROLE_WIND_V, ZM_ROLE_CURRENT_U, ZM_ROLE_CURRENT_V};
+    const zm_field_role roles[] = {ZM_ROLE_HS,       ZM_ROLE_T1,     ZM_ROLE_WAVE_FROM,
+                                   ZM_ROLE_WIND_U,   ZM_ROLE_WIND_V, ZM_ROLE_CURRENT_U,
+                                   ZM_ROLE_CURRENT_V};
     for (int r = 0; r < 7; r++) {
         zm_field f = test_field_times(roles[r], 41, 6 * 3600.0);
         for (int t = 0; t < f.nt; t++) {
@@ -189,24 +190,39 @@ static inline double check_passing_band_waited(const zm_voyage *v, const zm_leg_
     return waited;
 }
 
-/* The evaluator of the passing-band tests: the bulk carrier at its service
- * rating and 60 % of it, the operator's limit Hs 4 m. */
-static inline zm_leg_evaluator *passing_band_evaluator(const zm_ship *s, const zm_forecast *fc)
+/* The tests' leg configuration: ship s on forecast fc at its service
+ * rating (one setting), pieces of 10 nm; the caller adds what it tests. */
+static inline zm_leg_config test_leg_config(const zm_ship *s, const zm_forecast *fc)
 {
     zm_leg_config cfg;
     memset(&cfg, 0, sizeof cfg);
     cfg.ship = s;
     cfg.forecast = fc;
-    cfg.nsettings = 2;
-    cfg.settings[0] = cfg.settings[1] = zm_speed_default_setting(s);
-    cfg.settings[1].value *= 0.6;
+    cfg.nsettings = 1;
+    cfg.settings[0] = zm_speed_default_setting(s);
     cfg.substep_m = 10 * 1852.0;
-    cfg.max_hs_m = 4;
+    return cfg;
+}
+
+/* The evaluator of cfg, which must be valid. */
+static inline zm_leg_evaluator *test_leg_evaluator(const zm_leg_config *cfg)
+{
     zm_leg_evaluator *ev = NULL;
     zm_error err = {0};
-    cr_assert_eq(zm_leg_evaluator_create(&cfg, &ev, &err), ZM_OK, "%s", err.msg);
+    cr_assert_eq(zm_leg_evaluator_create(cfg, &ev, &err), ZM_OK, "%s", err.msg);
     return ev;
 }
 
+/* The evaluator of the passing-band tests: the bulk carrier at its service
+ * rating and 60 % of it, the operator's limit Hs 4 m. */
+static inline zm_leg_evaluator *passing_band_evaluator(const zm_ship *s, const zm_forecast *fc)
+{
+    zm_leg_config cfg = test_leg_config(s, fc);
+    cfg.nsettings = 2;
+    cfg.settings[1] = cfg.settings[0];
+    cfg.settings[1].value *= 0.6;
+    cfg.max_hs_m = 4;
+    return test_leg_evaluator(&cfg);
+}
 
 #endif

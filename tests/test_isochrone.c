@@ -16,23 +16,12 @@
 #define NM 1852.0
 #define T0 1767225600.0 /* 2026-01-01T00Z */
 
-
-static zm_leg_evaluator *evaluator(const zm_ship *s, const zm_forecast *fc,
-                                   const zm_landmask *land)
+static zm_leg_evaluator *evaluator(const zm_ship *s, const zm_forecast *fc, const zm_landmask *land)
 {
-    zm_leg_config cfg;
-    memset(&cfg, 0, sizeof cfg);
-    cfg.ship = s;
-    cfg.forecast = fc;
-    cfg.nsettings = 1;
-    cfg.settings[0] = zm_speed_default_setting(s);
-    cfg.substep_m = 10 * NM;
+    zm_leg_config cfg = test_leg_config(s, fc);
     cfg.land = land;
     cfg.coast_distance_m = land ? 1 * NM : 0;
-    zm_leg_evaluator *ev = NULL;
-    zm_error err = {0};
-    cr_assert_eq(zm_leg_evaluator_create(&cfg, &ev, &err), ZM_OK, "%s", err.msg);
-    return ev;
+    return test_leg_evaluator(&cfg);
 }
 
 static zm_route_request request(const zm_leg_evaluator *ev, double la1, double lo1, double la2,
@@ -96,8 +85,8 @@ Test(isochrone, calm_sea_follows_the_geodesic, .timeout = 120)
                 "%ld legs",
                 v.distance_m / NM, geo / NM, 100 * (v.distance_m / geo - 1), st.nlat,
                 st.edges_evaluated);
-    cr_assert(v.distance_m >= geo * (1 - 1e-9) && v.distance_m <= 1.0001 * geo,
-              "%.1f vs %.1f m", v.distance_m, geo);
+    cr_assert(v.distance_m >= geo * (1 - 1e-9) && v.distance_m <= 1.0001 * geo, "%.1f vs %.1f m",
+              v.distance_m, geo);
     /* every waypoint lies on the geodesic: cross-track below 100 m */
     for (int k = 0; k < v.nlegs; k++) {
         double d1, d2, az1, az2;
@@ -151,8 +140,8 @@ Test(isochrone, uniform_current_matches_vector_triangle, .timeout = 120)
         double geo, a1, a2;
         zm_geo_inverse(40, -40, 45, -40, &geo, &a1, &a2, NULL);
         double t_expect = geo / sog, t = v.t_arrive_s - v.t_depart_s;
-        cr_log_info("isochrones, current %.1f/%.1f: %.4f h vs %.4f h (%+.4f %%)", ce, cn,
-                    t / 3600, t_expect / 3600, 100 * (t / t_expect - 1));
+        cr_log_info("isochrones, current %.1f/%.1f: %.4f h vs %.4f h (%+.4f %%)", ce, cn, t / 3600,
+                    t_expect / 3600, 100 * (t / t_expect - 1));
         cr_assert_float_eq(t, t_expect, 0.005 * t_expect, "%.1f s vs %.1f s", t, t_expect);
         check_consistent(&v, &q);
         zm_voyage_free(&v);
@@ -237,17 +226,10 @@ Test(isochrone, agrees_with_the_grid_search_in_a_storm, .timeout = 300)
 {
     zm_ship *s = load_ship("bulker-185.ship");
     zm_forecast *fc = storm_forecast();
-    zm_leg_config cfg;
-    memset(&cfg, 0, sizeof cfg);
-    cfg.ship = s;
-    cfg.forecast = fc;
-    cfg.nsettings = 1;
-    cfg.settings[0] = zm_speed_default_setting(s);
-    cfg.substep_m = 10 * NM;
+    zm_leg_config cfg = test_leg_config(s, fc);
     cfg.seakeeping = 1;
-    zm_leg_evaluator *ev = NULL;
+    zm_leg_evaluator *ev = test_leg_evaluator(&cfg);
     zm_error err = {0};
-    cr_assert_eq(zm_leg_evaluator_create(&cfg, &ev, &err), ZM_OK, "%s", err.msg);
     const double res[] = {1.0, 0.5, 0.25};
     double diff[3];
     for (int k = 0; k < 3; k++) {
@@ -395,8 +377,10 @@ Test(isochrone, storm_band_is_waited_out, .timeout = 180)
     cr_log_info("isochrones waited %.1f h, arrival T0 + %.2f h; grid search T0 + %.2f h "
                 "(isochrone step %.2f h)",
                 waited / 3600, ti, tg, used.time_step_s / 3600);
-    cr_assert(fabs(ti - tg) <= used.time_step_s / 3600 + 0.01 * tg, "isochrones T0 + %.2f h, "
-              "grid T0 + %.2f h", ti, tg);
+    cr_assert(fabs(ti - tg) <= used.time_step_s / 3600 + 0.01 * tg,
+              "isochrones T0 + %.2f h, "
+              "grid T0 + %.2f h",
+              ti, tg);
     zm_voyage_free(&g);
     zm_voyage_free(&v);
     zm_leg_evaluator_destroy(ev);
@@ -435,8 +419,8 @@ Test(isochrone, via_waypoint_segments, .timeout = 120)
     for (int k = 0; k < v.nlegs; k++) {
         const zm_leg *l = k < seg[0].nlegs ? &seg[0].legs[k] : &seg[1].legs[k - seg[0].nlegs];
         cr_assert(v.legs[k].lat_end_deg == l->lat_end_deg &&
-                      v.legs[k].lon_end_deg == l->lon_end_deg &&
-                      v.legs[k].t_end_s == l->t_end_s && v.legs[k].fuel_kg == l->fuel_kg,
+                      v.legs[k].lon_end_deg == l->lon_end_deg && v.legs[k].t_end_s == l->t_end_s &&
+                      v.legs[k].fuel_kg == l->fuel_kg,
                   "leg %d differs from the segment's", k);
     }
     cr_assert(v.legs[seg[0].nlegs - 1].lat_end_deg == 42 &&

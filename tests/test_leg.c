@@ -73,17 +73,10 @@ Test(leg, unsettled_pieces_blocked_only_by_the_planner, .timeout = 120)
     zm_forecast *fc = storm();
     zm_leg_evaluator *ev[2];
     for (int b = 0; b < 2; b++) {
-        zm_leg_config cfg;
-        memset(&cfg, 0, sizeof cfg);
-        cfg.ship = s;
-        cfg.forecast = fc;
-        cfg.nsettings = 1;
-        cfg.settings[0] = zm_speed_default_setting(s);
+        zm_leg_config cfg = test_leg_config(s, fc);
         cfg.settings[0].value *= 0.45; /* the voluntary reduction's fourth setting */
-        cfg.substep_m = 10 * NM;
         cfg.block_unsettled = b;
-        zm_error err = {0};
-        cr_assert_eq(zm_leg_evaluator_create(&cfg, &ev[b], &err), ZM_OK, "%s", err.msg);
+        ev[b] = test_leg_evaluator(&cfg);
     }
     int n = 0, unsettled = 0, held = 0, both = 0;
     for (double lat = 41.5; lat < 60; lat += 2)
@@ -141,18 +134,13 @@ Test(leg, geometry_sails_like_the_leg, .timeout = 120)
 {
     zm_ship *s = load_ship("bulker-185.ship");
     zm_forecast *fc = storm();
-    zm_leg_config cfg;
-    memset(&cfg, 0, sizeof cfg);
-    cfg.ship = s;
-    cfg.forecast = fc;
+    zm_leg_config cfg = test_leg_config(s, fc);
     cfg.nsettings = 2;
-    cfg.settings[0] = cfg.settings[1] = zm_speed_default_setting(s);
+    cfg.settings[1] = cfg.settings[0];
     cfg.settings[1].value *= 0.7;
-    cfg.substep_m = 10 * NM;
     cfg.block_unsettled = 1;
-    zm_leg_evaluator *ev;
+    zm_leg_evaluator *ev = test_leg_evaluator(&cfg);
     zm_error err = {0};
-    cr_assert_eq(zm_leg_evaluator_create(&cfg, &ev, &err), ZM_OK, "%s", err.msg);
     const double lengths_nm[] = {3, 8, 45, 300, 645, 900};
     int n = 0, blocked = 0, given_up = 0, long_legs = 0;
     for (int li = 0; li < 6; li++)

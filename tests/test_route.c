@@ -14,21 +14,10 @@
 
 #define NM 1852.0
 
-
-
 static zm_leg_evaluator *evaluator(const zm_ship *s, const zm_forecast *fc)
 {
-    zm_leg_config cfg;
-    memset(&cfg, 0, sizeof cfg);
-    cfg.ship = s;
-    cfg.forecast = fc;
-    cfg.nsettings = 1;
-    cfg.settings[0] = zm_speed_default_setting(s);
-    cfg.substep_m = 10 * NM;
-    zm_leg_evaluator *ev = NULL;
-    zm_error err = {0};
-    cr_assert_eq(zm_leg_evaluator_create(&cfg, &ev, &err), ZM_OK, "%s", err.msg);
-    return ev;
+    zm_leg_config cfg = test_leg_config(s, fc);
+    return test_leg_evaluator(&cfg);
 }
 
 static zm_route_request request(const zm_leg_evaluator *ev, double la1, double lo1, double la2,
@@ -227,9 +216,9 @@ Test(route, minimum_fuel_meets_the_deadline, .timeout = 120)
     /* A deadline so loose that the least fuel at any speed (lambda 0: the
      * lowest setting all the way) meets it: that route. */
     zm_voyage slow, loose;
-    cr_assert_eq(zm_route_baseline(&q, ZM_BASELINE_GREAT_CIRCLE, cfg.nsettings - 1, 10 * NM, &slow,
-                                   &err),
-                 ZM_OK, "%s", err.msg);
+    cr_assert_eq(
+        zm_route_baseline(&q, ZM_BASELINE_GREAT_CIRCLE, cfg.nsettings - 1, 10 * NM, &slow, &err),
+        ZM_OK, "%s", err.msg);
     double eta3 = slow.t_arrive_s + 0.5 * T;
     cr_assert_eq(zm_route_min_fuel(&q, eta3, &loose, &st, &err), ZM_OK, "%s", err.msg);
     cr_log_info("loose deadline: %.2f h %.2f t; the great circle at the lowest setting %.2f h "
@@ -278,7 +267,8 @@ Test(route, via_waypoint_and_baselines, .timeout = 60)
               "via route %.1f m vs geodesics %.1f m", v.distance_m, s1 + s2);
     int passes = 0;
     for (int k = 0; k < v.nlegs; k++)
-        passes |= fabs(v.legs[k].lat_end_deg - 42) < 1e-9 && fabs(v.legs[k].lon_end_deg + 35) < 1e-9;
+        passes |=
+            fabs(v.legs[k].lat_end_deg - 42) < 1e-9 && fabs(v.legs[k].lon_end_deg + 35) < 1e-9;
     cr_assert(passes, "the route does not pass the waypoint");
     cr_assert_eq(zm_route_baseline(&q, ZM_BASELINE_GREAT_CIRCLE, 0, 10 * NM, &gc, &err), ZM_OK,
                  "%s", err.msg);
@@ -342,11 +332,12 @@ Test(route, pareto_front_is_non_dominated, .timeout = 120)
     cr_assert_eq(zm_route_min_time(&q, &fast, &st, &err), ZM_OK, "%s", err.msg);
     cr_assert_eq(zm_route_pareto(&q, 6, &p, &np, &st, &err), ZM_OK, "%s", err.msg);
     cr_assert(np >= 3, "only %d points", np);
-    cr_assert(fabs(p[0].t_arrive_s - fast.t_arrive_s) < 1e-6 && fabs(p[0].fuel_kg - fast.fuel_kg) < 1e-6);
+    cr_assert(fabs(p[0].t_arrive_s - fast.t_arrive_s) < 1e-6 &&
+              fabs(p[0].fuel_kg - fast.fuel_kg) < 1e-6);
     for (int k = 1; k < np; k++)
         cr_assert(p[k].t_arrive_s > p[k - 1].t_arrive_s && p[k].fuel_kg < p[k - 1].fuel_kg,
-                  "point %d: %.0f s %.1f kg after %.0f s %.1f kg", k, p[k].t_arrive_s,
-                  p[k].fuel_kg, p[k - 1].t_arrive_s, p[k - 1].fuel_kg);
+                  "point %d: %.0f s %.1f kg after %.0f s %.1f kg", k, p[k].t_arrive_s, p[k].fuel_kg,
+                  p[k - 1].t_arrive_s, p[k - 1].fuel_kg);
     zm_voyage slow;
     cr_assert_eq(zm_route_baseline(&q, ZM_BASELINE_GREAT_CIRCLE, 4, 10 * NM, &slow, &err), ZM_OK);
     cr_assert(p[np - 1].fuel_kg <= 1.005 * slow.fuel_kg, "slowest %.1f kg vs 30 %% GC %.1f kg",
@@ -383,7 +374,9 @@ Test(route, storm_band_is_waited_out, .timeout = 120)
     zm_voyage gc;
     cr_assert_eq(zm_route_baseline(&q, ZM_BASELINE_GREAT_CIRCLE, 0, 10 * NM, &gc, &err), ZM_OK,
                  "%s", err.msg);
-    cr_assert(gc.t_arrive_s >= v.t_arrive_s - 1, "the route (T0 + %.2f h) is worse than its baseline (T0 + %.2f h)", (v.t_arrive_s - 1767225600) / 3600, (gc.t_arrive_s - 1767225600) / 3600);
+    cr_assert(gc.t_arrive_s >= v.t_arrive_s - 1,
+              "the route (T0 + %.2f h) is worse than its baseline (T0 + %.2f h)",
+              (v.t_arrive_s - 1767225600) / 3600, (gc.t_arrive_s - 1767225600) / 3600);
     zm_voyage_free(&gc);
     zm_voyage_free(&v);
     zm_leg_evaluator_destroy(ev);

@@ -19,8 +19,7 @@
 #define GSHHG_L ZM_GSHHG_DEFAULT_DIR "/binned_GSHHS_l.nc"
 
 /* NULL (and says so) when the GSHHG file of resolution res is absent. */
-static zm_landmask *mask(double lat0, double lat1, double lon0, double lon1, double cell,
-                         char res)
+static zm_landmask *mask(double lat0, double lat1, double lon0, double lon1, double cell, char res)
 {
     const char *need = res == 'i' ? GSHHG_I : GSHHG_L;
     if (access(need, R_OK) != 0) {
@@ -114,8 +113,7 @@ Test(seapath, round_the_brittany_peninsula, .timeout = 60)
     if (!m)
         return;
     const double la1 = 47.3, lo1 = -3.8, la2 = 49.2, lo2 = -3.5;
-    cr_assert_neq(zm_landmask_segment(m, la1, lo1, la2, lo2, SAFETY_M, NULL, NULL),
-                  ZM_GEO_WATER);
+    cr_assert_neq(zm_landmask_segment(m, la1, lo1, la2, lo2, SAFETY_M, NULL, NULL), ZM_GEO_WATER);
     zm_seapath_opts o = {.safety_m = SAFETY_M};
     zm_seapath p, f;
     zm_error err = {0};
@@ -155,8 +153,7 @@ Test(seapath, through_the_strait_of_gibraltar, .timeout = 60)
     if (!m)
         return;
     const double la1 = 36.0, lo1 = -7.0, la2 = 36.2, lo2 = -3.0;
-    cr_assert_neq(zm_landmask_segment(m, la1, lo1, la2, lo2, SAFETY_M, NULL, NULL),
-                  ZM_GEO_WATER);
+    cr_assert_neq(zm_landmask_segment(m, la1, lo1, la2, lo2, SAFETY_M, NULL, NULL), ZM_GEO_WATER);
     zm_seapath_opts o = {.safety_m = SAFETY_M,
                          .lat_min_deg = 34,
                          .lat_max_deg = 38,
@@ -179,8 +176,8 @@ Test(seapath, through_the_strait_of_gibraltar, .timeout = 60)
     }
     cr_assert(crossed);
     cr_assert_leq(p.length_m, 1.01 * p.geodesic_m);
-    cr_log_info("Gibraltar: %d points, %.1f km (geodesic %.1f km), %.3f s", p.n,
-                p.length_m / 1e3, p.geodesic_m / 1e3, p.wall_s);
+    cr_log_info("Gibraltar: %d points, %.1f km (geodesic %.1f km), %.3f s", p.n, p.length_m / 1e3,
+                p.geodesic_m / 1e3, p.wall_s);
     zm_seapath_free(&p);
     zm_landmask_destroy(m);
 }
@@ -197,8 +194,7 @@ Test(seapath, enclosed_destination_is_an_error, .timeout = 60)
     zm_seapath p;
     zm_error err = {0};
     cr_assert_eq(zm_seapath_find(m, 39.0, 25.0, 43.0, 34.0, &o, &p, &err), ZM_ENOTATTAINABLE);
-    cr_assert(strstr(err.msg, "enclosed") && strstr(err.msg, "43.000 N 34.000 E"), "%s",
-              err.msg);
+    cr_assert(strstr(err.msg, "enclosed") && strstr(err.msg, "43.000 N 34.000 E"), "%s", err.msg);
     cr_assert_eq(p.n, 0);
     cr_assert_null(p.lat_deg);
     /* within the Black Sea it is reachable (Odesa Gulf to off Sinop) */
@@ -261,8 +257,8 @@ Test(seapath, demo_voyage_clears_newfoundland, .timeout = 60)
     static double la[NP], lo[NP];
     int crossed = 0;
     for (int k = 0; k + 1 < p.n; k++) {
-        cr_assert_eq(zm_geo_points(p.lat_deg[k], p.lon_deg[k], p.lat_deg[k + 1],
-                                   p.lon_deg[k + 1], NP, la, lo, NULL),
+        cr_assert_eq(zm_geo_points(p.lat_deg[k], p.lon_deg[k], p.lat_deg[k + 1], p.lon_deg[k + 1],
+                                   NP, la, lo, NULL),
                      ZM_OK);
         for (int i = 0; i + 1 < NP; i++)
             if ((lo[i] + 53.07) * (lo[i + 1] + 53.07) <= 0) {
@@ -291,18 +287,11 @@ Test(seapath, great_circle_baseline_clears_land, .timeout = 120)
         return;
     zm_ship *s = load_ship("bulker-185.ship");
     zm_forecast *fc = uniform_forecast(0, 0);
-    zm_leg_config cfg;
-    memset(&cfg, 0, sizeof cfg);
-    cfg.ship = s;
-    cfg.forecast = fc;
+    zm_leg_config cfg = test_leg_config(s, fc);
     cfg.land = m;
     cfg.coast_distance_m = SAFETY_M;
-    cfg.nsettings = 1;
-    cfg.settings[0] = zm_speed_default_setting(s);
-    cfg.substep_m = 10 * NM;
-    zm_leg_evaluator *ev = NULL;
+    zm_leg_evaluator *ev = test_leg_evaluator(&cfg);
     zm_error err = {0};
-    cr_assert_eq(zm_leg_evaluator_create(&cfg, &ev, &err), ZM_OK, "%s", err.msg);
     double c = 0;
     cr_assert_eq(zm_leg_evaluator_land(ev, &c), m);
     cr_assert_eq(c, SAFETY_M);
@@ -315,8 +304,8 @@ Test(seapath, great_circle_baseline_clears_land, .timeout = 120)
     q.lon_to_deg = -73.8;
     q.t_depart_s = 1767225600 + 6 * 3600;
     zm_voyage v;
-    cr_assert_eq(zm_route_baseline(&q, ZM_BASELINE_GREAT_CIRCLE, 0, 10 * NM, &v, &err), ZM_OK,
-                 "%s", err.msg);
+    cr_assert_eq(zm_route_baseline(&q, ZM_BASELINE_GREAT_CIRCLE, 0, 10 * NM, &v, &err), ZM_OK, "%s",
+                 err.msg);
     cr_assert(strstr(v.name, "great circle (clear of land, "), "%s", v.name);
     for (int k = 0; k < v.nlegs; k++)
         cr_assert_eq(zm_landmask_segment(m, v.legs[k].lat_start_deg, v.legs[k].lon_start_deg,
@@ -326,16 +315,15 @@ Test(seapath, great_circle_baseline_clears_land, .timeout = 120)
     zm_seapath_opts o = {.safety_m = SAFETY_M};
     zm_seapath p;
     cr_assert_eq(zm_seapath_find(m, 49.3, -6.0, 40.45, -73.8, &o, &p, &err), ZM_OK);
-    cr_assert_float_eq(v.distance_m, p.length_m, 1.0, "%.1f vs %.1f m", v.distance_m,
-                       p.length_m);
+    cr_assert_float_eq(v.distance_m, p.length_m, 1.0, "%.1f vs %.1f m", v.distance_m, p.length_m);
     zm_seapath_free(&p);
     zm_voyage_free(&v);
     /* with a via point: one sea path per segment, joined */
     q.nvia = 1;
     q.via_lat_deg[0] = 43.0;
     q.via_lon_deg[0] = -50.0;
-    cr_assert_eq(zm_route_baseline(&q, ZM_BASELINE_GREAT_CIRCLE, 0, 10 * NM, &v, &err), ZM_OK,
-                 "%s", err.msg);
+    cr_assert_eq(zm_route_baseline(&q, ZM_BASELINE_GREAT_CIRCLE, 0, 10 * NM, &v, &err), ZM_OK, "%s",
+                 err.msg);
     cr_assert_float_eq(v.legs[v.nlegs - 1].lat_end_deg, 40.45, 1e-9);
     zm_voyage_free(&v);
     /* round Brittany: the great circle goes round, the rhumb line is blocked */
@@ -344,11 +332,10 @@ Test(seapath, great_circle_baseline_clears_land, .timeout = 120)
     q.lon_from_deg = -3.8;
     q.lat_to_deg = 49.2;
     q.lon_to_deg = -3.5;
-    cr_assert_eq(zm_route_baseline(&q, ZM_BASELINE_GREAT_CIRCLE, 0, 10 * NM, &v, &err), ZM_OK,
-                 "%s", err.msg);
+    cr_assert_eq(zm_route_baseline(&q, ZM_BASELINE_GREAT_CIRCLE, 0, 10 * NM, &v, &err), ZM_OK, "%s",
+                 err.msg);
     zm_voyage_free(&v);
-    cr_assert_eq(zm_route_baseline(&q, ZM_BASELINE_RHUMB, 0, 10 * NM, &v, &err),
-                 ZM_ENOTATTAINABLE);
+    cr_assert_eq(zm_route_baseline(&q, ZM_BASELINE_RHUMB, 0, 10 * NM, &v, &err), ZM_ENOTATTAINABLE);
     cr_assert(strstr(err.msg, "rhumb line") && strstr(err.msg, "land or coast"), "%s", err.msg);
     /* a destination the sea path cannot reach: the baseline says why */
     q.lat_to_deg = 43.0;
