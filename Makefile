@@ -14,7 +14,7 @@ OPT      ?= -O2
 SANITIZE ?=
 WERROR   ?=
 
-PKGS     := gsl inih netcdf udunits proj nlopt
+PKGS     := gsl inih netcdf hdf5 libdeflate udunits proj nlopt
 PKG_CFLAGS := $(shell pkg-config --cflags $(PKGS) 2>/dev/null)
 # ecCodes: Debian's eccodes.pc is broken (formats.md 5), link it directly.
 PKG_LIBS   := $(shell pkg-config --libs $(PKGS) 2>/dev/null) -leccodes

@@ -10,10 +10,11 @@
 
 #define NH 91 /* table headings 0..180 deg at DH_DEG */
 #define DH_DEG 2.0
-#define NC 72 /* component directions round the ship at ZM_SK_DDIR_DEG */
+#define NC 72  /* component directions round the ship at ZM_SK_DDIR_DEG */
 #define NCH 37 /* of which distinct by symmetry, 0..180 deg */
 #define TINY 1e-300
-#define LOG_TINY_CUT (-690.0) /* log(TINY) = -690.8: an exact zero */ /* headings 0..180 deg at ZM_SK_DDIR_DEG */
+#define LOG_TINY_CUT                                                                               \
+    (-690.0) /* log(TINY) = -690.8: an exact zero */ /* headings 0..180 deg at ZM_SK_DDIR_DEG */
 
 struct zm_sk_table {
     zm_seakeeping_config cfg;
@@ -24,11 +25,73 @@ struct zm_sk_table {
 
 /* Component index round the ship (0..NC-1) to its mirror in 0..NCH-1: the
  * hull is symmetric port/starboard. */
-static int fold(int a) { return a > NCH - 1 ? NC - a : a; }
+static int fold(int a)
+{
+    return a > NCH - 1 ? NC - a : a;
+}
 
-int zm_sk_table_build(const zm_seakeeping_config *cfg, double t1_min_s, double t1_max_s,
-                      int n_t1, double speed_max_mps, int n_speed, zm_sk_table **out,
-                      zm_error *err)
+/* The table's moments at speed node iv (dens: scratch for NCH directions'
+ * densities). Speed rows are independent: built in parallel. */
+static void build_speed_row(const zm_seakeeping_config *cfg, zm_sk_table *t, int iv,
+                            const double *wh, double *dens)
+{
+    const double ddir = ZM_SK_DDIR_DEG * M_PI / 180.0;
+    const int n_t1 = t->n_t1, n_speed = t->n_v;
+    const double t1_min_s = t->t1_min;
+    double sw[ZM_SK_NOMEGA];
+    double v = iv * t->dv;
+    for (int d = 0; d < NCH; d++)
+        zm_sk_internal_densities(cfg, v, d * ddir, dens + d * ZM_SK_NOMEGA * ZM_SKM_COUNT);
+    for (int it = 0; it < n_t1; it++) {
+        double t1 = t1_min_s + it * t->dt1;
+        for (int i = 0; i < ZM_SK_NOMEGA; i++) {
+            double om, wo;
+            zm_sk_internal_omega(i, &om, &wo);
+            sw[i] = zm_spectrum(cfg->spectrum, 1.0, t1, om) * wo;
+        }
+        /* long-crested moments per component direction */
+        double lc[NCH][ZM_SKM_COUNT];
+        for (int d = 0; d < NCH; d++) {
+            const double *dd = dens + d * ZM_SK_NOMEGA * ZM_SKM_COUNT;
+            for (int q = 0; q < ZM_SKM_COUNT; q++)
+                lc[d][q] = 0;
+            for (int i = 0; i < ZM_SK_NOMEGA; i++)
+                for (int q = 0; q < ZM_SKM_COUNT; q++)
+                    lc[d][q] += sw[i] * dd[i * ZM_SKM_COUNT + q];
+        }
+        /* short-crested: the same direction quadrature as
+         * zm_seakeeping_moments, so nodes agree to rounding */
+        for (int ih = 0; ih < NH; ih++) {
+            double *mm =
+                t->m + ((size_t)(it * NH + ih) * (size_t)n_speed + (size_t)iv) * ZM_SKM_COUNT;
+            for (int q = 0; q < ZM_SKM_COUNT; q++)
+                mm[q] = 0;
+            if (cfg->spreading == ZM_SPREADING_NONE) {
+                /* long-crested: the exact heading, at the table nodes */
+                double lcd[ZM_SK_NOMEGA * ZM_SKM_COUNT];
+                zm_sk_internal_densities(cfg, v, ih * DH_DEG * M_PI / 180.0, lcd);
+                for (int i = 0; i < ZM_SK_NOMEGA; i++)
+                    for (int q = 0; q < ZM_SKM_COUNT; q++)
+                        mm[q] += sw[i] * lcd[i * ZM_SKM_COUNT + q];
+            }
+            for (int kc = 0; kc < NC; kc++) {
+                double w = wh[ih * NC + kc];
+                if (w <= 0)
+                    continue;
+                const double *l = lc[fold(kc)];
+                for (int q = 0; q < ZM_SKM_COUNT; q++)
+                    mm[q] += w * l[q];
+            }
+            /* stored as logarithms: the moments vary over decades with
+             * T1 (spectral tail) and are interpolated in log */
+            for (int q = 0; q < ZM_SKM_COUNT; q++)
+                mm[q] = log(fmax(mm[q], TINY));
+        }
+    }
+}
+
+int zm_sk_table_build(const zm_seakeeping_config *cfg, double t1_min_s, double t1_max_s, int n_t1,
+                      double speed_max_mps, int n_speed, zm_sk_table **out, zm_error *err)
 {
     *out = NULL;
     if (!(t1_min_s > 0) || !(t1_max_s > t1_min_s) || t1_max_s > ZM_T1_MAX_S)
@@ -45,12 +108,10 @@ int zm_sk_table_build(const zm_seakeeping_config *cfg, double t1_min_s, double t
                             "seakeeping table: maximum speed must lie in (0, 40] m/s (got %g)",
                             speed_max_mps);
     zm_sk_table *t = calloc(1, sizeof *t);
-    double *dens = malloc(sizeof(double) * NCH * ZM_SK_NOMEGA * ZM_SKM_COUNT);
     double *wh = malloc(sizeof(double) * NH * NC);
     if (t)
         t->m = malloc(sizeof(double) * (size_t)n_t1 * NH * (size_t)n_speed * ZM_SKM_COUNT);
-    if (!t || !dens || !wh || !t->m) {
-        free(dens);
+    if (!t || !wh || !t->m) {
         free(wh);
         zm_sk_table_destroy(t);
         return zm_error_set(err, ZM_ENOMEM, "seakeeping table: out of memory");
@@ -62,7 +123,6 @@ int zm_sk_table_build(const zm_seakeeping_config *cfg, double t1_min_s, double t
     t->n_v = n_speed;
     t->v_max = speed_max_mps;
     t->dv = speed_max_mps / (n_speed - 1);
-    double sw[ZM_SK_NOMEGA];
     const double ddir = ZM_SK_DDIR_DEG * M_PI / 180.0;
     /* weights of the components for each table heading: the quadrature of
      * zm_seakeeping_moments, so the table is exact at its nodes */
@@ -79,58 +139,25 @@ int zm_sk_table_build(const zm_seakeeping_config *cfg, double t1_min_s, double t
         for (int kc = 0; kc < NC && sum > 0; kc++)
             w[kc] /= sum;
     }
-    for (int iv = 0; iv < n_speed; iv++) {
-        double v = iv * t->dv;
-        for (int d = 0; d < NCH; d++)
-            zm_sk_internal_densities(cfg, v, d * ddir, dens + d * ZM_SK_NOMEGA * ZM_SKM_COUNT);
-        for (int it = 0; it < n_t1; it++) {
-            double t1 = t1_min_s + it * t->dt1;
-            for (int i = 0; i < ZM_SK_NOMEGA; i++) {
-                double om, wo;
-                zm_sk_internal_omega(i, &om, &wo);
-                sw[i] = zm_spectrum(cfg->spectrum, 1.0, t1, om) * wo;
-            }
-            /* long-crested moments per component direction */
-            double lc[NCH][ZM_SKM_COUNT];
-            for (int d = 0; d < NCH; d++) {
-                const double *dd = dens + d * ZM_SK_NOMEGA * ZM_SKM_COUNT;
-                for (int q = 0; q < ZM_SKM_COUNT; q++)
-                    lc[d][q] = 0;
-                for (int i = 0; i < ZM_SK_NOMEGA; i++)
-                    for (int q = 0; q < ZM_SKM_COUNT; q++)
-                        lc[d][q] += sw[i] * dd[i * ZM_SKM_COUNT + q];
-            }
-            /* short-crested: the same direction quadrature as
-             * zm_seakeeping_moments, so nodes agree to rounding */
-            for (int ih = 0; ih < NH; ih++) {
-                double *mm = t->m + ((size_t)(it * NH + ih) * (size_t)n_speed + (size_t)iv) *
-                                        ZM_SKM_COUNT;
-                for (int q = 0; q < ZM_SKM_COUNT; q++)
-                    mm[q] = 0;
-                if (cfg->spreading == ZM_SPREADING_NONE) {
-                    /* long-crested: the exact heading, at the table nodes */
-                    double lcd[ZM_SK_NOMEGA * ZM_SKM_COUNT];
-                    zm_sk_internal_densities(cfg, v, ih * DH_DEG * M_PI / 180.0, lcd);
-                    for (int i = 0; i < ZM_SK_NOMEGA; i++)
-                        for (int q = 0; q < ZM_SKM_COUNT; q++)
-                            mm[q] += sw[i] * lcd[i * ZM_SKM_COUNT + q];
-                }
-                for (int kc = 0; kc < NC; kc++) {
-                    double w = wh[ih * NC + kc];
-                    if (w <= 0)
-                        continue;
-                    const double *l = lc[fold(kc)];
-                    for (int q = 0; q < ZM_SKM_COUNT; q++)
-                        mm[q] += w * l[q];
-                }
-                /* stored as logarithms: the moments vary over decades with
-                 * T1 (spectral tail) and are interpolated in log */
-                for (int q = 0; q < ZM_SKM_COUNT; q++)
-                    mm[q] = log(fmax(mm[q], TINY));
-            }
-        }
+    /* speed rows in parallel: each writes its own nodes, with the same
+     * arithmetic as one thread (the table does not depend on the thread
+     * count) */
+    int nomem = 0;
+#pragma omp parallel reduction(| : nomem)
+    {
+        double *dr = malloc(sizeof(double) * NCH * ZM_SK_NOMEGA * ZM_SKM_COUNT);
+        nomem = !dr;
+#pragma omp for schedule(dynamic, 1)
+        for (int iv = 0; iv < n_speed; iv++)
+            if (dr)
+                build_speed_row(cfg, t, iv, wh, dr);
+        free(dr);
     }
-    free(dens);
+    if (nomem) {
+        free(wh);
+        zm_sk_table_destroy(t);
+        return zm_error_set(err, ZM_ENOMEM, "seakeeping table: out of memory");
+    }
     free(wh);
     *out = t;
     return ZM_OK;
@@ -172,8 +199,8 @@ void zm_sk_table_moments(const zm_sk_table *t, double speed_mps, double t1_s, do
     int iv = cell(speed_mps, 0.0, t->dv, t->n_v, &fv);
     const size_t nv = (size_t)t->n_v, q = ZM_SKM_COUNT;
     const double *p000 = t->m + (((size_t)it * NH + (size_t)ih) * nv + (size_t)iv) * q;
-    const double *p010 = p000 + nv * q;          /* ih + 1 */
-    const double *p100 = p000 + NH * nv * q;     /* it + 1 */
+    const double *p010 = p000 + nv * q;      /* ih + 1 */
+    const double *p100 = p000 + NH * nv * q; /* it + 1 */
     const double *p110 = p100 + nv * q;
     double w000 = (1 - ft) * (1 - fh) * (1 - fv), w001 = (1 - ft) * (1 - fh) * fv;
     double w010 = (1 - ft) * fh * (1 - fv), w011 = (1 - ft) * fh * fv;

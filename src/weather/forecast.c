@@ -21,11 +21,11 @@
  * locating a point divides nowhere. Fields with identical axes share one. */
 typedef struct grid {
     int nt, nlat, nlon, periodic;
-    const double *time_s;  /* the first field's axis (lives as long as fc) */
+    const double *time_s; /* the first field's axis (lives as long as fc) */
     double t_first_s, t_last_s;
-    int uniform;           /* equal steps: index = (t - t0) * inv_dt */
-    double inv_dt;         /* 1/step [1/s] when uniform */
-    double *inv_step;      /* nt-1 inverse steps when not uniform (owned) */
+    int uniform;      /* equal steps: index = (t - t0) * inv_dt */
+    double inv_dt;    /* 1/step [1/s] when uniform */
+    double *inv_step; /* nt-1 inverse steps when not uniform (owned) */
     double lat0_deg, inv_dlat, lon0_deg, inv_dlon;
     double lon_period;     /* 360/dlon: one turn in cells */
     double inv_lon_period; /* dlon/360 */
@@ -54,10 +54,10 @@ typedef float v4f __attribute__((vector_size(16)));
 typedef int v4i __attribute__((vector_size(16)));
 
 typedef struct pack {
-    int g;               /* grid */
+    int g; /* grid */
     int nlanes;
-    signed char q[4];    /* quantity in each lane */
-    v4f *data;           /* index (t*nlat + j)*nlon + i */
+    signed char q[4]; /* quantity in each lane */
+    v4f *data;        /* index (t*nlat + j)*nlon + i */
 } pack;
 
 struct zm_forecast {
@@ -172,9 +172,8 @@ static int check_field(const zm_field *f, size_t *npoints, zm_error *err)
     double lat_last = f->lat0_deg + (f->nlat - 1) * f->dlat_deg;
     double tol = EDGE_TOL * f->dlat_deg;
     if (!isfinite(f->lat0_deg) || f->lat0_deg < -90 - tol || lat_last > 90 + tol)
-        return zm_error_set(err, ZM_ERANGE,
-                            "%s: field '%s': latitudes %g..%g deg leave -90..90", f->file, who,
-                            f->lat0_deg, lat_last);
+        return zm_error_set(err, ZM_ERANGE, "%s: field '%s': latitudes %g..%g deg leave -90..90",
+                            f->file, who, f->lat0_deg, lat_last);
     double span = f->nlon * f->dlon_deg;
     if (!isfinite(f->lon0_deg) || span > 360 + EDGE_TOL * f->dlon_deg)
         return zm_error_set(err, ZM_ERANGE,
@@ -283,9 +282,9 @@ static int lane_for(zm_forecast *fc, int q, int g, size_t n)
 static int pack_field(zm_forecast *fc, const zm_field *f, int g, size_t n)
 {
     static const signed char q_of_role[ZM_ROLE_COUNT] = {
-        [ZM_ROLE_HS] = Q_HS,     [ZM_ROLE_T1] = Q_T1,     [ZM_ROLE_TM10] = -1,
-        [ZM_ROLE_TM02] = -1,     [ZM_ROLE_TP] = -1,       [ZM_ROLE_WAVE_FROM] = Q_COS,
-        [ZM_ROLE_WIND_U] = Q_WU, [ZM_ROLE_WIND_V] = Q_WV, [ZM_ROLE_CURRENT_U] = Q_CU,
+        [ZM_ROLE_HS] = Q_HS,       [ZM_ROLE_T1] = Q_T1,     [ZM_ROLE_TM10] = -1,
+        [ZM_ROLE_TM02] = -1,       [ZM_ROLE_TP] = -1,       [ZM_ROLE_WAVE_FROM] = Q_COS,
+        [ZM_ROLE_WIND_U] = Q_WU,   [ZM_ROLE_WIND_V] = Q_WV, [ZM_ROLE_CURRENT_U] = Q_CU,
         [ZM_ROLE_CURRENT_V] = Q_CV};
     int q = q_of_role[f->role];
     if (q < 0)
@@ -299,16 +298,17 @@ static int pack_field(zm_forecast *fc, const zm_field *f, int g, size_t n)
             d[k][lane] = f->data[k];
         return 0;
     }
-    for (size_t k = 0; k < n; k++)
-        d[k][lane] = (float)cos((double)f->data[k]);
-    lane = lane_for(fc, Q_SIN, g, n);
-    if (lane < 0) {
+    int lane_s = lane_for(fc, Q_SIN, g, n);
+    if (lane_s < 0) {
         fc->q_pack[Q_COS] = fc->q_lane[Q_COS] = -1; /* the lane stays, unused */
         return -1;
     }
-    d = fc->pack[fc->q_pack[Q_SIN]].data;
-    for (size_t k = 0; k < n; k++)
-        d[k][lane] = (float)sin((double)f->data[k]);
+    v4f *ds = fc->pack[fc->q_pack[Q_SIN]].data;
+    for (size_t k = 0; k < n; k++) { /* one loop: the compiler calls sincos */
+        double a = (double)f->data[k];
+        d[k][lane] = (float)cos(a);
+        ds[k][lane_s] = (float)sin(a);
+    }
     return 0;
 }
 
@@ -325,8 +325,8 @@ int zm_forecast_add_field(zm_forecast *fc, zm_field *f, zm_error *err)
     in.file[sizeof in.file - 1] = in.variable[sizeof in.variable - 1] = '\0';
     in.units[sizeof in.units - 1] = in.conversion[sizeof in.conversion - 1] = '\0';
     if (!fc)
-        rc = zm_error_set(err, ZM_EINVAL, "forecast: no forecast to add field '%s' to",
-                          in.variable);
+        rc =
+            zm_error_set(err, ZM_EINVAL, "forecast: no forecast to add field '%s' to", in.variable);
     else if ((int)in.role < 0 || in.role >= ZM_ROLE_COUNT)
         rc = zm_error_set(err, ZM_EINVAL, "%s: field '%s' has no valid role (%d)", in.file,
                           in.variable, (int)in.role);
@@ -350,8 +350,8 @@ int zm_forecast_add_field(zm_forecast *fc, zm_field *f, zm_error *err)
             nan++;
         else if (isinf(in.data[k])) {
             zm_field_free(&in);
-            return zm_error_set(err, ZM_ERANGE, "%s: field '%s' holds an infinite value",
-                                in.file, in.variable);
+            return zm_error_set(err, ZM_ERANGE, "%s: field '%s' holds an infinite value", in.file,
+                                in.variable);
         }
     }
     in.missing_share = (double)nan / (double)n;
@@ -420,8 +420,8 @@ int zm_forecast_derive_t1(zm_forecast *fc, zm_warnings *warn, zm_error *err)
                      t1_from[k].text);
         else
             snprintf(t.conversion, sizeof t.conversion, "%s", t1_from[k].text);
-        zm_warn(warn, "%s: no mean period T1 in the files; %s from '%s'", s->file,
-                t1_from[k].text, s->variable);
+        zm_warn(warn, "%s: no mean period T1 in the files; %s from '%s'", s->file, t1_from[k].text,
+                s->variable);
         return zm_forecast_add_field(fc, &t, err);
     }
     return ZM_OK;
@@ -548,8 +548,8 @@ static void locate(const grid *g, double t, double lat, double lon, loc *L)
  * corner with weight gives NO_DATA. Off the hot path: it divides. */
 static int interp_coast(const float *p, const loc *L, double *v)
 {
-    const ptrdiff_t o[8] = {0,         L->di,         L->dj,         L->dj + L->di,
-                            L->dt,     L->dt + L->di, L->dt + L->dj, L->dt + L->dj + L->di};
+    const ptrdiff_t o[8] = {0,     L->di,         L->dj,         L->dj + L->di,
+                            L->dt, L->dt + L->di, L->dt + L->dj, L->dt + L->dj + L->di};
     double sum = 0, wsum = 0;
     for (int k = 0; k < 8; k++) {
         double c = (double)p[o[k]];
@@ -617,7 +617,10 @@ static inline v4f interp4(const v4f *data, const loc *L, int st[4])
     return r;
 }
 
-static inline double angle_2pi(double a) { return a < 0 ? a + 2 * M_PI : a; }
+static inline double angle_2pi(double a)
+{
+    return a < 0 ? a + 2 * M_PI : a;
+}
 
 /* atan2 without the library call (a quarter of the sampling time): the
  * ratio r = min/max in [0, 1] is reduced to |r'| <= tan(pi/12) by
@@ -688,11 +691,13 @@ static void sample_all(const zm_forecast *fc, double t, double lat, double lon, 
     }
 }
 
-static inline int max_status(int a, int b) { return a > b ? a : b; }
+static inline int max_status(int a, int b)
+{
+    return a > b ? a : b;
+}
 
-zm_sample_status zm_forecast_sample_role(const zm_forecast *fc, zm_field_role role,
-                                         double time_s, double lat_deg, double lon_deg,
-                                         double *value)
+zm_sample_status zm_forecast_sample_role(const zm_forecast *fc, zm_field_role role, double time_s,
+                                         double lat_deg, double lon_deg, double *value)
 {
     double dummy;
     if (!value)
@@ -805,8 +810,9 @@ int zm_forecast_sniff(const char *path, zm_error *err)
     for (size_t k = 0; k + 4 <= n; k++)
         if (b[k] == 'G' && memcmp(b + k, "GRIB", 4) == 0)
             return 1;
-    zm_error_set(err, ZM_EPARSE, "%s: neither NetCDF nor GRIB (no 'CDF', HDF5 or 'GRIB' "
-                                 "signature in the first %zu bytes)",
+    zm_error_set(err, ZM_EPARSE,
+                 "%s: neither NetCDF nor GRIB (no 'CDF', HDF5 or 'GRIB' "
+                 "signature in the first %zu bytes)",
                  path, n);
     return -1;
 }
@@ -862,8 +868,8 @@ static int join_in_time(zm_field *a, zm_field *b, zm_warnings *warn, zm_error *e
         m++;
     }
     if (dup)
-        zm_warn(warn, "%s: %d time steps are in both %s and %s: using the first", a->variable,
-                dup, a->file, b->file);
+        zm_warn(warn, "%s: %d time steps are in both %s and %s: using the first", a->variable, dup,
+                a->file, b->file);
     if (strstr(a->file, " and ") == NULL) {
         size_t len = strlen(a->file);
         snprintf(a->file + len, sizeof a->file - len, " and more files");

@@ -3,6 +3,7 @@
  * window by hyperslabs, and writes them on the internal layout of forecast.h.
  * SPDX-License-Identifier: MIT */
 #include "cftime.h"
+#include "nc4_direct.h"
 #include "units.h"
 #include "weather_internal.h"
 
@@ -76,6 +77,7 @@ enum { K_OTHER = 0, K_LAT, K_LON, K_TIME, K_VERT, K_EXPVER };
 
 typedef struct ctx {
     int ncid;
+    zm_nc4_direct *direct; /* the file's chunks read directly, or NULL */
     const char *path;
     zm_warnings *warn;
     zm_error *err;
@@ -512,6 +514,43 @@ static int is_regular(const double *a, size_t n, double *d)
 /* One variable onto the internal layout (forecast.h): checks the grid,
  * maps dimensions, chooses levels, reads the region by hyperslabs, unpacks,
  * masks and converts to SI. */
+/* A value in SI, finished: a direction wrapped into [0, 2 pi) (turned by pi
+ * first with to_dir), NaN where not finite (missing). */
+static inline double finish_value(double y, int direction, int to_dir)
+{
+    if (direction && !isnan(y)) {
+        if (to_dir)
+            y += PI;
+        while (y >= 2.0 * PI)
+            y -= 2.0 * PI;
+        while (y < 0.0)
+            y += 2.0 * PI;
+    }
+    return isnan(y) || isinf(y) ? (double)NAN : y;
+}
+
+/* One row of a float variable without extra dimension into SI: n values
+ * src[i si] (raw), missing where NaN, outside [vlo, vhi] or equal to one
+ * of fills[0..nfill-1], else A raw + B; directions wrapped into [0, 2 pi)
+ * (turned by pi first with to_dir). The steps of read_field's general loop,
+ * with the cases decided once per row. Returns the number missing. */
+static size_t convert_float_row(const float *src, ptrdiff_t si, size_t n, double vlo, double vhi,
+                                const double *fills, int nfill, double A, double B, int direction,
+                                int to_dir, float *row)
+{
+    size_t nmiss = 0;
+    for (size_t i = 0; i < n; i++) {
+        double r = (double)src[(ptrdiff_t)i * si];
+        int bad = isnan(r) || r < vlo || r > vhi;
+        for (int q = 0; q < nfill; q++)
+            bad |= r == fills[q];
+        double y = finish_value(bad ? (double)NAN : r * A + B, direction, to_dir);
+        nmiss += isnan(y) != 0;
+        row[i] = (float)y;
+    }
+    return nmiss;
+}
+
 static int read_field(const ctx *c, int varid, zm_field_role role, const zm_forecast_options *opt,
                       zm_field *f)
 {
@@ -911,6 +950,13 @@ static int read_field(const ctx *c, int varid, zm_field_role role, const zm_fore
             free(buf);
         }
     }
+    { /* a NaN fill value never compares equal (NaN is missing anyway) */
+        int k = 0;
+        for (int q = 0; q < nfill; q++)
+            if (!isnan(fills[q]))
+                fills[k++] = fills[q];
+        nfill = k;
+    }
     double vlo = -INFINITY, vhi = INFINITY;
     int vr_packed = 1; /* CF: valid range in the packed type compares raw values */
     {
@@ -1025,8 +1071,12 @@ static int read_field(const ctx *c, int varid, zm_field_role role, const zm_fore
              * conversion to double costs as much as decompressing them; each
              * float converts exactly, so the values are the same */
             const float *tf = vtype == NC_FLOAT ? (const float *)(void *)tmp : NULL;
-            st = tf ? nc_get_vara_float(ncid, varid, start, count, (float *)(void *)tmp)
-                    : nc_get_vara_double(ncid, varid, start, count, tmp);
+            if (tf && zm_nc4_direct_read_float(c->direct, vname, ndims, dlen, start, count,
+                                               (float *)(void *)tmp))
+                st = NC_NOERR;
+            else
+                st = tf ? nc_get_vara_float(ncid, varid, start, count, (float *)(void *)tmp)
+                        : nc_get_vara_double(ncid, varid, start, count, tmp);
             if (st != NC_NOERR) {
                 rc = zm_error_set(c->err, ZM_EIO, "%s: variable '%s': reading failed: %s%s",
                                   c->path, vname, nc_strerror(st),
@@ -1042,6 +1092,12 @@ static int read_field(const ctx *c, int varid, zm_field_role role, const zm_fore
                     const ptrdiff_t off = (ptrdiff_t)(k - kb) * stt + (ptrdiff_t)jf * sj;
                     const double *src = tf ? NULL : tmp + off;
                     const float *srcf = tf ? tf + off : NULL;
+                    if (srcf && ne == 1 &&
+                        !invert) { /* most forecasts: the same steps, unswitched */
+                        nmiss += convert_float_row(srcf, si, pc[p].count, vlo, vhi, fills, nfill, A,
+                                                   B, role == ZM_ROLE_WAVE_FROM, to_dir, row);
+                        continue;
+                    }
                     for (size_t i = 0; i < pc[p].count; i++) {
                         double y = NAN;
                         for (size_t e = 0; e < ne; e++) {
@@ -1057,18 +1113,8 @@ static int read_field(const ctx *c, int varid, zm_field_role role, const zm_fore
                         }
                         if (invert)
                             y = y > 0.0 ? 1.0 / y : (double)NAN;
-                        if (role == ZM_ROLE_WAVE_FROM && !isnan(y)) {
-                            if (to_dir)
-                                y += PI;
-                            while (y >= 2.0 * PI)
-                                y -= 2.0 * PI;
-                            while (y < 0.0)
-                                y += 2.0 * PI;
-                        }
-                        if (isnan(y) || isinf(y)) {
-                            y = NAN;
-                            nmiss++;
-                        }
+                        y = finish_value(y, role == ZM_ROLE_WAVE_FROM, to_dir);
+                        nmiss += isnan(y) != 0;
                         row[i] = (float)y;
                     }
                 }
@@ -1190,7 +1236,12 @@ int zm_read_netcdf(const char *path, const zm_forecast_options *opt, zm_field **
         nc_close(ncid);
         return zm_error_set(err, ZM_ENOMEM, "%s: out of memory", path);
     }
-    ctx c = {ncid, path, warn, err};
+    /* netCDF-4: float variables in deflated chunks are inflated on all
+     * cores (nc4_direct.h), the same values as netCDF's own reading */
+    zm_nc4_direct *direct = fmt == NC_FORMAT_NETCDF4 || fmt == NC_FORMAT_NETCDF4_CLASSIC
+                                ? zm_nc4_direct_open(path)
+                                : NULL;
+    ctx c = {ncid, direct, path, warn, err};
     int n = 0;
     for (int r = 0; r < ZM_ROLE_COUNT && rc == ZM_OK; r++) {
         int v;
@@ -1224,6 +1275,7 @@ int zm_read_netcdf(const char *path, const zm_forecast_options *opt, zm_field **
                           "%s: no wave, wind or current variable recognised; name them with "
                           "--var ROLE=NAME",
                           path);
+    zm_nc4_direct_close(direct);
     nc_close(ncid);
     if (rc != ZM_OK) {
         for (int k = 0; k < n; k++) {
