@@ -263,8 +263,10 @@ static int lane_for(zm_forecast *fc, int q, int g, size_t n)
         if (!pk->data)
             return -1;
         const v4f zero = {0, 0, 0, 0};
+        v4f *pd = pk->data;
+#pragma omp parallel for schedule(static)
         for (size_t k = 0; k < n; k++)
-            pk->data[k] = zero;
+            pd[k] = zero;
         pk->g = g;
         pk->nlanes = 0;
         fc->npack++;
@@ -293,9 +295,11 @@ static int pack_field(zm_forecast *fc, const zm_field *f, int g, size_t n)
     if (lane < 0)
         return -1;
     v4f *d = fc->pack[fc->q_pack[q]].data;
+    const float *src = f->data;
     if (q != Q_COS) {
+#pragma omp parallel for schedule(static)
         for (size_t k = 0; k < n; k++)
-            d[k][lane] = f->data[k];
+            d[k][lane] = src[k];
         return 0;
     }
     int lane_s = lane_for(fc, Q_SIN, g, n);
@@ -304,8 +308,9 @@ static int pack_field(zm_forecast *fc, const zm_field *f, int g, size_t n)
         return -1;
     }
     v4f *ds = fc->pack[fc->q_pack[Q_SIN]].data;
+#pragma omp parallel for schedule(static)
     for (size_t k = 0; k < n; k++) { /* one loop: the compiler calls sincos */
-        double a = (double)f->data[k];
+        double a = (double)src[k];
         d[k][lane] = (float)cos(a);
         ds[k][lane_s] = (float)sin(a);
     }
@@ -345,14 +350,16 @@ int zm_forecast_add_field(zm_forecast *fc, zm_field *f, zm_error *err)
         in.periodic = 1;
     entry *e = &fc->e[in.role];
     size_t nan = 0;
+    int inf = 0;
+#pragma omp parallel for schedule(static) reduction(+ : nan) reduction(| : inf)
     for (size_t k = 0; k < n; k++) {
-        if (isnan(in.data[k]))
-            nan++;
-        else if (isinf(in.data[k])) {
-            zm_field_free(&in);
-            return zm_error_set(err, ZM_ERANGE, "%s: field '%s' holds an infinite value", in.file,
-                                in.variable);
-        }
+        nan += isnan(in.data[k]) != 0;
+        inf |= isinf(in.data[k]) != 0;
+    }
+    if (inf) {
+        zm_field_free(&in);
+        return zm_error_set(err, ZM_ERANGE, "%s: field '%s' holds an infinite value", in.file,
+                            in.variable);
     }
     in.missing_share = (double)nan / (double)n;
     int g = grid_for(fc, &in);

@@ -1085,6 +1085,9 @@ static int read_field(const ctx *c, int varid, zm_field_role role, const zm_fore
             }
             const ptrdiff_t sj = stride_of[idim_lat], si = stride_of[idim_lon];
             const ptrdiff_t se = idim_e >= 0 ? stride_of[idim_e] : 0, stt = stride_of[idim_t];
+            /* rows in parallel: each is written by one thread; nmiss is
+             * an integer sum (the same for any thread count) */
+#pragma omp parallel for collapse(2) schedule(static) reduction(+ : nmiss)
             for (size_t k = kb; k < kb + nb; k++)
                 for (size_t j = 0; j < nj; j++) {
                     size_t jf = lat_flip ? nj - 1 - j : j;
