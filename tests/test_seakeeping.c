@@ -36,7 +36,8 @@ static zm_rao_model model150(void)
     zm_water w = {1025, 1.18831e-6};
     zm_rao_model m;
     zm_error err = {0};
-    cr_assert_eq(zm_rao_model_init(&m, &h, &w, 0, (double)NAN, (double)NAN, &err), ZM_OK, "%s", err.msg);
+    cr_assert_eq(zm_rao_model_init(&m, &h, &w, 0, (double)NAN, (double)NAN, &err), ZM_OK, "%s",
+                 err.msg);
     return m;
 }
 
@@ -60,17 +61,15 @@ static zm_seakeeping_config config150(void)
     return c;
 }
 
-
 /* physics.md 6.1 table [CALC, NetSSE heaveCF/pitchCF transcription],
  * 15 kn head seas. Tolerance 6e-4 relative + 1e-4 absolute: the table
  * prints four decimals. */
 Test(seakeeping, jmo_table_head_seas)
 {
-    static const double tab[][4] = {
-        {0.30, 0.3708, 1.0100, 0.5484}, {0.40, 0.5259, 0.9764, 1.0187},
-        {0.50, 0.6967, 0.8318, 1.6729}, {0.60, 0.8832, 0.1825, 1.1713},
-        {0.70, 1.0854, 0.0663, 0.1793}, {0.80, 1.3034, 0.0324, 0.0287},
-        {1.00, 1.7866, 0.0025, 0.0005}};
+    static const double tab[][4] = {{0.30, 0.3708, 1.0100, 0.5484}, {0.40, 0.5259, 0.9764, 1.0187},
+                                    {0.50, 0.6967, 0.8318, 1.6729}, {0.60, 0.8832, 0.1825, 1.1713},
+                                    {0.70, 1.0854, 0.0663, 0.1793}, {0.80, 1.3034, 0.0324, 0.0287},
+                                    {1.00, 1.7866, 0.0025, 0.0005}};
     zm_rao_model m = model150();
     for (size_t i = 0; i < sizeof tab / sizeof tab[0]; i++) {
         zm_rao_value r;
@@ -390,11 +389,17 @@ Test(seakeeping, response_table_matches_full)
         zm_seakeeping_values a, b;
         zm_seakeeping_from_moments(&c, c.rao.L, hs, m, &a);
         zm_sk_table_eval(t, v, hs, t1, rel, &b);
-        const double sa[] = {a.roll_sig_rad, a.pitch_sig_rad, a.heave_sig_m,
-                             a.acc_vert_fp_rms_mps2, a.acc_vert_bridge_rms_mps2,
+        const double sa[] = {a.roll_sig_rad,
+                             a.pitch_sig_rad,
+                             a.heave_sig_m,
+                             a.acc_vert_fp_rms_mps2,
+                             a.acc_vert_bridge_rms_mps2,
                              a.acc_lat_bridge_rms_mps2};
-        const double sb[] = {b.roll_sig_rad, b.pitch_sig_rad, b.heave_sig_m,
-                             b.acc_vert_fp_rms_mps2, b.acc_vert_bridge_rms_mps2,
+        const double sb[] = {b.roll_sig_rad,
+                             b.pitch_sig_rad,
+                             b.heave_sig_m,
+                             b.acc_vert_fp_rms_mps2,
+                             b.acc_vert_bridge_rms_mps2,
                              b.acc_lat_bridge_rms_mps2};
         for (int q = 0; q < 6; q++)
             worst_sig = fmax(worst_sig, fabs(sb[q] / sa[q] - 1));
@@ -404,8 +409,7 @@ Test(seakeeping, response_table_matches_full)
             if (ra[q] > 1)
                 worst_rate = fmax(worst_rate, fabs(rb[q] / ra[q] - 1));
     }
-    cr_log_info("response table: worst significant %.4f, worst rate %.4f", worst_sig,
-                worst_rate);
+    cr_log_info("response table: worst significant %.4f, worst rate %.4f", worst_sig, worst_rate);
     cr_assert(worst_sig < 0.01, "significant values off by %g", worst_sig);
     cr_assert(worst_rate < 0.05, "rates off by %g", worst_rate);
     zm_sk_table_destroy(t);
@@ -469,8 +473,8 @@ Test(seakeeping, prestat_example_sea_s175)
     /* head seas: from 22 kn down in 2 kn steps, 4 kn is the first without danger */
     zm_engine_setting top = {ZM_MODE_SPEED, 22 * KN, 0};
     zm_speed_reduction red;
-    cr_assert_eq(zm_seakeeping_speed_reduction(s, s->default_condition, &c, &sea, 0, &top, 11,
-                                               &cr, &red, &err),
+    cr_assert_eq(zm_seakeeping_speed_reduction(s, s->default_condition, &c, &sea, 0, &top, 11, &cr,
+                                               &red, &err),
                  ZM_OK, "%s", err.msg);
     cr_assert(red.found && fabs(red.stw_mps - 4 * KN) < 1e-9, "found %d at %g kn", red.found,
               red.stw_mps / KN);
@@ -516,8 +520,8 @@ Test(seakeeping, prestat_example_sea_kcs)
      * from 24 kn in 12 steps the first safe one lies below 24 kn */
     zm_engine_setting top = {ZM_MODE_SPEED, 24 * KN, 0};
     zm_speed_reduction red;
-    cr_assert_eq(zm_seakeeping_speed_reduction(s, s->default_condition, &c, &sea, 0, &top, 12,
-                                               &cr, &red, &err),
+    cr_assert_eq(zm_seakeeping_speed_reduction(s, s->default_condition, &c, &sea, 0, &top, 12, &cr,
+                                               &red, &err),
                  ZM_OK, "%s", err.msg);
     cr_assert(red.found);
     cr_assert(red.stw_mps < 24 * KN - 1e-9 && red.result.worst != ZM_SK_DANGER);
@@ -618,8 +622,7 @@ Test(seakeeping, rao_table_csv)
     snprintf(path, sizeof path, "%s/nohead.csv", dir);
     write_rao_csv(path, 6.0, 0.3, 0.05, 10, 170);
     cr_assert_eq(zm_rao_table_load(path, &t, &err), ZM_EPARSE);
-    cr_assert(t == NULL && strstr(err.msg, "180") && strstr(err.msg, "nohead.csv"), "%s",
-              err.msg);
+    cr_assert(t == NULL && strstr(err.msg, "180") && strstr(err.msg, "nohead.csv"), "%s", err.msg);
     /* frequencies out of order */
     snprintf(path, sizeof path, "%s/order.csv", dir);
     FILE *f = fopen(path, "w");
@@ -643,6 +646,65 @@ Test(seakeeping, rao_table_csv)
         snprintf(path, sizeof path, "%s/%s", dir, names[i]);
         unlink(path);
     }
+    rmdir(dir);
+}
+
+/* The table from arrays (what the CSV reader hands the physics) evaluates
+ * as the same table read from its file, and refuses arrays it cannot take,
+ * naming the axis or point. */
+Test(seakeeping, rao_table_from_arrays)
+{
+    char dir[] = "/tmp/zm-rao-XXXXXX", path[128];
+    cr_assert(mkdtemp(dir));
+    snprintf(path, sizeof path, "%s/small.csv", dir);
+    FILE *f = fopen(path, "w");
+    cr_assert(f);
+    fprintf(f, "omega_rad_s,heading_deg,heave_m_m,heave_phase_deg,pitch_deg_m,pitch_phase_deg,"
+               "roll_deg_m\n0.4,0,0.9,-10,1.1,80,0.2\n0.8,0,0.5,-30,0.7,70,0.1\n"
+               "0.4,180,1.0,5,0.9,95,0.3\n0.8,180,0.6,15,0.4,100,0.05\n");
+    fclose(f);
+    zm_rao_table *a = NULL, *b = NULL;
+    zm_error err = {0};
+    cr_assert_eq(zm_rao_table_load(path, &a, &err), ZM_OK, "%s", err.msg);
+    const double deg = M_PI / 180.0;
+    double om[2] = {0.4, 0.8}, hd[2] = {0, 180 * deg};
+    double hv[4] = {0.9, 0.5, 1.0, 0.6}, hp[4] = {-10 * deg, -30 * deg, 5 * deg, 15 * deg};
+    double pv[4] = {1.1 * deg, 0.7 * deg, 0.9 * deg, 0.4 * deg};
+    double pp[4] = {80 * deg, 70 * deg, 95 * deg, 100 * deg};
+    double rv[4] = {0.2 * deg, 0.1 * deg, 0.3 * deg, 0.05 * deg};
+    cr_assert_eq(zm_rao_table_create(2, 2, om, hd, hv, hp, pv, pp, rv, &b, &err), ZM_OK, "%s",
+                 err.msg);
+    for (int k = 0; k < 50; k++) {
+        zm_rao_value va, vb;
+        double w = 0.3 + 0.011 * k, rel = 0.07 * k - 1.5;
+        zm_rao_table_eval(a, 5.0, w, rel, &va);
+        zm_rao_table_eval(b, 5.0, w, rel, &vb);
+        cr_assert(va.heave == vb.heave && va.pitch == vb.pitch && va.roll == vb.roll &&
+                      va.omega_e == vb.omega_e,
+                  "point %d differs", k);
+    }
+    zm_rao_table_destroy(a);
+    zm_rao_table_destroy(b);
+    b = NULL;
+    double om_bad[2] = {0.8, 0.4};
+    cr_assert_eq(zm_rao_table_create(2, 2, om_bad, hd, hv, hp, pv, pp, rv, &b, &err), ZM_EINVAL);
+    cr_assert(b == NULL && strstr(err.msg, "frequency 1"), "%s", err.msg);
+    double hd_bad[2] = {0, 170 * deg};
+    cr_assert_eq(zm_rao_table_create(2, 2, om, hd_bad, hv, hp, pv, pp, rv, &b, &err), ZM_EINVAL);
+    cr_assert(strstr(err.msg, "headings must run from 0"), "%s", err.msg);
+    double hv_bad[4] = {0.9, -0.5, 1.0, 0.6};
+    cr_assert_eq(zm_rao_table_create(2, 2, om, hd, hv_bad, hp, pv, pp, rv, &b, &err), ZM_EINVAL);
+    cr_assert(strstr(err.msg, "point 1"), "%s", err.msg);
+    cr_assert_eq(zm_rao_table_create(1, 2, om, hd, hv, hp, pv, pp, rv, &b, &err), ZM_EINVAL);
+    /* an amplitude the file gives as negative: refused with the file's line */
+    f = fopen(path, "w");
+    fprintf(f, "omega_rad_s,heading_deg,heave_m_m,heave_phase_deg,pitch_deg_m,pitch_phase_deg,"
+               "roll_deg_m\n0.4,0,0.9,-10,1.1,80,0.2\n0.8,0,0.5,-30,-0.7,70,0.1\n"
+               "0.4,180,1.0,5,0.9,95,0.3\n0.8,180,0.6,15,0.4,100,0.05\n");
+    fclose(f);
+    cr_assert_eq(zm_rao_table_load(path, &a, &err), ZM_EPARSE);
+    cr_assert(a == NULL && strstr(err.msg, "small.csv:3"), "%s", err.msg);
+    unlink(path);
     rmdir(dir);
 }
 
@@ -691,15 +753,15 @@ Test(seakeeping, bad_input)
 /* The ships of the repository all give a seakeeping configuration. */
 Test(seakeeping, ship_files_configure)
 {
-    const char *names[] = {"kcs.ship", "kvlcc2.ship", "bulker-185.ship",
-                           "holtrop-mennen-1982.ship", "s175.ship"};
+    const char *names[] = {"kcs.ship", "kvlcc2.ship", "bulker-185.ship", "holtrop-mennen-1982.ship",
+                           "s175.ship"};
     for (int i = 0; i < 5; i++) {
         zm_ship *s = load_ship(names[i]);
         for (int k = 0; k < s->ncond; k++) {
             zm_seakeeping_config c;
             zm_error err = {0};
-            cr_assert_eq(zm_seakeeping_config_default(s, k, &c, &err), ZM_OK, "%s: %s",
-                         names[i], err.msg);
+            cr_assert_eq(zm_seakeeping_config_default(s, k, &c, &err), ZM_OK, "%s: %s", names[i],
+                         err.msg);
             cr_assert(c.rao.roll_period_s > 3 && c.prop_immersion_m > 0);
         }
         zm_ship_destroy(s);

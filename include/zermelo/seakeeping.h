@@ -80,6 +80,17 @@ int zm_encounter_branches(double omega_e_abs, double speed_mps, double rel_rad, 
  * Errors (ZM_EIO, ZM_EPARSE, ZM_ENOMEM) name the file, line and item. */
 typedef struct zm_rao_table zm_rao_table;
 int zm_rao_table_load(const char *path, zm_rao_table **out, zm_error *err);
+/* The table from plain arrays in SI (what zm_rao_table_load, in
+ * src/formats/rao_table.c, builds from its file): nfreq >= 2 increasing
+ * positive frequencies omega [rad/s], nhead >= 2 increasing headings [rad]
+ * from 0 (head) to pi (following), and per point r = ih nfreq + i the heave
+ * amplitude [m/m] and phase [rad], pitch amplitude [rad/m] and phase [rad],
+ * roll amplitude [rad/m]. ZM_EINVAL naming the point or axis that breaks
+ * these, ZM_ENOMEM. */
+int zm_rao_table_create(int nfreq, int nhead, const double *omega, const double *heading_rad,
+                        const double *heave_m_m, const double *heave_phase_rad,
+                        const double *pitch_rad_m, const double *pitch_phase_rad,
+                        const double *roll_rad_m, zm_rao_table **out, zm_error *err);
 void zm_rao_table_destroy(zm_rao_table *t);
 void zm_rao_table_range(const zm_rao_table *t, double *omega_min, double *omega_max);
 /* Bilinear in frequency and |heading| (complex parts interpolated); outside

@@ -3,12 +3,10 @@
  * with the complex phases of heave and pitch that relative motion needs.
  * SPDX-License-Identifier: MIT */
 #include <complex.h>
-#include <ctype.h>
 #include <math.h>
 #include <stdio.h>
 #include <stdlib.h>
 #include <string.h>
-#include <strings.h>
 
 #include "zermelo/seakeeping.h"
 #include "zermelo/types.h"
@@ -71,8 +69,7 @@ static void damping_fit(double bt, double *a, double *b, double *d)
  * depend on the unit of time: it underestimates the damping, and with it the
  * Haskind excitation, for Bs > 2g = 19.6 m (for Bs = 32 m by a factor 5 at
  * w = 0.5 rad/s) and overestimates it for narrower sections. */
-static double b44_section(double rho, double As, double Bs, double a, double b, double d,
-                          double w)
+static double b44_section(double rho, double As, double Bs, double a, double b, double d, double w)
 {
     double lw = log(w * sqrt(Bs / (2.0 * ZM_G)));
     return rho * As * Bs * Bs * sqrt(2.0 * ZM_G / Bs) * a * exp(b * exp(-1.3 * lw) + d * lw);
@@ -90,12 +87,11 @@ int zm_rao_model_init(zm_rao_model *m, const zm_hull *h, const zm_water *water,
         return zm_error_set(err, ZM_EINVAL, "seakeeping: mean draught must be positive (got %g m)",
                             T);
     if (!(h->displacement_m3 > 0))
-        return zm_error_set(err, ZM_EINVAL,
-                            "seakeeping: displacement must be positive (got %g m3)",
+        return zm_error_set(err, ZM_EINVAL, "seakeeping: displacement must be positive (got %g m3)",
                             h->displacement_m3);
     if (!(h->gm_m > 0))
-        return zm_error_set(err, ZM_EINVAL,
-                            "seakeeping: GM must be positive for roll (got %g m)", h->gm_m);
+        return zm_error_set(err, ZM_EINVAL, "seakeeping: GM must be positive for roll (got %g m)",
+                            h->gm_m);
     double cwp = h->cwp;
     double cb = h->displacement_m3 / (L * B * T);
     if (!zm_is_set(cwp))
@@ -277,11 +273,10 @@ void zm_rao_eval(const zm_rao_model *m, double speed_mps, double omega, double r
 
 struct zm_rao_table {
     int nf, nh;
-    double *omega;   /* [nf] wave frequencies, increasing */
-    double *head;    /* [nh] relative headings [rad], 0 (head) .. pi, increasing */
+    double *omega;                 /* [nf] wave frequencies, increasing */
+    double *head;                  /* [nh] relative headings [rad], 0 (head) .. pi, increasing */
     double complex *heave, *pitch; /* [ih * nf + i] */
     double *roll;
-    char path[256];
 };
 
 void zm_rao_table_destroy(zm_rao_table *t)
@@ -296,149 +291,43 @@ void zm_rao_table_destroy(zm_rao_table *t)
     free(t);
 }
 
-#define RAO_COLS 7
-static const char *const rao_cols[RAO_COLS] = {"omega_rad_s", "heading_deg",     "heave_m_m",
-                                               "heave_phase_deg", "pitch_deg_m", "pitch_phase_deg",
-                                               "roll_deg_m"};
-
-/* One CSV field: trims blanks; returns the start of the next field or NULL. */
-static char *field(char *s, char **out)
-{
-    while (*s == ' ' || *s == '\t')
-        s++;
-    *out = s;
-    char *comma = strchr(s, ',');
-    char *end = comma ? comma : s + strlen(s);
-    while (end > s && isspace((unsigned char)end[-1]))
-        end--;
-    char *next = comma ? comma + 1 : NULL;
-    *end = '\0';
-    return next;
-}
-
-int zm_rao_table_load(const char *path, zm_rao_table **out, zm_error *err)
+int zm_rao_table_create(int nfreq, int nhead, const double *omega, const double *heading_rad,
+                        const double *heave_m_m, const double *heave_phase_rad,
+                        const double *pitch_rad_m, const double *pitch_phase_rad,
+                        const double *roll_rad_m, zm_rao_table **out, zm_error *err)
 {
     *out = NULL;
-    FILE *f = fopen(path, "r");
-    if (!f)
-        return zm_error_set(err, ZM_EIO, "%s: cannot open RAO table", path);
-    char line[1024];
-    int lineno = 0, col[RAO_COLS], have_header = 0, n = 0, cap = 0, rc = ZM_OK;
-    double *rows = NULL;
-    int *rowline = NULL;
-    while (fgets(line, sizeof line, f)) {
-        lineno++;
-        char *p = line;
-        while (isspace((unsigned char)*p))
-            p++;
-        if (*p == '#' || *p == '\0')
-            continue;
-        char *fld[32];
-        int nf = 0;
-        for (char *q = p; q && nf < 32;)
-            q = field(q, &fld[nf++]);
-        if (!have_header) {
-            for (int k = 0; k < RAO_COLS; k++) {
-                col[k] = -1;
-                for (int j = 0; j < nf; j++)
-                    if (strcasecmp(fld[j], rao_cols[k]) == 0)
-                        col[k] = j;
-                if (col[k] < 0) {
-                    rc = zm_error_set(err, ZM_EPARSE, "%s:%d: RAO table lacks column '%s'", path,
-                                      lineno, rao_cols[k]);
-                    goto done;
-                }
-            }
-            have_header = 1;
-            continue;
-        }
-        if (n == cap) {
-            cap = cap ? 2 * cap : 256;
-            double *r2 = realloc(rows, sizeof(double) * (size_t)cap * RAO_COLS);
-            int *l2 = realloc(rowline, sizeof(int) * (size_t)cap);
-            if (r2)
-                rows = r2;
-            if (l2)
-                rowline = l2;
-            if (!r2 || !l2) {
-                rc = zm_error_set(err, ZM_ENOMEM, "%s: out of memory", path);
-                goto done;
-            }
-        }
-        for (int k = 0; k < RAO_COLS; k++) {
-            char *end;
-            const char *s = col[k] < nf ? fld[col[k]] : "";
-            double v = strtod(s, &end);
-            if (end == s || *end != '\0' || !isfinite(v)) {
-                rc = zm_error_set(err, ZM_EPARSE, "%s:%d: column '%s': not a number ('%s')", path,
-                                  lineno, rao_cols[k], s);
-                goto done;
-            }
-            rows[n * RAO_COLS + k] = v;
-        }
-        rowline[n++] = lineno;
-    }
-    if (!have_header || n == 0) {
-        rc = zm_error_set(err, ZM_EPARSE, "%s: RAO table has no %s", path,
-                          have_header ? "rows" : "header line");
-        goto done;
-    }
-    /* rows grouped by heading, frequencies increasing within each group and
-     * the same in every group */
-    int nfreq = 1;
-    while (nfreq < n && rows[nfreq * RAO_COLS + 1] == rows[1])
-        nfreq++;
-    if (n % nfreq) {
-        rc = zm_error_set(err, ZM_EPARSE,
-                          "%s: %d rows are not headings x %d frequencies (rows grouped by "
-                          "heading_deg)",
-                          path, n, nfreq);
-        goto done;
-    }
-    int nhead = n / nfreq;
-    for (int r = 0; r < n; r++) {
-        int ih = r / nfreq, i = r % nfreq;
-        const double *row = rows + r * RAO_COLS, *first = rows + ih * nfreq * RAO_COLS;
-        if (row[1] != first[1]) {
-            rc = zm_error_set(err, ZM_EPARSE,
-                              "%s:%d: heading_deg %g where the heading %g group of %d frequencies "
-                              "continues",
-                              path, rowline[r], row[1], first[1], nfreq);
-            goto done;
-        }
-        if (i > 0 && !(row[0] > row[-RAO_COLS])) {
-            rc = zm_error_set(err, ZM_EPARSE,
-                              "%s:%d: omega_rad_s must increase within a heading (got %g after %g)",
-                              path, rowline[r], row[0], row[-RAO_COLS]);
-            goto done;
-        }
-        if (row[0] != rows[i * RAO_COLS]) {
-            rc = zm_error_set(err, ZM_EPARSE,
-                              "%s:%d: omega_rad_s %g differs from %g of the first heading",
-                              path, rowline[r], row[0], rows[i * RAO_COLS]);
-            goto done;
-        }
-        if (!(row[0] > 0) || row[2] < 0 || row[4] < 0 || row[6] < 0) {
-            rc = zm_error_set(err, ZM_EPARSE,
-                              "%s:%d: frequencies must be positive and amplitudes non-negative",
-                              path, rowline[r]);
-            goto done;
-        }
-        if (i == 0 && ih > 0 && !(row[1] > rows[(ih - 1) * nfreq * RAO_COLS + 1])) {
-            rc = zm_error_set(err, ZM_EPARSE,
-                              "%s:%d: heading_deg must increase from group to group (got %g after "
-                              "%g)",
-                              path, rowline[r], row[1], rows[(ih - 1) * nfreq * RAO_COLS + 1]);
-            goto done;
-        }
-    }
-    if (nfreq < 2 || nhead < 2 || rows[1] != 0.0 || rows[(n - 1) * RAO_COLS + 1] != 180.0) {
-        rc = zm_error_set(err, ZM_EPARSE,
-                          "%s: RAO table must give at least 2 frequencies and headings from 0 "
-                          "(head) to 180 deg (following); got %d x %d, headings %g..%g deg",
-                          path, nfreq, nhead, rows[1], rows[(n - 1) * RAO_COLS + 1]);
-        goto done;
-    }
+    if (nfreq < 2 || nhead < 2 || nfreq > 100000 || nhead > 100000)
+        return zm_error_set(err, ZM_EINVAL,
+                            "RAO table: 2 to 100000 frequencies and headings needed (got %d x %d)",
+                            nfreq, nhead);
+    for (int i = 0; i < nfreq; i++)
+        if (!(omega[i] > 0) || !isfinite(omega[i]) || (i > 0 && !(omega[i] > omega[i - 1])))
+            return zm_error_set(err, ZM_EINVAL,
+                                "RAO table: frequency %d (%g rad/s) must be positive, finite and "
+                                "above the one before",
+                                i, omega[i]);
+    for (int h = 0; h < nhead; h++)
+        if (!(heading_rad[h] >= 0 && heading_rad[h] <= M_PI) ||
+            (h > 0 && !(heading_rad[h] > heading_rad[h - 1])))
+            return zm_error_set(err, ZM_EINVAL,
+                                "RAO table: heading %d (%g rad) must lie in [0, pi] and above the "
+                                "one before",
+                                h, heading_rad[h]);
+    if (heading_rad[0] != 0.0 || fabs(heading_rad[nhead - 1] - M_PI) > 1e-12)
+        return zm_error_set(err, ZM_EINVAL,
+                            "RAO table: headings must run from 0 (head) to pi (following); got "
+                            "%g..%g rad",
+                            heading_rad[0], heading_rad[nhead - 1]);
+    int n = nfreq * nhead;
+    for (int r = 0; r < n; r++)
+        if (!(heave_m_m[r] >= 0) || !(pitch_rad_m[r] >= 0) || !(roll_rad_m[r] >= 0) ||
+            !isfinite(heave_m_m[r] + pitch_rad_m[r] + roll_rad_m[r] + heave_phase_rad[r] +
+                      pitch_phase_rad[r]))
+            return zm_error_set(err, ZM_EINVAL,
+                                "RAO table: point %d (heading %d, frequency %d): amplitudes must "
+                                "be finite and non-negative, phases finite",
+                                r, r / nfreq, r % nfreq);
     zm_rao_table *t = calloc(1, sizeof *t);
     if (t) {
         t->omega = malloc(sizeof(double) * (size_t)nfreq);
@@ -449,29 +338,19 @@ int zm_rao_table_load(const char *path, zm_rao_table **out, zm_error *err)
     }
     if (!t || !t->omega || !t->head || !t->heave || !t->pitch || !t->roll) {
         zm_rao_table_destroy(t);
-        rc = zm_error_set(err, ZM_ENOMEM, "%s: out of memory", path);
-        goto done;
+        return zm_error_set(err, ZM_ENOMEM, "RAO table: out of memory");
     }
     t->nf = nfreq;
     t->nh = nhead;
-    snprintf(t->path, sizeof t->path, "%s", path);
-    const double deg = M_PI / 180.0;
+    memcpy(t->omega, omega, sizeof(double) * (size_t)nfreq);
+    memcpy(t->head, heading_rad, sizeof(double) * (size_t)nhead);
     for (int r = 0; r < n; r++) {
-        const double *row = rows + r * RAO_COLS;
-        if (r < nfreq)
-            t->omega[r] = row[0];
-        if (r % nfreq == 0)
-            t->head[r / nfreq] = row[1] * deg;
-        t->heave[r] = row[2] * cplx(cos(row[3] * deg), sin(row[3] * deg));
-        t->pitch[r] = row[4] * deg * cplx(cos(row[5] * deg), sin(row[5] * deg));
-        t->roll[r] = row[6] * deg;
+        t->heave[r] = heave_m_m[r] * cplx(cos(heave_phase_rad[r]), sin(heave_phase_rad[r]));
+        t->pitch[r] = pitch_rad_m[r] * cplx(cos(pitch_phase_rad[r]), sin(pitch_phase_rad[r]));
+        t->roll[r] = roll_rad_m[r];
     }
     *out = t;
-done:
-    fclose(f);
-    free(rows);
-    free(rowline);
-    return rc;
+    return ZM_OK;
 }
 
 void zm_rao_table_range(const zm_rao_table *t, double *omega_min, double *omega_max)
@@ -515,7 +394,7 @@ void zm_rao_table_eval(const zm_rao_table *t, double speed_mps, double omega, do
                  w11 * t->heave[i10 + 1];
     out->pitch = w00 * t->pitch[i00] + w01 * t->pitch[i00 + 1] + w10 * t->pitch[i10] +
                  w11 * t->pitch[i10 + 1];
-    out->roll = w00 * t->roll[i00] + w01 * t->roll[i00 + 1] + w10 * t->roll[i10] +
-                w11 * t->roll[i10 + 1];
+    out->roll =
+        w00 * t->roll[i00] + w01 * t->roll[i00 + 1] + w10 * t->roll[i10] + w11 * t->roll[i10 + 1];
     out->omega_e = zm_encounter_frequency(omega, speed_mps, rel_rad);
 }
