@@ -4,6 +4,7 @@
  * for bit, over hyperslabs that start, end and cross chunks anywhere.
  * SPDX-License-Identifier: MIT */
 #include <criterion/criterion.h>
+#include <hdf5.h>
 #include <math.h>
 #include <netcdf.h>
 #include <omp.h>
@@ -188,6 +189,51 @@ Test(nc4_direct, same_values_as_netcdf_or_declined)
     zm_nc4_direct_close(d);
     free(a);
     free(b);
+    unlink(path);
+}
+
+/* A damaged chunk (bytes flipped inside its deflate stream) is declined,
+ * so that netCDF reads the variable and reports the damage; hyperslabs
+ * that do not touch it are still read directly. */
+Test(nc4_direct, damaged_chunk_is_left_to_netcdf)
+{
+    char path[64];
+    make_fixture(path, sizeof path);
+    hid_t f = H5Fopen(path, H5F_ACC_RDONLY, H5P_DEFAULT);
+    cr_assert(f >= 0);
+    hid_t ds = H5Dopen2(f, "shuffle_deflate", H5P_DEFAULT);
+    cr_assert(ds >= 0);
+    hsize_t off[3] = {2, 5, 6}, size = 0;
+    haddr_t addr = 0;
+    unsigned mask = 0;
+    cr_assert(H5Dget_chunk_info_by_coord(ds, off, &mask, &addr, &size) >= 0 && size > 16);
+    H5Dclose(ds);
+    H5Fclose(f);
+    FILE *fp = fopen(path, "r+b");
+    cr_assert(fp);
+    unsigned char b[8];
+    cr_assert(fseek(fp, (long)(addr + size / 2), SEEK_SET) == 0 && fread(b, 1, 8, fp) == 8);
+    for (int k = 0; k < 8; k++)
+        b[k] ^= 0xFF;
+    cr_assert(fseek(fp, (long)(addr + size / 2), SEEK_SET) == 0 && fwrite(b, 1, 8, fp) == 8);
+    fclose(fp);
+    zm_nc4_direct *d = zm_nc4_direct_open(path);
+    cr_assert(d);
+    float *a = malloc(NT * NY * NX * sizeof *a);
+    cr_assert(a);
+    size_t len[3] = {NT, NY, NX}, st[3] = {0, 0, 0};
+    cr_assert_eq(zm_nc4_direct_read_float(d, "shuffle_deflate", 3, len, st, len, a), 0,
+                 "a damaged chunk must be left to netCDF");
+    size_t st2[3] = {0, 0, 0}, ct2[3] = {2, NY, NX}; /* time steps 0-1: other chunks */
+    cr_assert_eq(zm_nc4_direct_read_float(d, "shuffle_deflate", 3, len, st2, ct2, a), 1);
+    zm_nc4_direct_close(d);
+    int nc, v;
+    check_nc(nc_open(path, NC_NOWRITE, &nc), "open");
+    check_nc(nc_inq_varid(nc, "shuffle_deflate", &v), "varid");
+    cr_assert_neq(nc_get_vara_float(nc, v, st, len, a), NC_NOERR,
+                  "netCDF reports the damaged chunk");
+    nc_close(nc);
+    free(a);
     unlink(path);
 }
 
