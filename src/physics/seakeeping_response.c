@@ -13,8 +13,7 @@
 #define NC 72  /* component directions round the ship at ZM_SK_DDIR_DEG */
 #define NCH 37 /* of which distinct by symmetry, 0..180 deg */
 #define TINY 1e-300
-#define LOG_TINY_CUT                                                                               \
-    (-690.0) /* log(TINY) = -690.8: an exact zero */ /* headings 0..180 deg at ZM_SK_DDIR_DEG */
+#define LOG_TINY_CUT (-690.0) /* log(TINY) = -690.8: an exact zero */
 
 struct zm_sk_table {
     zm_seakeeping_config cfg;

@@ -511,9 +511,6 @@ static int is_regular(const double *a, size_t n, double *d)
     return 1;
 }
 
-/* One variable onto the internal layout (forecast.h): checks the grid,
- * maps dimensions, chooses levels, reads the region by hyperslabs, unpacks,
- * masks and converts to SI. */
 /* A value in SI, finished: a direction wrapped into [0, 2 pi) (turned by pi
  * first with to_dir), NaN where not finite (missing). */
 static inline double finish_value(double y, int direction, int to_dir)
@@ -551,6 +548,9 @@ static size_t convert_float_row(const float *src, ptrdiff_t si, size_t n, double
     return nmiss;
 }
 
+/* One variable onto the internal layout (forecast.h): checks the grid,
+ * maps dimensions, chooses levels, reads the region by hyperslabs, unpacks,
+ * masks and converts to SI. */
 static int read_field(const ctx *c, int varid, zm_field_role role, const zm_forecast_options *opt,
                       zm_field *f)
 {
@@ -1095,8 +1095,8 @@ static int read_field(const ctx *c, int varid, zm_field_role role, const zm_fore
                     const ptrdiff_t off = (ptrdiff_t)(k - kb) * stt + (ptrdiff_t)jf * sj;
                     const double *src = tf ? NULL : tmp + off;
                     const float *srcf = tf ? tf + off : NULL;
-                    if (srcf && ne == 1 &&
-                        !invert) { /* most forecasts: the same steps, unswitched */
+                    /* most forecasts: the same steps, decided once per row */
+                    if (srcf && ne == 1 && !invert) {
                         nmiss += convert_float_row(srcf, si, pc[p].count, vlo, vhi, fills, nfill, A,
                                                    B, role == ZM_ROLE_WAVE_FROM, to_dir, row);
                         continue;
