@@ -1,7 +1,8 @@
-/* Tests of the direct chunk reader for netCDF-4 float variables
- * (src/weather/nc4_direct.c): for every storage layout netCDF-C can write,
- * either the reader declines it or its values equal nc_get_vara_float's bit
- * for bit, over hyperslabs that start, end and cross chunks anywhere.
+/* Tests of the direct chunk reader for netCDF-4 variables
+ * (src/formats/nc4_direct.c): for every storage layout netCDF-C can write,
+ * either the reader declines it or its values equal nc_get_vara_float's (as
+ * floats) and nc_get_vara_double's (as doubles) bit for bit, over
+ * hyperslabs that start, end and cross chunks anywhere.
  * SPDX-License-Identifier: MIT */
 #include <criterion/criterion.h>
 #include <hdf5.h>
@@ -14,7 +15,7 @@
 #include <string.h>
 #include <unistd.h>
 
-#include "../src/weather/nc4_direct.h"
+#include "../src/formats/nc4_direct.h"
 
 #define DATA_DIR ZM_SOURCE_DIR "/../shared/data"
 
@@ -22,24 +23,31 @@
 #define NY 13
 #define NX 17
 
-/* the variables of the fixture and whether the reader takes them */
+/* the variables of the fixture, their type and whether the reader takes
+ * them as floats and as doubles (-1: half_written, below) */
 typedef struct layout {
     const char *name;
-    int taken;
+    nc_type type;
+    int as_float, as_double;
 } layout;
 
 static const layout LAYOUTS[] = {
-    {"shuffle_deflate", 1}, /* chunks 2 x 5 x 6: partial chunks at every far edge */
-    {"deflate", 1},         /* one chunk, level 9 */
-    {"shuffle", 1},         /* shuffle without deflate */
-    {"plain_chunks", 1},    /* chunked, no filter */
-    {"depth_first", 1},     /* 4-D, a size-1 dimension first (as Copernicus files) */
-    {"fletcher32", 0},      /* a checksum filter: not taken */
-    {"big_endian", 0},      /* floats stored big-endian: not taken */
-    {"contiguous", 0},      /* not chunked: not taken */
-    {"double", 0},          /* doubles: not taken (read_netcdf reads them through netCDF) */
-    {"half_written", -1},   /* time steps 3-6 never written: the chunks of steps 4-6 are not
-                               in the file (declined), those of 0-3 are (step 3 filled) */
+    /* chunks 2 x 5 x 6: partial chunks at every far edge */
+    {"shuffle_deflate", NC_FLOAT, 1, 1},
+    {"deflate", NC_FLOAT, 1, 1},      /* one chunk, level 9 */
+    {"shuffle", NC_FLOAT, 1, 1},      /* shuffle without deflate */
+    {"plain_chunks", NC_FLOAT, 1, 1}, /* chunked, no filter */
+    {"depth_first", NC_FLOAT, 1, 1},  /* 4-D, a size-1 dimension first (Copernicus) */
+    {"fletcher32", NC_FLOAT, 0, 0},   /* a checksum filter: not taken */
+    {"big_endian", NC_FLOAT, 0, 0},   /* floats stored big-endian: not taken */
+    {"contiguous", NC_FLOAT, 0, 0},   /* not chunked: not taken */
+    {"double", NC_DOUBLE, 0, 1},      /* doubles: as doubles only */
+    {"short_packed", NC_SHORT, 0, 1}, /* packed shorts (HYCOM, GEBCO): raw, as doubles */
+    {"int32", NC_INT, 0, 1},          /* 32-bit integers, deflate only */
+    {"byte", NC_BYTE, 0, 0},          /* a type not taken */
+    /* time steps 3-6 never written: the chunks of steps 4-6 are not in the
+     * file (declined), those of 0-3 are (step 3 filled) */
+    {"half_written", NC_FLOAT, -1, -1},
 };
 #define NLAYOUT ((int)(sizeof LAYOUTS / sizeof LAYOUTS[0]))
 
@@ -75,7 +83,7 @@ static void make_fixture(char *path, size_t n)
     for (int k = 0; k < NLAYOUT; k++) {
         const char *nm = LAYOUTS[k].name;
         int four = strcmp(nm, "depth_first") == 0;
-        nc_type ty = strcmp(nm, "double") == 0 ? NC_DOUBLE : NC_FLOAT;
+        nc_type ty = LAYOUTS[k].type;
         check_nc(nc_def_var(nc, nm, ty, four ? 4 : 3, four ? dims4 : dims3, &v[k]), nm);
         size_t c3[3] = {2, 5, 6}, c4[4] = {1, 3, 4, 5}, one[3] = {NT, NY, NX};
         if (strcmp(nm, "contiguous") == 0) {
@@ -89,9 +97,10 @@ static void make_fixture(char *path, size_t n)
                  nm);
         if (strcmp(nm, "shuffle_deflate") == 0 || strcmp(nm, "depth_first") == 0 ||
             strcmp(nm, "double") == 0 || strcmp(nm, "half_written") == 0 ||
-            strcmp(nm, "big_endian") == 0 || strcmp(nm, "fletcher32") == 0)
+            strcmp(nm, "big_endian") == 0 || strcmp(nm, "fletcher32") == 0 ||
+            strcmp(nm, "short_packed") == 0 || strcmp(nm, "byte") == 0)
             check_nc(nc_def_var_deflate(nc, v[k], 1, 1, 2), nm);
-        else if (strcmp(nm, "deflate") == 0)
+        else if (strcmp(nm, "deflate") == 0 || strcmp(nm, "int32") == 0)
             check_nc(nc_def_var_deflate(nc, v[k], 0, 1, 9), nm);
         else if (strcmp(nm, "shuffle") == 0)
             check_nc(nc_def_var_deflate(nc, v[k], 1, 0, 0), nm);
@@ -103,17 +112,32 @@ static void make_fixture(char *path, size_t n)
     check_nc(nc_enddef(nc), "enddef");
     float *f = malloc(NT * NY * NX * sizeof *f);
     double *d = malloc(NT * NY * NX * sizeof *d);
-    cr_assert(f && d);
+    short *sh = malloc(NT * NY * NX * sizeof *sh);
+    int *in = malloc(NT * NY * NX * sizeof *in);
+    signed char *by = malloc(NT * NY * NX * sizeof *by);
+    cr_assert(f && d && sh && in && by);
     for (int k = 0; k < NLAYOUT; k++) {
         for (size_t t = 0; t < NT; t++)
             for (size_t y = 0; y < NY; y++)
                 for (size_t x = 0; x < NX; x++) {
-                    f[(t * NY + y) * NX + x] = value(t, y, x, k);
-                    d[(t * NY + y) * NX + x] = (double)value(t, y, x, k) / 3.0;
+                    size_t i = (t * NY + y) * NX + x;
+                    float vv = value(t, y, x, k);
+                    f[i] = vv;
+                    d[i] = (double)vv / 3.0;
+                    /* packed: -32767 (the fill) where missing, negatives too */
+                    sh[i] = isnan(vv) ? (short)-32767 : (short)lrintf(vv * 900.0f);
+                    in[i] = isnan(vv) ? -2147483647 : (int)lrintf(vv * 1e5f);
+                    by[i] = isnan(vv) ? (signed char)-127 : (signed char)lrintf(vv * 3.0f);
                 }
         const char *nm = LAYOUTS[k].name;
         if (strcmp(nm, "double") == 0)
             check_nc(nc_put_var_double(nc, v[k], d), nm);
+        else if (strcmp(nm, "short_packed") == 0)
+            check_nc(nc_put_var_short(nc, v[k], sh), nm);
+        else if (strcmp(nm, "int32") == 0)
+            check_nc(nc_put_var_int(nc, v[k], in), nm);
+        else if (strcmp(nm, "byte") == 0)
+            check_nc(nc_put_var_schar(nc, v[k], by), nm);
         else if (strcmp(nm, "half_written") == 0) {
             size_t st[3] = {0, 0, 0}, ct[3] = {3, NY, NX}; /* time steps 3-6 never written */
             check_nc(nc_put_vara_float(nc, v[k], st, ct, f), nm);
@@ -123,6 +147,9 @@ static void make_fixture(char *path, size_t n)
     check_nc(nc_close(nc), "close");
     free(f);
     free(d);
+    free(sh);
+    free(in);
+    free(by);
 }
 
 /* Hyperslabs of a (NT, NY, NX) variable: whole, a point, single chunks,
@@ -144,8 +171,9 @@ Test(nc4_direct, same_values_as_netcdf_or_declined)
     int nc;
     check_nc(nc_open(path, NC_NOWRITE, &nc), "open");
     float *a = malloc(NT * NY * NX * sizeof *a), *b = malloc(NT * NY * NX * sizeof *b);
-    cr_assert(a && b);
-    int compared = 0, nans = 0;
+    double *da = malloc(NT * NY * NX * sizeof *da), *db = malloc(NT * NY * NX * sizeof *db);
+    cr_assert(a && b && da && db);
+    int compared = 0, compared_d = 0, nans = 0;
     for (int k = 0; k < NLAYOUT; k++) {
         const char *nm = LAYOUTS[k].name;
         int four = strcmp(nm, "depth_first") == 0, v;
@@ -163,20 +191,35 @@ Test(nc4_direct, same_values_as_netcdf_or_declined)
             memset(a, 0xA5, n * sizeof *a);
             int got =
                 zm_nc4_direct_read_float(d, nm, four ? 4 : 3, four ? len : len + 1, st, ct, a);
-            int want = LAYOUTS[k].taken >= 0 ? LAYOUTS[k].taken : st[o] + ct[o] <= 4;
-            cr_assert_eq(got, want, "%s, hyperslab %d: reader %s it", nm, s,
+            int within = st[o] + ct[o] <= 4; /* half_written: steps 0-3 only */
+            int want = LAYOUTS[k].as_float >= 0 ? LAYOUTS[k].as_float : within;
+            cr_assert_eq(got, want, "%s, hyperslab %d: reader %s it as floats", nm, s,
                          got ? "took" : "declined");
-            if (!got)
-                continue;
-            check_nc(nc_get_vara_float(nc, v, st, ct, b), nm);
-            for (size_t i = 0; i < n; i++)
-                nans += isnan(b[i]) != 0;
-            cr_assert(memcmp(a, b, n * sizeof *a) == 0,
-                      "%s, hyperslab %d: values differ from nc_get_vara_float", nm, s);
-            compared++;
+            if (got) {
+                check_nc(nc_get_vara_float(nc, v, st, ct, b), nm);
+                for (size_t i = 0; i < n; i++)
+                    nans += isnan(b[i]) != 0;
+                cr_assert(memcmp(a, b, n * sizeof *a) == 0,
+                          "%s, hyperslab %d: values differ from nc_get_vara_float", nm, s);
+                compared++;
+            }
+            memset(da, 0xA5, n * sizeof *da);
+            got = zm_nc4_direct_read_double(d, nm, four ? 4 : 3, four ? len : len + 1, st, ct, da);
+            want = LAYOUTS[k].as_double >= 0 ? LAYOUTS[k].as_double : within;
+            cr_assert_eq(got, want, "%s, hyperslab %d: reader %s it as doubles", nm, s,
+                         got ? "took" : "declined");
+            if (got) {
+                check_nc(nc_get_vara_double(nc, v, st, ct, db), nm);
+                cr_assert(memcmp(da, db, n * sizeof *da) == 0,
+                          "%s, hyperslab %d: values differ from nc_get_vara_double", nm, s);
+                compared_d++;
+            }
         }
     }
-    cr_assert_eq(compared, 5 * NSLAB + 3); /* half_written: the 3 hyperslabs within steps 0-3 */
+    /* floats: five layouts, and half_written's 3 hyperslabs within steps 0-3;
+     * doubles: those and the double, short and int layouts */
+    cr_assert_eq(compared, 5 * NSLAB + 3);
+    cr_assert_eq(compared_d, 8 * NSLAB + 3);
     cr_assert_gt(nans, 0, "the fixture's NaNs must be read too");
     /* a hyperslab beyond the variable, or a name that is not a dataset */
     size_t len[3] = {NT, NY, NX}, st[3] = {0, 0, 0}, ct[3] = {NT + 1, NY, NX};
@@ -189,6 +232,8 @@ Test(nc4_direct, same_values_as_netcdf_or_declined)
     zm_nc4_direct_close(d);
     free(a);
     free(b);
+    free(da);
+    free(db);
     unlink(path);
 }
 
@@ -289,6 +334,38 @@ Test(nc4_direct, real_currents_file_same_as_netcdf)
     else
         cr_log_info("uo of %s: not in a layout the direct reader takes (read through netCDF)",
                     path);
+    zm_nc4_direct_close(d);
+    nc_close(nc);
+    free(a);
+    free(b);
+}
+
+/* A real bathymetry tile: ETOPO 2022 30" over the Dover Strait (float z,
+ * chunked 240 x 120, shuffle and deflate level 5; shared/data/MANIFEST.md),
+ * read as the bathymetry reader reads it (doubles), whole and a window that
+ * starts inside the chunk. */
+Test(nc4_direct, real_etopo_tile_same_as_netcdf)
+{
+    const char *path = DATA_DIR "/etopo2022_dover-strait.nc";
+    if (access(path, R_OK) != 0) {
+        cr_skip_test("%s not found (../shared/data is absent)", path);
+        return;
+    }
+    int nc, v;
+    check_nc(nc_open(path, NC_NOWRITE, &nc), path);
+    check_nc(nc_inq_varid(nc, "z", &v), "z");
+    size_t len[2] = {240, 120}, st[2] = {0, 0}, st2[2] = {17, 33}, ct2[2] = {200, 61};
+    double *a = malloc(240 * 120 * sizeof *a), *b = malloc(240 * 120 * sizeof *b);
+    cr_assert(a && b);
+    zm_nc4_direct *d = zm_nc4_direct_open(path);
+    cr_assert(d != NULL);
+    cr_assert_eq(zm_nc4_direct_read_double(d, "z", 2, len, st, len, a), 1,
+                 "a shuffled and deflated float tile: the reader takes it");
+    check_nc(nc_get_vara_double(nc, v, st, len, b), "z");
+    cr_assert(memcmp(a, b, 240 * 120 * sizeof *a) == 0, "z differs from nc_get_vara_double");
+    cr_assert_eq(zm_nc4_direct_read_double(d, "z", 2, len, st2, ct2, a), 1);
+    check_nc(nc_get_vara_double(nc, v, st2, ct2, b), "z window");
+    cr_assert(memcmp(a, b, 200 * 61 * sizeof *a) == 0, "z window differs");
     zm_nc4_direct_close(d);
     nc_close(nc);
     free(a);

@@ -4,6 +4,8 @@
  * SPDX-License-Identifier: MIT */
 #include "zermelo/geography.h"
 
+#include "../formats/nc4_direct.h"
+
 #include <ctype.h>
 #include <geodesic.h>
 #include <math.h>
@@ -276,7 +278,17 @@ int zm_bathymetry_open(zm_bathymetry **out, const char *path, const char *var_na
     count[ilat] = mla;
     start[ilon] = flo;
     count[ilon] = mlo;
-    if ((st = nc_get_vara_double(nc, var, start, count, buf)) != NC_NOERR) {
+    /* netCDF-4 tiles (ETOPO 2022, GEBCO) are chunked and deflated: their
+     * chunks inflated on all cores where the layout allows, the same values
+     * as netCDF's reading (nc4_direct.h) */
+    int fmt = 0, direct_ok = 0;
+    nc_inq_format(nc, &fmt);
+    if (fmt == NC_FORMAT_NETCDF4 || fmt == NC_FORMAT_NETCDF4_CLASSIC) {
+        zm_nc4_direct *d = zm_nc4_direct_open(path);
+        direct_ok = zm_nc4_direct_read_double(d, vname, 2, n, start, count, buf);
+        zm_nc4_direct_close(d);
+    }
+    if (!direct_ok && (st = nc_get_vara_double(nc, var, start, count, buf)) != NC_NOERR) {
         rc = nc_fail(err, ZM_EIO, path, vname, st);
         goto done;
     }

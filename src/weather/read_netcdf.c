@@ -3,7 +3,7 @@
  * window by hyperslabs, and writes them on the internal layout of forecast.h.
  * SPDX-License-Identifier: MIT */
 #include "cftime.h"
-#include "nc4_direct.h"
+#include "../formats/nc4_direct.h"
 #include "units.h"
 #include "weather_internal.h"
 
@@ -1071,8 +1071,9 @@ static int read_field(const ctx *c, int varid, zm_field_role role, const zm_fore
              * conversion to double costs as much as decompressing them; each
              * float converts exactly, so the values are the same */
             const float *tf = vtype == NC_FLOAT ? (const float *)(void *)tmp : NULL;
-            if (tf && zm_nc4_direct_read_float(c->direct, vname, ndims, dlen, start, count,
-                                               (float *)(void *)tmp))
+            if (tf ? zm_nc4_direct_read_float(c->direct, vname, ndims, dlen, start, count,
+                                              (float *)(void *)tmp)
+                   : zm_nc4_direct_read_double(c->direct, vname, ndims, dlen, start, count, tmp))
                 st = NC_NOERR;
             else
                 st = tf ? nc_get_vara_float(ncid, varid, start, count, (float *)(void *)tmp)
@@ -1239,8 +1240,8 @@ int zm_read_netcdf(const char *path, const zm_forecast_options *opt, zm_field **
         nc_close(ncid);
         return zm_error_set(err, ZM_ENOMEM, "%s: out of memory", path);
     }
-    /* netCDF-4: float variables in deflated chunks are inflated on all
-     * cores (nc4_direct.h), the same values as netCDF's own reading */
+    /* netCDF-4: variables in deflated chunks are inflated on all cores
+     * (nc4_direct.h), the same values as netCDF's own reading */
     zm_nc4_direct *direct = fmt == NC_FORMAT_NETCDF4 || fmt == NC_FORMAT_NETCDF4_CLASSIC
                                 ? zm_nc4_direct_open(path)
                                 : NULL;

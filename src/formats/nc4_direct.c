@@ -1,4 +1,4 @@
-/* Direct reading of netCDF-4 float variables from their compressed chunks
+/* Direct reading of netCDF-4 variables from their compressed chunks
  * (nc4_direct.h).
  *
  * netCDF-4 stores a root-group variable as the HDF5 dataset of its name
@@ -84,9 +84,9 @@ void zm_nc4_direct_close(zm_nc4_direct *d)
     free(d);
 }
 
-/* The pipeline this reader takes: shuffle of 4-byte elements and deflate,
+/* The pipeline this reader takes: shuffle (of es-byte elements) and deflate,
  * each at most once, shuffle first. Sets the filters' indices (-1 absent). */
-static int pipeline_ok(hid_t dcpl, int *i_shuffle, int *i_deflate)
+static int pipeline_ok(hid_t dcpl, size_t es, int *i_shuffle, int *i_deflate)
 {
     *i_shuffle = *i_deflate = -1;
     int nf = H5Pget_nfilters(dcpl);
@@ -99,7 +99,7 @@ static int pipeline_ok(hid_t dcpl, int *i_shuffle, int *i_deflate)
         H5Z_filter_t id =
             H5Pget_filter2(dcpl, (unsigned)i, &flags, &ncd, cd, sizeof fname, fname, &fconf);
         if (id == H5Z_FILTER_SHUFFLE && *i_shuffle < 0 && *i_deflate < 0) {
-            if (ncd >= 1 && cd[0] != 4)
+            if (ncd >= 1 && cd[0] != es)
                 return 0;
             *i_shuffle = i;
         } else if (id == H5Z_FILTER_DEFLATE && *i_deflate < 0) {
@@ -111,17 +111,23 @@ static int pipeline_ok(hid_t dcpl, int *i_shuffle, int *i_deflate)
     return 1;
 }
 
-/* HDF5's shuffle reversed for 4-byte elements: byte b of element i is at
- * in[b n + i]. */
-static void unshuffle4(const unsigned char *in, size_t n, unsigned char *out)
+/* HDF5's shuffle reversed for elements of es bytes: byte b of element i
+ * is at in[b n + i]. */
+static void unshuffle(const unsigned char *in, size_t n, size_t es, unsigned char *out)
 {
-    const unsigned char *b0 = in, *b1 = in + n, *b2 = in + 2 * n, *b3 = in + 3 * n;
-    for (size_t i = 0; i < n; i++) {
-        out[4 * i] = b0[i];
-        out[4 * i + 1] = b1[i];
-        out[4 * i + 2] = b2[i];
-        out[4 * i + 3] = b3[i];
+    if (es == 4) { /* floats, the common case, written out */
+        const unsigned char *b0 = in, *b1 = in + n, *b2 = in + 2 * n, *b3 = in + 3 * n;
+        for (size_t i = 0; i < n; i++) {
+            out[4 * i] = b0[i];
+            out[4 * i + 1] = b1[i];
+            out[4 * i + 2] = b2[i];
+            out[4 * i + 3] = b3[i];
+        }
+        return;
     }
+    for (size_t b = 0; b < es; b++)
+        for (size_t i = 0; i < n; i++)
+            out[es * i + b] = in[b * n + i];
 }
 
 typedef struct chunk {
@@ -131,11 +137,44 @@ typedef struct chunk {
     uint32_t mask; /* filters skipped */
 } chunk;
 
-/* Copies the part of one decoded chunk (c, dims cdims) that lies in the
- * hyperslab (start, count) into out (C order over count). */
-static void place(const float *c, const hsize_t *coff, const hsize_t *cdims, int nd,
-                  const size_t *start, const size_t *count, float *out)
+/* The element types taken, little-endian: stored (in the file) and wanted
+ * (out); every conversion to double is exact, as nc_get_vara_double's. */
+typedef enum etype { E_F32, E_F64, E_I16, E_I32 } etype;
+
+static size_t esize(etype t)
 {
+    return t == E_F64 ? 8 : t == E_I16 ? 2 : 4;
+}
+
+/* n elements of type t from src (unaligned bytes) as doubles into out. */
+static void to_double(const unsigned char *src, etype t, size_t n, double *out)
+{
+    for (size_t i = 0; i < n; i++) {
+        if (t == E_F32) {
+            float v;
+            memcpy(&v, src + 4 * i, 4);
+            out[i] = (double)v;
+        } else if (t == E_F64) {
+            memcpy(&out[i], src + 8 * i, 8);
+        } else if (t == E_I16) {
+            int16_t v;
+            memcpy(&v, src + 2 * i, 2);
+            out[i] = (double)v;
+        } else {
+            int32_t v;
+            memcpy(&v, src + 4 * i, 4);
+            out[i] = (double)v;
+        }
+    }
+}
+
+/* Copies the part of one decoded chunk (c, dims cdims, elements of type t)
+ * that lies in the hyperslab (start, count) into out (C order over count):
+ * as they are where want_double is 0 (then t is E_F32), else as doubles. */
+static void place(const unsigned char *c, etype t, int want_double, const hsize_t *coff,
+                  const hsize_t *cdims, int nd, const size_t *start, const size_t *count, void *out)
+{
+    const size_t es = esize(t);
     size_t lo[ND_MAX] = {0}, hi[ND_MAX] = {0}; /* intersection, dataset indices [lo, hi) */
     for (int d = 0; d < nd; d++) {
         size_t a = (size_t)coff[d], b = a + (size_t)cdims[d];
@@ -154,7 +193,10 @@ static void place(const float *c, const hsize_t *coff, const hsize_t *cdims, int
             ci = ci * (size_t)cdims[d] + (idx[d] - (size_t)coff[d]);
             oi = oi * count[d] + (idx[d] - start[d]);
         }
-        memcpy(out + oi, c + ci, run * sizeof *out);
+        if (want_double)
+            to_double(c + ci * es, t, run, (double *)out + oi);
+        else
+            memcpy((float *)out + oi, c + ci * es, run * sizeof(float));
         int d = nd - 2;
         while (d >= 0 && ++idx[d] == hi[d]) {
             idx[d] = lo[d];
@@ -195,8 +237,8 @@ static int read_raw(hid_t ds, int nd, const hsize_t *cdims, const size_t *start,
 /* Inflates, unshuffles and places every chunk, on all threads; 0 where a
  * chunk does not decode to its size. */
 static int decode_all(const chunk *ch, size_t nch, int nd, const hsize_t *cdims, size_t cbytes,
-                      int i_shuffle, int i_deflate, const size_t *start, const size_t *count,
-                      float *out)
+                      etype t, int want_double, int i_shuffle, int i_deflate, const size_t *start,
+                      const size_t *count, void *out)
 {
     int bad = 0;
 #pragma omp parallel reduction(| : bad)
@@ -227,15 +269,10 @@ static int decode_all(const chunk *ch, size_t nch, int nd, const hsize_t *cdims,
             }
             if (i_shuffle >= 0 && !(ch[k].mask & (1u << i_shuffle))) {
                 unsigned char *dst = p == s1 ? s2 : s1;
-                unshuffle4(p, cbytes / 4, dst);
+                unshuffle(p, cbytes / esize(t), esize(t), dst);
                 p = dst;
             }
-            float *f = p == s1 ? (float *)(void *)s1 : p == s2 ? (float *)(void *)s2 : NULL;
-            if (!f) { /* no filter applied: the raw bytes are the floats */
-                memcpy(s1, p, cbytes);
-                f = (float *)(void *)s1;
-            }
-            place(f, ch[k].off, cdims, nd, start, count, out);
+            place(p, t, want_double, ch[k].off, cdims, nd, start, count, out);
         }
         libdeflate_free_decompressor(dec);
         free(s1);
@@ -244,8 +281,10 @@ static int decode_all(const chunk *ch, size_t nch, int nd, const hsize_t *cdims,
     return !bad;
 }
 
-int zm_nc4_direct_read_float(zm_nc4_direct *d, const char *name, int ndims, const size_t *dimlen,
-                             const size_t *start, const size_t *count, float *out)
+/* The hyperslab as floats (want_double 0: the dataset must hold floats) or
+ * as doubles (floats, doubles, 16- and 32-bit integers). */
+static int direct_read(zm_nc4_direct *d, const char *name, int ndims, const size_t *dimlen,
+                       const size_t *start, const size_t *count, int want_double, void *out)
 {
     if (!d || ndims < 1 || ndims > ND_MAX)
         return 0;
@@ -264,7 +303,18 @@ int zm_nc4_direct_read_float(zm_nc4_direct *d, const char *name, int ndims, cons
     type = H5Dget_type(ds);
     space = H5Dget_space(ds);
     dcpl = H5Dget_create_plist(ds);
-    if (type < 0 || space < 0 || dcpl < 0 || H5Tequal(type, H5T_IEEE_F32LE) <= 0)
+    if (type < 0 || space < 0 || dcpl < 0)
+        goto out;
+    etype t;
+    if (H5Tequal(type, H5T_IEEE_F32LE) > 0)
+        t = E_F32;
+    else if (want_double && H5Tequal(type, H5T_IEEE_F64LE) > 0)
+        t = E_F64;
+    else if (want_double && H5Tequal(type, H5T_STD_I16LE) > 0)
+        t = E_I16;
+    else if (want_double && H5Tequal(type, H5T_STD_I32LE) > 0)
+        t = E_I32;
+    else
         goto out;
     hsize_t dims[ND_MAX], cdims[ND_MAX];
     if (H5Sget_simple_extent_ndims(space) != ndims ||
@@ -275,14 +325,14 @@ int zm_nc4_direct_read_float(zm_nc4_direct *d, const char *name, int ndims, cons
             goto out;
     if (H5Pget_layout(dcpl) != H5D_CHUNKED || H5Pget_chunk(dcpl, ndims, cdims) != ndims)
         goto out;
-    size_t cbytes = sizeof(float);
+    size_t cbytes = esize(t);
     for (int k = 0; k < ndims; k++) {
         if (cdims[k] == 0 || cbytes > CHUNK_BYTES_MAX / (size_t)cdims[k])
             goto out;
         cbytes *= (size_t)cdims[k];
     }
     int i_shuffle, i_deflate;
-    if (!pipeline_ok(dcpl, &i_shuffle, &i_deflate))
+    if (!pipeline_ok(dcpl, esize(t), &i_shuffle, &i_deflate))
         goto out;
     nch = 1;
     for (int k = 0; k < ndims; k++)
@@ -290,7 +340,8 @@ int zm_nc4_direct_read_float(zm_nc4_direct *d, const char *name, int ndims, cons
     ch = calloc(nch, sizeof *ch);
     if (!ch || !read_raw(ds, ndims, cdims, start, count, ch, nch))
         goto out;
-    ok = decode_all(ch, nch, ndims, cdims, cbytes, i_shuffle, i_deflate, start, count, out);
+    ok = decode_all(ch, nch, ndims, cdims, cbytes, t, want_double, i_shuffle, i_deflate, start,
+                    count, out);
 out:
     if (ch)
         for (size_t k = 0; k < nch; k++)
@@ -306,4 +357,16 @@ out:
         H5Dclose(ds);
     quiet_off(&q);
     return ok;
+}
+
+int zm_nc4_direct_read_float(zm_nc4_direct *d, const char *name, int ndims, const size_t *dimlen,
+                             const size_t *start, const size_t *count, float *out)
+{
+    return direct_read(d, name, ndims, dimlen, start, count, 0, out);
+}
+
+int zm_nc4_direct_read_double(zm_nc4_direct *d, const char *name, int ndims, const size_t *dimlen,
+                              const size_t *start, const size_t *count, double *out)
+{
+    return direct_read(d, name, ndims, dimlen, start, count, 1, out);
 }
