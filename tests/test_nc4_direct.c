@@ -304,8 +304,9 @@ Test(nc4_direct, declines_files_that_are_not_hdf5)
 }
 
 /* A real forecast file: Copernicus GLO12 surface currents coarsened to 1 deg
- * (float, NaN over land; shared/data/MANIFEST.md). */
-Test(nc4_direct, real_currents_file_same_as_netcdf)
+ * (float, NaN over land; shared/data/MANIFEST.md), stored contiguous
+ * (ncdump -hs: _Storage "contiguous"): declined, so netCDF reads it. */
+Test(nc4_direct, real_contiguous_file_is_declined)
 {
     const char *path = DATA_DIR "/cmems-currents_global-1deg_2024-01.nc";
     if (access(path, R_OK) != 0) {
@@ -327,13 +328,9 @@ Test(nc4_direct, real_currents_file_same_as_netcdf)
     cr_assert(a && b);
     zm_nc4_direct *d = zm_nc4_direct_open(path);
     cr_assert(d != NULL);
-    int got = zm_nc4_direct_read_float(d, "uo", nd, len, st, len, a);
+    cr_assert_eq(zm_nc4_direct_read_float(d, "uo", nd, len, st, len, a), 0,
+                 "uo is contiguous: the direct reader must leave it to netCDF");
     check_nc(nc_get_vara_float(nc, v, st, len, b), "uo");
-    if (got)
-        cr_assert(memcmp(a, b, n * sizeof *a) == 0, "uo: values differ from nc_get_vara_float");
-    else
-        cr_log_info("uo of %s: not in a layout the direct reader takes (read through netCDF)",
-                    path);
     zm_nc4_direct_close(d);
     nc_close(nc);
     free(a);

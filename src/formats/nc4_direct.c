@@ -149,22 +149,29 @@ static size_t esize(etype t)
 /* n elements of type t from src (unaligned bytes) as doubles into out. */
 static void to_double(const unsigned char *src, etype t, size_t n, double *out)
 {
-    for (size_t i = 0; i < n; i++) {
-        if (t == E_F32) {
+    switch (t) {
+    case E_F32:
+        for (size_t i = 0; i < n; i++) {
             float v;
             memcpy(&v, src + 4 * i, 4);
             out[i] = (double)v;
-        } else if (t == E_F64) {
-            memcpy(&out[i], src + 8 * i, 8);
-        } else if (t == E_I16) {
+        }
+        break;
+    case E_F64: memcpy(out, src, 8 * n); break;
+    case E_I16:
+        for (size_t i = 0; i < n; i++) {
             int16_t v;
             memcpy(&v, src + 2 * i, 2);
             out[i] = (double)v;
-        } else {
+        }
+        break;
+    case E_I32:
+        for (size_t i = 0; i < n; i++) {
             int32_t v;
             memcpy(&v, src + 4 * i, 4);
             out[i] = (double)v;
         }
+        break;
     }
 }
 
@@ -207,31 +214,45 @@ static void place(const unsigned char *c, etype t, int want_double, const hsize_
     }
 }
 
-/* Reads the raw chunks covering the hyperslab; 0 where one is not written
- * or cannot be read. */
-static int read_raw(hid_t ds, int nd, const hsize_t *cdims, const size_t *start,
-                    const size_t *count, chunk *ch, size_t nch)
+static void free_chunks(chunk *ch, size_t nch)
 {
-    size_t c0[ND_MAX], nc[ND_MAX];
+    if (ch)
+        for (size_t k = 0; k < nch; k++)
+            free(ch[k].raw);
+    free(ch);
+}
+
+/* The raw chunks covering the hyperslab, *nch of them; NULL where one is
+ * not written or cannot be read (or out of memory). */
+static chunk *read_raw(hid_t ds, int nd, const hsize_t *cdims, const size_t *start,
+                       const size_t *count, size_t *nch)
+{
+    size_t c0[ND_MAX], nc[ND_MAX], n = 1;
     for (int d = 0; d < nd; d++) {
         c0[d] = start[d] / (size_t)cdims[d];
         nc[d] = (start[d] + count[d] - 1) / (size_t)cdims[d] - c0[d] + 1;
+        n *= nc[d];
     }
-    for (size_t k = 0; k < nch; k++) {
+    chunk *ch = calloc(n, sizeof *ch);
+    if (!ch)
+        return NULL;
+    for (size_t k = 0; k < n; k++) {
         size_t r = k;
         for (int d = nd - 1; d >= 0; d--) {
             ch[k].off[d] = (hsize_t)((c0[d] + r % nc[d]) * (size_t)cdims[d]);
             r /= nc[d];
         }
         hsize_t sz = 0;
-        if (H5Dget_chunk_storage_size(ds, ch[k].off, &sz) < 0 || sz == 0 || sz > CHUNK_BYTES_MAX)
-            return 0;
+        if (H5Dget_chunk_storage_size(ds, ch[k].off, &sz) < 0 || sz == 0 || sz > CHUNK_BYTES_MAX ||
+            !(ch[k].raw = malloc((size_t)sz)) ||
+            H5Dread_chunk(ds, H5P_DEFAULT, ch[k].off, &ch[k].mask, ch[k].raw) < 0) {
+            free_chunks(ch, n);
+            return NULL;
+        }
         ch[k].nraw = (size_t)sz;
-        ch[k].raw = malloc(ch[k].nraw);
-        if (!ch[k].raw || H5Dread_chunk(ds, H5P_DEFAULT, ch[k].off, &ch[k].mask, ch[k].raw) < 0)
-            return 0;
     }
-    return 1;
+    *nch = n;
+    return ch;
 }
 
 /* Inflates, unshuffles and places every chunk, on all threads; 0 where a
@@ -334,19 +355,13 @@ static int direct_read(zm_nc4_direct *d, const char *name, int ndims, const size
     int i_shuffle, i_deflate;
     if (!pipeline_ok(dcpl, esize(t), &i_shuffle, &i_deflate))
         goto out;
-    nch = 1;
-    for (int k = 0; k < ndims; k++)
-        nch *= (start[k] + count[k] - 1) / (size_t)cdims[k] - start[k] / (size_t)cdims[k] + 1;
-    ch = calloc(nch, sizeof *ch);
-    if (!ch || !read_raw(ds, ndims, cdims, start, count, ch, nch))
+    ch = read_raw(ds, ndims, cdims, start, count, &nch);
+    if (!ch)
         goto out;
     ok = decode_all(ch, nch, ndims, cdims, cbytes, t, want_double, i_shuffle, i_deflate, start,
                     count, out);
 out:
-    if (ch)
-        for (size_t k = 0; k < nch; k++)
-            free(ch[k].raw);
-    free(ch);
+    free_chunks(ch, nch);
     if (dcpl >= 0)
         H5Pclose(dcpl);
     if (space >= 0)
