@@ -172,6 +172,20 @@ int zm_landmask_nearest_water(const zm_landmask *m, double lat_deg, double lon_d
                               double safety_m, double max_dist_m, double *water_lat_deg,
                               double *water_lon_deg, double *dist_m, zm_error *err);
 
+/* Which of n points lie in the same body of navigable water as point 0: a
+ * flood fill (8-connected, so that no diagonal passage the router might take
+ * is cut) over the cells whose status is ZM_GEO_WATER at safety_m, from
+ * point 0's cell, stopping once every point's cell is reached. connected[k]
+ * (caller-owned, n entries) is true when point k's cell was reached;
+ * connected[0] is true. The test is necessary, not sufficient, for a route
+ * at a coarser grid: water joined only by a channel narrower than the
+ * router's edges is "connected" here. Cost: one byte and up to four more
+ * per water cell reached, a few ms per million cells. Errors: ZM_EINVAL
+ * (NULL, n < 1, negative safety), ZM_ERANGE (point 0 outside the mask or
+ * not navigable), ZM_ENOMEM. A point outside the mask is not connected. */
+int zm_landmask_connected(const zm_landmask *m, double safety_m, int n, const double *lat_deg,
+                          const double *lon_deg, bool *connected, zm_error *err);
+
 /* ---- Bathymetry ---------------------------------------------------------
  * A 2-D elevation grid from a CF NetCDF file (ETOPO 2022 `z`, GEBCO
  * `elevation`, ...): z positive up in metres (a variable with positive="down"

@@ -34,6 +34,23 @@ typedef enum zm_route_format {
  * format) or ZM_EIO (with the path and the system's reason in err). */
 int zm_write_route(const zm_voyage *v, const char *path, zm_route_format fmt, zm_error *err);
 
+/* Writes v to each of paths[0..n-1] (formats from their extensions), all or
+ * nothing: the extensions and the voyage are checked first, then every
+ * temporary is written, fsync'ed and closed, and only then are they renamed
+ * into place. A failure before the renames leaves no file written and no
+ * temporary (err names the path and ends "none of the N route files was
+ * written"); a rename failing after others succeeded (a file system gone
+ * read-only between two renames in the same directories) is reported
+ * with how many were written before it. */
+int zm_write_routes(const zm_voyage *v, const char *const *paths, int n, zm_error *err);
+
+/* Whether a route file can be written at path, before any work is done: a
+ * known extension (zm_route_format_parse), not a directory, in a directory
+ * that exists and that this process may create files in. ZM_EINVAL (format,
+ * directory named) or ZM_EIO naming path, the directory and the system's
+ * reason. */
+int zm_route_check_path(const char *path, zm_error *err);
+
 /* The format named by path's extension (case-insensitive): .csv, .geojson or
  * .json, .gpx, .rtz; ZM_ROUTE_UNKNOWN for anything else. */
 zm_route_format zm_route_format_from_path(const char *path);

@@ -27,6 +27,7 @@
 #include "zermelo/ship.h"
 #include "zermelo/synth.h"
 #include "zermelo/table.h"
+#include "zermelo/tempfiles.h"
 #include "zermelo/track.h"
 #include "zermelo/types.h"
 #include "zermelo/waves.h"

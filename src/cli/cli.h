@@ -44,6 +44,9 @@ int cli_exit_code(int zm_status);
 /* Prints "zermelo CMD: message" for a library error and returns the exit code. */
 int cli_fail(const char *cmd, int rc, const zm_error *err);
 void cli_print_warnings(const char *cmd, const zm_warnings *w);
+/* Handlers for SIGINT, SIGTERM and SIGHUP that remove the temporaries being
+ * written (zermelo/tempfiles.h) and re-raise the signal. */
+void cli_install_signal_cleanup(void);
 
 /* Loads the ship file and the condition (NULL = default). */
 int cli_load_ship(const char *cmd, const char *path, const char *condition, zm_ship **ship,

@@ -275,6 +275,45 @@ static int pareto_front(const char *cmd, const zm_route_request *q, int npoints,
     return EXIT_OK;
 }
 
+/* What the forecast covers, for messages: with_box, the box common to its
+ * wave (and wind, current) fields as read (around the route: where the file
+ * reaches farther, the box ends at the route's margin), and its time span. */
+static void forecast_cover(const zm_forecast *fc, int with_box, char *buf, size_t len)
+{
+    static const zm_field_role roles[] = {ZM_ROLE_HS,     ZM_ROLE_T1,        ZM_ROLE_WAVE_FROM,
+                                          ZM_ROLE_WIND_U, ZM_ROLE_WIND_V,    ZM_ROLE_CURRENT_U,
+                                          ZM_ROLE_CURRENT_V};
+    double la = -90, lb = 90, oa = -INFINITY, ob = INFINITY;
+    int all_lon = 1;
+    for (size_t k = 0; k < sizeof roles / sizeof roles[0]; k++) {
+        const zm_field *f = zm_forecast_field(fc, roles[k]);
+        if (!f)
+            continue;
+        la = fmax(la, f->lat0_deg);
+        lb = fmin(lb, f->lat0_deg + (f->nlat - 1) * f->dlat_deg);
+        if (!f->periodic) {
+            all_lon = 0;
+            oa = fmax(oa, f->lon0_deg);
+            ob = fmin(ob, f->lon0_deg + (f->nlon - 1) * f->dlon_deg);
+        }
+    }
+    char lon[64];
+    if (all_lon)
+        snprintf(lon, sizeof lon, "all longitudes");
+    else
+        snprintf(lon, sizeof lon, "lon %.2f..%.2f", oa, ob);
+    double ts, te;
+    char a[40] = "?", b[40] = "?";
+    if (zm_forecast_time_range(fc, &ts, &te) == ZM_OK) {
+        iso_time_format(ts, a, sizeof a);
+        iso_time_format(te, b, sizeof b);
+    }
+    if (with_box)
+        snprintf(buf, len, "lat %.2f..%.2f, %s, from %s to %s", la, lb, lon, a, b);
+    else
+        snprintf(buf, len, "from %s to %s", a, b);
+}
+
 static double seconds_since(const struct timespec *t0)
 {
     struct timespec t1;
@@ -303,7 +342,7 @@ static int route_main(int argc, char **argv, int compare)
                    {"threads", 1, 0, 0, {0}, 0},      {"via", 1, 1, 0, {0}, 0},
                    {"pareto-points", 1, 0, 0, {0}, 0}, {"max-wait", 1, 0, 0, {0}, 0},
                    {"method", 1, 0, 0, {0}, 0},       {"refine", 0, 0, 0, {0}, 0},
-                   {"no-cache", 0, 0, 0, {0}, 0}};
+                   {"no-cache", 0, 0, 0, {0}, 0},     {"snap-limit", 1, 0, 0, {0}, 0}};
     int n = (int)(sizeof o / sizeof o[0]), help;
     int rc = cli_parse(cmd, argc, argv, o, n, &help);
     if (rc)
@@ -483,15 +522,25 @@ static int route_main(int argc, char **argv, int compare)
         return EXIT_RANGE;
     }
     q.max_wait_s = max_wait_h * 3600;
-    /* Output formats are checked before any work is done. */
+    /* how far a point on land, in a lake or too near the coast may be moved
+     * to navigable water */
+    double snap_nm = 5;
+    if (cli_get(o, n, "snap-limit")->value &&
+        (rc = cli_number(cmd, "snap-limit", cli_get(o, n, "snap-limit")->value, &snap_nm)))
+        return rc;
+    if (!(snap_nm >= 0 && snap_nm <= 500)) {
+        fprintf(stderr, "zermelo %s: --snap-limit must lie in 0-500 nm, got %g\n", cmd, snap_nm);
+        return EXIT_RANGE;
+    }
+    /* Output paths (format, directory) are checked before any work is done. */
     cli_opt *out = cli_get(o, n, "out");
-    for (int i = 0; i < out->count; i++)
-        if (zm_route_format_from_path(out->values[i]) == ZM_ROUTE_UNKNOWN) {
-            fprintf(stderr,
-                    "zermelo %s: --out %s: unknown format (use .csv, .geojson, .gpx or .rtz)\n",
-                    cmd, out->values[i]);
-            return EXIT_USAGE;
+    for (int i = 0; i < out->count; i++) {
+        zm_error perr = {0};
+        if ((rc = zm_route_check_path(out->values[i], &perr))) {
+            fprintf(stderr, "zermelo %s: --out %s\n", cmd, perr.msg);
+            return rc == ZM_EINVAL ? EXIT_USAGE : EXIT_INPUT;
         }
+    }
 
     zm_ship *ship = NULL;
     int ci;
@@ -614,6 +663,40 @@ static int route_main(int argc, char **argv, int compare)
         code = EXIT_RANGE;
         goto done;
     }
+    /* Every point inside the forecast (it is read over the route's box with
+     * a margin of at least 3 degrees, so a point outside it is outside the
+     * file): at the departure time, no part of the sea state may be outside. */
+    for (int k = 0; k < nw; k++) {
+        zm_sample smp;
+        zm_forecast_sample(fc, q.t_depart_s, *wlat[k], *wlon[k], &smp);
+        if (smp.waves == ZM_SAMPLE_OUTSIDE || smp.wind == ZM_SAMPLE_OUTSIDE ||
+            smp.current == ZM_SAMPLE_OUTSIDE) {
+            char cover[200];
+            forecast_cover(fc, 1, cover, sizeof cover);
+            fprintf(stderr,
+                    "zermelo %s: %s %.4f,%.4f lies outside the forecast, which around the route "
+                    "covers %s\n",
+                    cmd,
+                    k == 0        ? "departure"
+                    : k == nw - 1 ? "destination"
+                                  : "a --via waypoint",
+                    *wlat[k], *wlon[k], cover);
+            code = EXIT_RANGE;
+            goto done;
+        }
+    }
+    /* A deadline must lie within the forecast: no route is planned past it. */
+    if (eta > 0 && zm_forecast_time_range(fc, &ts, &te) == ZM_OK && eta > te) {
+        char a[40], cover[200];
+        iso_time_format(eta, a, sizeof a);
+        forecast_cover(fc, 0, cover, sizeof cover);
+        fprintf(stderr,
+                "zermelo %s: --eta %s lies after the forecast's end (it runs %s); give an "
+                "arrival within it\n",
+                cmd, a, cover);
+        code = EXIT_RANGE;
+        goto done;
+    }
     if (!cli_get(o, n, "no-land")->count) {
         zm_landmask_opts lm;
         memset(&lm, 0, sizeof lm);
@@ -630,30 +713,77 @@ static int route_main(int argc, char **argv, int compare)
             goto done;
         }
         cfg.land = land;
-        /* A destination or departure on land is moved to the nearest water. */
-        double **lat = wlat, **lon = wlon;
+        /* A departure, waypoint or destination on land, in a lake or too
+         * near the coast is moved to the nearest navigable water up to
+         * --snap-limit away; then every one must lie in the departure's sea. */
+        double safety_m = cfg.coast_distance_m, snap_m = snap_nm * NM_M;
+        double plat[ZM_ROUTE_MAX_VIA + 2], plon[ZM_ROUTE_MAX_VIA + 2];
+        char what[ZM_ROUTE_MAX_VIA + 2][32];
         for (int k = 0; k < nw; k++) {
-            char what[32];
-            snprintf(what, sizeof what, k == 0 ? "departure" : k == nw - 1 ? "destination"
-                                                                            : "waypoint %d",
+            snprintf(what[k], sizeof what[k], k == 0 ? "departure" : k == nw - 1 ? "destination"
+                                                                                : "waypoint %d",
                      k);
-            if (zm_landmask_classify(land, *lat[k], *lon[k], cfg.coast_distance_m) !=
-                ZM_GEO_WATER) {
-                double wl, wo, dm;
-                rc = zm_landmask_nearest_water(land, *lat[k], *lon[k], cfg.coast_distance_m,
-                                               200e3, &wl, &wo, &dm, &err);
+            zm_geo_status gs = zm_landmask_classify(land, *wlat[k], *wlon[k], safety_m);
+            if (gs != ZM_GEO_WATER) {
+                static const char *const where[] = {"too near the coast", "on land", "in a lake",
+                                                    "on an island in a lake",
+                                                    "in a pond on such an island"};
+                int lv = zm_landmask_level(land, *wlat[k], *wlon[k]);
+                const char *is = gs == ZM_GEO_OUTSIDE ? "outside the land mask"
+                                 : lv >= 1 && lv <= 4 ? where[lv]
+                                 : gs == ZM_GEO_LAND  ? "on a coastline cell"
+                                                      : where[0];
+                double wl, wo, dm, search_m = fmax(snap_m, 200e3);
+                rc = zm_landmask_nearest_water(land, *wlat[k], *wlon[k], safety_m, search_m, &wl,
+                                               &wo, &dm, &err);
+                if (rc == ZM_ERANGE) {
+                    fprintf(stderr,
+                            "zermelo %s: %s %.4f,%.4f is %s, with no navigable water (at least "
+                            "%.1f nm from the coast) within %.0f nm\n",
+                            cmd, what[k], *wlat[k], *wlon[k], is, safety_m / NM_M,
+                            search_m / NM_M);
+                    code = EXIT_RANGE;
+                    goto done;
+                }
                 if (rc) {
                     code = cli_fail(cmd, rc, &err);
                     goto done;
                 }
+                if (dm > snap_m) {
+                    fprintf(stderr,
+                            "zermelo %s: %s %.4f,%.4f is %s: the nearest navigable water (at "
+                            "least %.1f nm from the coast) is %.1f nm away at %.4f,%.4f, beyond "
+                            "the snap limit of %.1f nm (--snap-limit NM moves it farther)\n",
+                            cmd, what[k], *wlat[k], *wlon[k], is, safety_m / NM_M, dm / NM_M, wl,
+                            wo, snap_nm);
+                    code = EXIT_RANGE;
+                    goto done;
+                }
                 fprintf(stderr,
-                        "zermelo %s: warning: %s %.4f,%.4f is on land or too near the coast; "
-                        "moved %.1f nm to %.4f,%.4f\n",
-                        cmd, what, *lat[k], *lon[k], dm / NM_M, wl, wo);
-                *lat[k] = wl;
-                *lon[k] = wo;
+                        "zermelo %s: warning: %s %.4f,%.4f is %s; moved %.1f nm to %.4f,%.4f\n",
+                        cmd, what[k], *wlat[k], *wlon[k], is, dm / NM_M, wl, wo);
+                *wlat[k] = wl;
+                *wlon[k] = wo;
             }
+            plat[k] = *wlat[k];
+            plon[k] = *wlon[k];
         }
+        bool joined[ZM_ROUTE_MAX_VIA + 2];
+        if ((rc = zm_landmask_connected(land, safety_m, nw, plat, plon, joined, &err))) {
+            code = cli_fail(cmd, rc, &err);
+            goto done;
+        }
+        for (int k = 1; k < nw; k++)
+            if (!joined[k]) {
+                fprintf(stderr,
+                        "zermelo %s: %s %.4f,%.4f lies in water not connected to the "
+                        "departure's sea: no passage at least %.1f nm from the coast joins them "
+                        "within %.1f..%.1f N, %.1f..%.1f E\n",
+                        cmd, what[k], plat[k], plon[k], safety_m / NM_M, lm.lat_min_deg,
+                        lm.lat_max_deg, lm.lon_min_deg, lm.lon_max_deg);
+                code = EXIT_RANGE;
+                goto done;
+            }
     }
     if (cli_get(o, n, "bathymetry")->value) {
         double ukc = 2;
@@ -690,6 +820,31 @@ static int route_main(int argc, char **argv, int compare)
     }
     cli_report_models(cmd, &models, cli_get(o, n, "stats")->count > 0);
     q.ev = ev;
+    /* The earliest possible arrival: the shortest way through the waypoints
+     * (geodesics) at the greatest speed over ground the evaluator allows
+     * (zm_leg_evaluator_max_sog: 1.15 x the calm speed plus the strongest
+     * current). If even that ends after the forecast, no route can arrive. */
+    if (zm_forecast_time_range(fc, &ts, &te) == ZM_OK) {
+        double dist_m = 0, vmax = zm_leg_evaluator_max_sog(ev);
+        for (int w = 0; w + 1 < nw; w++) {
+            double s12;
+            if (zm_geo_inverse(*wlat[w], *wlon[w], *wlat[w + 1], *wlon[w + 1], &s12, NULL, NULL,
+                               NULL) == ZM_OK)
+                dist_m += s12;
+        }
+        if (vmax > 0 && q.t_depart_s + dist_m / vmax > te) {
+            char a[40], cover[200];
+            iso_time_format(q.t_depart_s + dist_m / vmax, a, sizeof a);
+            forecast_cover(fc, 0, cover, sizeof cover);
+            fprintf(stderr,
+                    "zermelo %s: no route can arrive within the forecast: the shortest way "
+                    "through the waypoints, %.1f nm, at the greatest possible speed over ground "
+                    "(%.1f kn) arrives at %s, after the forecast's end (it runs %s)\n",
+                    cmd, dist_m / NM_M, vmax * KN_PER_MPS, a, cover);
+            code = EXIT_RANGE;
+            goto done;
+        }
+    }
     int quiet = cli_get(o, n, "quiet")->count || !isatty(STDERR_FILENO);
     if (!quiet) {
         if (isochrone)
@@ -766,12 +921,11 @@ static int route_main(int argc, char **argv, int compare)
                                fuel_objective ? eta : 0, &gc, gc_why, sizeof gc_why);
     int have_rl = baseline_for(&q, ship, ZM_BASELINE_RHUMB, fuel_objective ? eta : 0, &rl,
                                rl_why, sizeof rl_why);
-    for (int i = 0; i < out->count; i++) {
-        rc = zm_write_route(&best, out->values[i], ZM_ROUTE_UNKNOWN, &err);
-        if (rc) {
-            code = cli_fail(cmd, rc, &err);
-            goto done;
-        }
+    /* all the route files or none */
+    if (out->count &&
+        (rc = zm_write_routes(&best, (const char *const *)out->values, out->count, &err))) {
+        code = cli_fail(cmd, rc, &err);
+        goto done;
     }
     if (cli_get(o, n, "json")->count) {
         json_w j;

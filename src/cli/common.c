@@ -3,6 +3,7 @@
  * SPDX-License-Identifier: MIT */
 #include <errno.h>
 #include <math.h>
+#include <signal.h>
 #include <stdlib.h>
 #include <string.h>
 #include <sys/stat.h>
@@ -362,4 +363,34 @@ void cli_report_models(const char *cmd, const cli_models *m, int stats)
     else
         printf("models: built %d response models in %.2f s (%s)\n", c->nmodels, c->wall_s,
                c->path[0] ? "not saved" : "no cache");
+}
+
+/* SIGINT, SIGTERM, SIGHUP: remove the temporaries being written (a route
+ * file, a synthetic forecast) and die of the same signal, so that a killed
+ * command leaves no hidden ".NAME...tmp" file. Only async-signal-safe calls:
+ * unlink (zm_temp_remove_all), then raise with the default action restored
+ * by SA_RESETHAND. */
+static void on_fatal_signal(int sig)
+{
+    int e = errno;
+    zm_temp_remove_all();
+    errno = e;
+    raise(sig);
+}
+
+void cli_install_signal_cleanup(void)
+{
+    static const int sigs[] = {SIGINT, SIGTERM, SIGHUP};
+    for (size_t k = 0; k < sizeof sigs / sizeof sigs[0]; k++) {
+        struct sigaction sa, old;
+        memset(&sa, 0, sizeof sa);
+        sa.sa_handler = on_fatal_signal;
+        sa.sa_flags = (int)SA_RESETHAND;
+        sigemptyset(&sa.sa_mask);
+        /* a signal the shell set to be ignored (nohup, a background job's
+         * SIGINT) stays ignored */
+        if (sigaction(sigs[k], NULL, &old) == 0 && old.sa_handler == SIG_IGN)
+            continue;
+        sigaction(sigs[k], &sa, NULL);
+    }
 }

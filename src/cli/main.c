@@ -32,6 +32,7 @@ static void usage(FILE *f)
 int main(int argc, char **argv)
 {
     zm_init();
+    cli_install_signal_cleanup();
     if (argc < 2) {
         usage(stderr);
         return EXIT_USAGE;

@@ -11,6 +11,8 @@
 #include <sys/stat.h>
 #include <unistd.h>
 
+#include "zermelo/tempfiles.h"
+
 /* Directory part of path ("." when there is none), malloc'ed. */
 static char *dir_of(const char *path)
 {
@@ -28,6 +30,8 @@ static char *dir_of(const char *path)
 
 static void release(zm_atomic_file *af)
 {
+    zm_temp_unregister(af->slot);
+    af->slot = -1;
     free(af->path);
     free(af->tmp);
     af->path = af->tmp = NULL;
@@ -38,6 +42,7 @@ int zm_atomic_open(zm_atomic_file *af, const char *path, zm_error *err)
 {
     af->f = NULL;
     af->path = af->tmp = NULL;
+    af->slot = -1;
     if (!path || !path[0])
         return zm_error_set(err, ZM_EINVAL, "output path is empty");
     size_t n = strlen(path);
@@ -64,6 +69,10 @@ int zm_atomic_open(zm_atomic_file *af, const char *path, zm_error *err)
         if (fd < 0 && errno != EEXIST)
             break;
     }
+    /* registered once it is ours (an existing name may be another writer's),
+     * so that a signal handler can remove it (zermelo/tempfiles.h) */
+    if (fd >= 0)
+        af->slot = zm_temp_register(af->tmp);
     if (fd < 0) {
         int e = errno;
         char *dir = dir_of(path);
@@ -96,7 +105,7 @@ void zm_atomic_abort(zm_atomic_file *af)
     release(af);
 }
 
-int zm_atomic_commit(zm_atomic_file *af, zm_error *err)
+int zm_atomic_finish(zm_atomic_file *af, zm_error *err)
 {
     const char *what = NULL;
     int e = 0;
@@ -118,13 +127,22 @@ int zm_atomic_commit(zm_atomic_file *af, zm_error *err)
         what = "cannot close";
     }
     af->f = NULL;
-    if (!what && rename(af->tmp, af->path) != 0) {
-        e = errno;
-        what = "cannot rename the temporary file over it";
-    }
     if (what) {
         unlink(af->tmp);
         zm_error_set(err, ZM_EIO, "%s: %s: %s", af->path, what, strerror(e));
+        release(af);
+        return ZM_EIO;
+    }
+    return ZM_OK;
+}
+
+int zm_atomic_rename(zm_atomic_file *af, zm_error *err)
+{
+    if (rename(af->tmp, af->path) != 0) {
+        int e = errno;
+        unlink(af->tmp);
+        zm_error_set(err, ZM_EIO, "%s: cannot rename the temporary file over it: %s", af->path,
+                     strerror(e));
         release(af);
         return ZM_EIO;
     }
@@ -140,6 +158,12 @@ int zm_atomic_commit(zm_atomic_file *af, zm_error *err)
     }
     release(af);
     return ZM_OK;
+}
+
+int zm_atomic_commit(zm_atomic_file *af, zm_error *err)
+{
+    int rc = zm_atomic_finish(af, err);
+    return rc != ZM_OK ? rc : zm_atomic_rename(af, err);
 }
 
 void zm_fput_xml(FILE *f, const char *s)

@@ -13,6 +13,7 @@ typedef struct zm_atomic_file {
     FILE *f;          /* write here between open and commit/abort */
     char *path;       /* final name */
     char *tmp;        /* temporary name, in path's directory */
+    int slot;         /* its slot in the table of temporaries (zermelo/tempfiles.h) */
 } zm_atomic_file;
 
 /* Creates the temporary file beside path (mode 0666 less the umask, as a
@@ -26,6 +27,15 @@ int zm_atomic_open(zm_atomic_file *af, const char *path, zm_error *err);
  * failure the temporary is removed, path is untouched, and ZM_EIO names
  * path and the reason. af is released either way. */
 int zm_atomic_commit(zm_atomic_file *af, zm_error *err);
+
+/* The two halves of zm_atomic_commit, for writing a set of files all or
+ * nothing (zm_write_routes): finish flushes, checks, fsyncs and closes the
+ * temporary, which stays (on failure it is removed, af released and ZM_EIO
+ * returned); then either rename puts it in place (af released either way;
+ * ZM_EIO naming path if the rename fails, the temporary removed) or abort
+ * removes it. */
+int zm_atomic_finish(zm_atomic_file *af, zm_error *err);
+int zm_atomic_rename(zm_atomic_file *af, zm_error *err);
 
 /* Closes and removes the temporary; path is untouched. NULL-safe and safe
  * after a failed open. */

@@ -4,12 +4,16 @@
  * SPDX-License-Identifier: MIT */
 #include "zermelo/voyage.h"
 
+#include <errno.h>
 #include <math.h>
+#include <stdarg.h>
 #include <stdint.h>
 #include <stdlib.h>
 #include <string.h>
 #include <strings.h>
+#include <sys/stat.h>
 #include <time.h>
+#include <unistd.h>
 
 #include "atomic_file.h"
 #include "zermelo/route_io.h"
@@ -283,22 +287,32 @@ zm_route_format zm_route_format_from_path(const char *path)
     return f;
 }
 
-int zm_write_route(const zm_voyage *v, const char *path, zm_route_format fmt, zm_error *err)
+typedef int (*route_writer)(FILE *, const zm_voyage *, zm_error *);
+
+static int writer_of(const char *path, zm_route_format *fmt, route_writer *write, zm_error *err)
 {
+    int rc;
     if (!path)
         return zm_error_set(err, ZM_EINVAL, "route file path is NULL");
-    int rc;
-    if (fmt == ZM_ROUTE_UNKNOWN && (rc = zm_route_format_parse(path, &fmt, err)) != ZM_OK)
+    if (*fmt == ZM_ROUTE_UNKNOWN && (rc = zm_route_format_parse(path, fmt, err)) != ZM_OK)
         return rc;
-    int (*write)(FILE *, const zm_voyage *, zm_error *);
-    switch (fmt) {
-    case ZM_ROUTE_CSV: write = zm_route_write_csv; break;
-    case ZM_ROUTE_GEOJSON: write = zm_route_write_geojson; break;
-    case ZM_ROUTE_GPX: write = zm_route_write_gpx; break;
-    case ZM_ROUTE_RTZ: write = zm_route_write_rtz; break;
+    switch (*fmt) {
+    case ZM_ROUTE_CSV: *write = zm_route_write_csv; break;
+    case ZM_ROUTE_GEOJSON: *write = zm_route_write_geojson; break;
+    case ZM_ROUTE_GPX: *write = zm_route_write_gpx; break;
+    case ZM_ROUTE_RTZ: *write = zm_route_write_rtz; break;
     case ZM_ROUTE_UNKNOWN:
-    default: return zm_error_set(err, ZM_EINVAL, "%s: unknown route format %d", path, (int)fmt);
+    default: return zm_error_set(err, ZM_EINVAL, "%s: unknown route format %d", path, (int)*fmt);
     }
+    return ZM_OK;
+}
+
+int zm_write_route(const zm_voyage *v, const char *path, zm_route_format fmt, zm_error *err)
+{
+    int rc;
+    route_writer write;
+    if ((rc = writer_of(path, &fmt, &write, err)) != ZM_OK)
+        return rc;
     /* Check before creating anything, so that a bad voyage leaves no trace. */
     if ((rc = zm_route_check(v, err)) != ZM_OK)
         return zm_error_prefix(err, "%s: ", path);
@@ -310,4 +324,102 @@ int zm_write_route(const zm_voyage *v, const char *path, zm_route_format fmt, zm
         return zm_error_prefix(err, "%s: ", path);
     }
     return zm_atomic_commit(&af, err);
+}
+
+int zm_route_check_path(const char *path, zm_error *err)
+{
+    zm_route_format fmt = ZM_ROUTE_UNKNOWN;
+    route_writer write;
+    int rc = writer_of(path, &fmt, &write, err);
+    if (rc != ZM_OK)
+        return rc;
+    size_t n = strlen(path);
+    if (n && path[n - 1] == '/')
+        return zm_error_set(err, ZM_EINVAL, "%s: output path names a directory", path);
+    struct stat st;
+    if (stat(path, &st) == 0 && S_ISDIR(st.st_mode))
+        return zm_error_set(err, ZM_EINVAL, "%s: output path names a directory", path);
+    const char *slash = strrchr(path, '/');
+    char dir[4096];
+    if (!slash)
+        snprintf(dir, sizeof dir, ".");
+    else
+        snprintf(dir, sizeof dir, "%.*s", slash == path ? 1 : (int)(slash - path), path);
+    if (stat(dir, &st) != 0)
+        return zm_error_set(err, ZM_EIO, "%s: directory '%s': %s", path, dir, strerror(errno));
+    if (!S_ISDIR(st.st_mode))
+        return zm_error_set(err, ZM_EIO, "%s: '%s' is not a directory", path, dir);
+    if (access(dir, W_OK | X_OK) != 0)
+        return zm_error_set(err, ZM_EIO, "%s: cannot create a file in directory '%s': %s", path,
+                            dir, strerror(errno));
+    return ZM_OK;
+}
+
+/* Appends to err's message. */
+static void suffix(zm_error *err, const char *fmt, ...) __attribute__((format(printf, 2, 3)));
+static void suffix(zm_error *err, const char *fmt, ...)
+{
+    if (!err)
+        return;
+    size_t len = strlen(err->msg);
+    va_list ap;
+    va_start(ap, fmt);
+    vsnprintf(err->msg + len, sizeof err->msg - len, fmt, ap);
+    va_end(ap);
+}
+
+int zm_write_routes(const zm_voyage *v, const char *const *paths, int n, zm_error *err)
+{
+    if (n <= 0)
+        return ZM_OK;
+    if (!paths)
+        return zm_error_set(err, ZM_EINVAL, "route file paths are NULL");
+    int rc;
+    route_writer *write = calloc((size_t)n, sizeof *write);
+    zm_atomic_file *af = calloc((size_t)n, sizeof *af);
+    if (!write || !af) {
+        free(write);
+        free(af);
+        return zm_error_set(err, ZM_ENOMEM, "route files: out of memory");
+    }
+    for (int i = 0; i < n; i++) {
+        zm_route_format fmt = ZM_ROUTE_UNKNOWN;
+        if ((rc = writer_of(paths[i], &fmt, &write[i], err)) != ZM_OK)
+            goto out;
+    }
+    if ((rc = zm_route_check(v, err)) != ZM_OK) {
+        zm_error_prefix(err, "%s: ", paths[0]);
+        goto out;
+    }
+    /* every temporary written, synced and closed; then every one renamed */
+    int done = 0;
+    for (; done < n; done++) {
+        if ((rc = zm_atomic_open(&af[done], paths[done], err)) != ZM_OK)
+            break;
+        if ((rc = write[done](af[done].f, v, err)) != ZM_OK) {
+            zm_atomic_abort(&af[done]);
+            zm_error_prefix(err, "%s: ", paths[done]);
+            break;
+        }
+        if ((rc = zm_atomic_finish(&af[done], err)) != ZM_OK)
+            break;
+    }
+    if (rc != ZM_OK) {
+        for (int i = 0; i < done; i++)
+            zm_atomic_abort(&af[i]);
+        suffix(err, "; none of the %d route files was written", n);
+        goto out;
+    }
+    for (int i = 0; i < n; i++) {
+        if (rc != ZM_OK) {
+            zm_atomic_abort(&af[i]);
+            continue;
+        }
+        if ((rc = zm_atomic_rename(&af[i], err)) != ZM_OK && i > 0)
+            suffix(err, " (%d of the %d route files were written before it)", i, n);
+    }
+out:
+    free(write);
+    free(af);
+    return rc;
 }

@@ -1216,3 +1216,93 @@ int zm_landmask_nearest_water(const zm_landmask *m, double lat_deg, double lon_d
     *dist_m = s;
     return ZM_OK;
 }
+
+int zm_landmask_connected(const zm_landmask *m, double safety_m, int n, const double *lat_deg,
+                          const double *lon_deg, bool *connected, zm_error *err)
+{
+    if (!m || n < 1 || !lat_deg || !lon_deg || !connected)
+        return zm_error_set(err, ZM_EINVAL, "connected water: mask, points and output needed");
+    if (!(safety_m >= 0.0))
+        return zm_error_set(err, ZM_EINVAL,
+                            "connected water: safety distance must be >= 0 m, got %g", safety_m);
+    int i0, j0;
+    if (cell_of(m, lat_deg[0], lon_deg[0], &i0, &j0))
+        return zm_error_set(err, ZM_ERANGE, "connected water: point (%g, %g) is outside the mask",
+                            lat_deg[0], lon_deg[0]);
+    if (cell_status(m, i0, j0, safety_m) != ZM_GEO_WATER)
+        return zm_error_set(err, ZM_ERANGE,
+                            "connected water: point (%g, %g) is not water at least %g m from land",
+                            lat_deg[0], lon_deg[0], safety_m);
+    size_t nc = (size_t)m->ncols, ncell = (size_t)m->nrows * nc;
+    /* the target cells, by index; -1 outside */
+    long *target = malloc((size_t)n * sizeof *target);
+    uint8_t *seen = calloc(ncell, 1);
+    size_t cap = 4096, top = 0;
+    uint32_t *stack = malloc(cap * sizeof *stack);
+    if (!target || !seen || !stack) {
+        free(target);
+        free(seen);
+        free(stack);
+        return zm_error_set(err, ZM_ENOMEM, "connected water: out of memory");
+    }
+    int left = 0;
+    for (int k = 0; k < n; k++) {
+        int i, j;
+        connected[k] = false;
+        target[k] = -1;
+        if (cell_of(m, lat_deg[k], lon_deg[k], &i, &j) == 0) {
+            target[k] = (long)((size_t)i * nc + (size_t)j);
+            left++;
+        }
+    }
+    /* seen: 1 reached; 2 a target cell (marked before the fill) */
+    for (int k = 0; k < n; k++)
+        if (target[k] >= 0)
+            seen[target[k]] |= 2;
+    int rc = ZM_OK;
+    size_t start = (size_t)i0 * nc + (size_t)j0;
+    seen[start] |= 1;
+    stack[top++] = (uint32_t)start;
+    while (top > 0 && left > 0) {
+        size_t c = stack[--top];
+        if (seen[c] & 2) {
+            for (int k = 0; k < n; k++)
+                if (target[k] == (long)c && !connected[k]) {
+                    connected[k] = true;
+                    left--;
+                }
+        }
+        int ci = (int)(c / nc), cj = (int)(c % nc);
+        for (int di = -1; di <= 1; di++) {
+            int i = ci + di;
+            if (i < 0 || i >= m->nrows)
+                continue;
+            for (int dj = -1; dj <= 1; dj++) {
+                int j = cj + dj;
+                if (m->global)
+                    j = (j + m->ncols) % m->ncols;
+                else if (j < 0 || j >= m->ncols)
+                    continue;
+                size_t q = (size_t)i * nc + (size_t)j;
+                if ((seen[q] & 1) || cell_status(m, i, j, safety_m) != ZM_GEO_WATER)
+                    continue;
+                seen[q] |= 1;
+                if (top == cap) {
+                    uint32_t *grown = realloc(stack, 2 * cap * sizeof *stack);
+                    if (!grown) {
+                        rc = zm_error_set(err, ZM_ENOMEM, "connected water: out of memory");
+                        goto out;
+                    }
+                    stack = grown;
+                    cap *= 2;
+                }
+                stack[top++] = (uint32_t)q;
+            }
+        }
+    }
+out:
+    free(target);
+    free(seen);
+    free(stack);
+    return rc;
+}

@@ -832,6 +832,8 @@ int zm_synth_write(const zm_synth_params *p, const char *path, zm_error *err)
         return zm_error_set(err, ZM_EIO, "%s: cannot create a file in folder '%s': %s", path,
                             dir, why);
     }
+    /* so that a signal handler can remove it (zermelo/tempfiles.h) */
+    int slot = zm_temp_register(w.tmp);
     int dimv[4], varid[NVAR];
     rc = define_file(&w, p, nt, nlat, nlon, dimv, varid);
     if (!rc)
@@ -848,5 +850,6 @@ int zm_synth_write(const zm_synth_params *p, const char *path, zm_error *err)
                           path, strerror(errno));
     if (rc)
         remove(w.tmp); /* no partial file; ENOENT (already removed by nc_abort) is fine */
+    zm_temp_unregister(slot);
     return rc;
 }
