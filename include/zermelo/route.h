@@ -139,6 +139,7 @@ typedef struct zm_baseline_path {
     double *lat_deg, *lon_deg;
     double leg_m;  /* the legs' length to sail it with */
     char name[96]; /* "great circle (clear of land, 3 turning points)", "rhumb line" */
+    int rhumb;     /* 1: the points lie on rhumb lines (the voyage's legs are loxodromes) */
 } zm_baseline_path;
 int zm_route_baseline_path(const zm_route_request *q, zm_baseline kind, double leg_m,
                            zm_baseline_path *out, zm_error *err);

@@ -79,7 +79,8 @@ int zm_route_format_parse(const char *path, zm_route_format *fmt, zm_error *err)
  *   (departure from it, arrival for the last), <name>, and
  *   opencpn:rte_properties with planned_speed (SOG of the leg arriving at
  *   it, kn, as OpenCPN's Route::UpdateSegmentDistance reads it) and etd.
- * - RTZ 1.2: waypoints 1..nlegs+1 (revision 0), legs Orthodrome; one
+ * - RTZ 1.2: waypoints 1..nlegs+1 (revision 0), legs Orthodrome (Loxodrome
+ *   for a voyage along rhumb lines, zm_voyage.rhumb); one
  *   calculated schedule with etd/eta (and stay when the ship waits), speed
  *   (SOG, kn), windSpeed (kn), windDirection (from, deg), currentSpeed (kn),
  *   currentDirection (towards, deg), rpm and fuel (t) of the leg arriving

@@ -41,6 +41,8 @@ typedef struct zm_leg {
 typedef struct zm_voyage {
     char name[96];                        /* e.g. "minimum time" */
     char ship[96];
+    int rhumb;                            /* 1: legs along rhumb lines (RTZ Loxodrome), 0:
+                                             geodesics (Orthodrome) */
     int nlegs;
     zm_leg *legs;                         /* nlegs, owned (zm_voyage_free) */
     double t_depart_s, t_arrive_s;

@@ -921,6 +921,7 @@ static int route_main(int argc, char **argv, int compare)
                                fuel_objective ? eta : 0, &gc, gc_why, sizeof gc_why);
     int have_rl = baseline_for(&q, ship, ZM_BASELINE_RHUMB, fuel_objective ? eta : 0, &rl,
                                rl_why, sizeof rl_why);
+    snprintf(best.ship, sizeof best.ship, "%s", ship->name);
     /* all the route files or none */
     if (out->count &&
         (rc = zm_write_routes(&best, (const char *const *)out->values, out->count, &err))) {

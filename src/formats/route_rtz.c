@@ -134,9 +134,11 @@ int zm_route_write_rtz(FILE *f, const zm_voyage *v, zm_error *err)
         put_attr(f, "name", wpname);
         fprintf(f, ">\n      <position lat=\"%.7f\" lon=\"%.7f\"/>\n", lat,
                 zm_route_lon_deg(lon, 7));
-        /* The router follows geodesics: great-circle legs. */
+        /* The router follows geodesics (great-circle legs); a rhumb-line
+         * baseline, loxodromes (RTZ 1.2 GeometryTypeType). */
         if (in)
-            fputs("      <leg geometryType=\"Orthodrome\"/>\n", f);
+            fprintf(f, "      <leg geometryType=\"%s\"/>\n",
+                    v->rhumb ? "Loxodrome" : "Orthodrome");
         fputs("    </waypoint>\n", f);
     }
     fputs("  </waypoints>\n  <schedules>\n    <schedule id=\"1\"", f);

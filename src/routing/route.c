@@ -1215,6 +1215,7 @@ int zm_route_baseline_path(const zm_route_request *q, zm_baseline kind, double l
     out->lon_deg = lon;
     out->n = np;
     out->leg_m = 2 * leg_m; /* the points are leg_m apart already */
+    out->rhumb = 1;
     snprintf(out->name, sizeof out->name, "%s", name);
     return ZM_OK;
 }
@@ -1223,8 +1224,10 @@ int zm_route_baseline_sail(const zm_route_request *q, const zm_baseline_path *p,
                            zm_voyage *v, zm_error *err)
 {
     memset(v, 0, sizeof *v);
-    return zm_route_polyline(q->ev, p->lat_deg, p->lon_deg, p->n, q->t_depart_s, setting, p->leg_m,
-                             q->max_wait_s, p->name, v, err);
+    int rc = zm_route_polyline(q->ev, p->lat_deg, p->lon_deg, p->n, q->t_depart_s, setting,
+                               p->leg_m, q->max_wait_s, p->name, v, err);
+    v->rhumb = p->rhumb;
+    return rc;
 }
 
 void zm_baseline_path_free(zm_baseline_path *p)

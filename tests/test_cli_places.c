@@ -1,0 +1,251 @@
+/* zermelo route's places and outputs (issue 14, section 4): a point in a
+ * lake or far from navigable water, in water not joined to the departure's
+ * sea, outside the forecast or arriving after it; --out paths checked
+ * before the search and written all or nothing; a killed synth leaves no
+ * temporary; RTZ loxodromes and the GeoJSON ship name. On small synthetic
+ * calm forecasts in a directory of this test's own; needs GSHHG (installed
+ * by scripts/install-deps), else skips.
+ * SPDX-License-Identifier: MIT */
+#include <criterion/criterion.h>
+#include "helpers.h"
+#include <dirent.h>
+#include <signal.h>
+#include <stdio.h>
+#include <string.h>
+#include <sys/stat.h>
+#include <time.h>
+
+static char dir[64];
+
+static int have_gshhg(void)
+{
+    struct stat st;
+    return stat(ZM_GSHHG_DEFAULT_DIR "/binned_GSHHS_l.nc", &st) == 0 ||
+           stat(ZM_GSHHG_DEFAULT_DIR "/binned_GSHHS_i.nc", &st) == 0;
+}
+
+static void synth(const char *name, const char *region)
+{
+    char a[256];
+    snprintf(a, sizeof a, "synth --scenario calm --region %s --res 0.5 --hours 96 --out %s/%s",
+             region, dir, name);
+    run *r = zm(a);
+    cr_assert_eq(r->code, 0, "%s", r->err);
+    free(r);
+}
+
+static void setup(void)
+{
+    snprintf(dir, sizeof dir, "/tmp/zm-cliplaces-XXXXXX");
+    cr_assert(mkdtemp(dir));
+}
+
+static void teardown(void)
+{
+    char c[128];
+    snprintf(c, sizeof c, "rm -rf '%s'", dir);
+    cr_assert_eq(system(c), 0);
+}
+
+static run *route(const char *fc, const char *more)
+{
+    char a[1024];
+    snprintf(a, sizeof a,
+             "route --ship ships/bulker-185.ship --forecast %s/%s --depart 2026-01-10T06:00Z "
+             "--quiet %s",
+             dir, fc, more);
+    return zm(a);
+}
+
+Test(cli_places, lake_far_water_and_other_seas, .init = setup, .fini = teardown, .timeout = 240)
+{
+    if (!have_gshhg()) {
+        cr_skip_test("GSHHG not installed (scripts/install-deps)");
+        return;
+    }
+    synth("irish.nc", "50,58,-12,0");
+    /* Lough Neagh: 29.7 nm from the Irish Sea, beyond the 5 nm default */
+    run *r = route("irish.nc", "--from 53.5,-5.0 --to 54.6,-6.45");
+    cr_assert_eq(r->code, 4, "%d %s", r->code, r->err);
+    cr_assert(strstr(r->err, "destination 54.6000,-6.4500 is in a lake") &&
+                  strstr(r->err, "29.7 nm away") && strstr(r->err, "snap limit of 5.0 nm") &&
+                  strstr(r->err, "--snap-limit"),
+              "%s", r->err);
+    free(r);
+    /* allowed explicitly: moved, with a warning */
+    r = route("irish.nc", "--from 53.5,-5.0 --to 54.6,-6.45 --snap-limit 40");
+    cr_assert_eq(r->code, 0, "%s", r->err);
+    cr_assert(strstr(r->err, "warning: destination 54.6000,-6.4500 is in a lake; moved 29.7 nm"),
+              "%s", r->err);
+    free(r);
+    /* a --via waypoint on land (the Isle of Man's interior) is named */
+    r = route("irish.nc", "--from 53.5,-5.0 --via 54.23,-4.55 --to 54.0,-3.6 --snap-limit 1");
+    cr_assert_eq(r->code, 4, "%s", r->err);
+    cr_assert(strstr(r->err, "waypoint 1 54.2300,-4.5500 is on land"), "%s", r->err);
+    free(r);
+    /* the Caspian: a lake, with no sea within the search; in nautical miles */
+    synth("caspian.nc", "36,48,44,58");
+    r = route("caspian.nc", "--from 42,51 --to 40,52");
+    cr_assert_eq(r->code, 4, "%s", r->err);
+    cr_assert(strstr(r->err, "departure 42.0000,51.0000 is in a lake, with no navigable water "
+                             "(at least 2.0 nm from the coast) within 108 nm"),
+              "%s", r->err);
+    free(r);
+    /* the Black Sea from the Aegean: the Bosphorus is narrower than 2 nm */
+    synth("black.nc", "34,47,20,44");
+    r = route("black.nc", "--from 38,25 --to 43,34");
+    cr_assert_eq(r->code, 4, "%s", r->err);
+    cr_assert(strstr(r->err, "destination 43.0000,34.0000 lies in water not connected to the "
+                             "departure's sea"),
+              "%s", r->err);
+    free(r);
+}
+
+Test(cli_places, outside_the_forecast_before_the_search, .init = setup, .fini = teardown,
+     .timeout = 240)
+{
+    synth("calm.nc", "38,46,-32,-18");
+    /* a destination beyond the grid: named, with what the forecast covers */
+    run *r = route("calm.nc", "--from 42,-28 --to 49,-22 --no-land");
+    cr_assert_eq(r->code, 4, "%s", r->err);
+    cr_assert(strstr(r->err, "destination 49.0000,-22.0000 lies outside the forecast, which "
+                             "around the route covers lat 39.00..46.00") &&
+                  strstr(r->err, "from 2026-01-10T00:00:00Z to 2026-01-14T00:00:00Z"),
+              "%s", r->err);
+    cr_assert(!strstr(r->err, "blocked"), "%s", r->err);
+    free(r);
+    /* a deadline after the forecast's end */
+    r = route("calm.nc",
+              "--from 42,-28 --to 42,-22 --no-land --objective fuel --eta 2026-01-15T00:00Z");
+    cr_assert_eq(r->code, 4, "%s", r->err);
+    cr_assert(strstr(r->err, "--eta 2026-01-15T00:00:00Z lies after the forecast's end (it runs "
+                             "from 2026-01-10T00:00:00Z to 2026-01-14T00:00:00Z)"),
+              "%s", r->err);
+    free(r);
+    /* leaving 4 h before the end: even at the greatest speed 266 nm take longer */
+    r = route("calm.nc", "--from 42,-28 --to 42,-22 --no-land --depart 2026-01-13T20:00Z");
+    cr_assert_eq(r->code, 4, "%s", r->err);
+    cr_assert(strstr(r->err, "no route can arrive within the forecast: the shortest way through "
+                             "the waypoints, 26"),
+              "%s", r->err);
+    free(r);
+}
+
+static int count_entries(const char *d)
+{
+    DIR *p = opendir(d);
+    cr_assert(p);
+    int n = 0;
+    struct dirent *e;
+    while ((e = readdir(p)))
+        if (strcmp(e->d_name, ".") && strcmp(e->d_name, ".."))
+            n++;
+    closedir(p);
+    return n;
+}
+
+Test(cli_places, outputs_checked_first_and_written_all_or_nothing, .init = setup,
+     .fini = teardown, .timeout = 240)
+{
+    synth("calm.nc", "38,46,-32,-18");
+    char more[512];
+    mkdir(strcat(strcpy(more, dir), "/out"), 0755);
+    snprintf(more, sizeof more,
+             "--from 42,-28 --to 42,-22 --no-land --out %s/out/a.gpx --out %s/nodir/x.rtz", dir,
+             dir);
+    run *r = route("calm.nc", more);
+    cr_assert_eq(r->code, 3, "%d %s", r->code, r->err);
+    cr_assert(strstr(r->err, "nodir/x.rtz: directory") && strstr(r->err, "No such file"), "%s",
+              r->err);
+    /* refused before the search: no route printed, nothing written */
+    cr_assert(!strstr(r->out, "minimum time"), "%s", r->out);
+    snprintf(more, sizeof more, "%s/out", dir);
+    cr_assert_eq(count_entries(more), 0);
+    free(r);
+    /* the set written: every file, each ship-named */
+    snprintf(more, sizeof more,
+             "--from 42,-28 --to 42,-22 --no-land --out %s/out/a.gpx --out %s/out/a.geojson "
+             "--out %s/out/a.rtz",
+             dir, dir, dir);
+    r = route("calm.nc", more);
+    cr_assert_eq(r->code, 0, "%s", r->err);
+    free(r);
+    snprintf(more, sizeof more, "%s/out", dir);
+    cr_assert_eq(count_entries(more), 3);
+    snprintf(more, sizeof more, "%s/out/a.geojson", dir);
+    FILE *f = fopen(more, "r");
+    cr_assert(f);
+    char buf[4096];
+    size_t n = fread(buf, 1, sizeof buf - 1, f);
+    buf[n] = '\0';
+    fclose(f);
+    cr_assert(strstr(buf, "\"ship\": \"Bulker 185\""), "%.600s", buf);
+}
+
+Test(cli_places, killed_synth_leaves_no_temporary, .init = setup, .fini = teardown,
+     .timeout = 120)
+{
+    char cmd[1024];
+    snprintf(cmd, sizeof cmd,
+             "cd '%s' && { '%s' synth --scenario calm --region 0,60,-80,0 --res 0.05 --hours 96 "
+             "--out %s/big.nc >/dev/null 2>&1 & echo $! > %s/pid; }",
+             ZM_SOURCE_DIR, ZM_CLI_PATH, dir, dir);
+    cr_assert_eq(system(cmd), 0);
+    char pidf[128];
+    snprintf(pidf, sizeof pidf, "%s/pid", dir);
+    FILE *f = fopen(pidf, "r");
+    cr_assert(f);
+    long pid = 0;
+    cr_assert_eq(fscanf(f, "%ld", &pid), 1);
+    fclose(f);
+    remove(pidf);
+    /* wait until the temporary exists, then kill */
+    int seen = 0;
+    for (int k = 0; k < 200 && !seen; k++) {
+        seen = count_entries(dir) > 0;
+        struct timespec ts = {0, 25000000};
+        nanosleep(&ts, NULL);
+    }
+    cr_assert(seen, "synth wrote no temporary within 5 s");
+    cr_assert_eq(kill((pid_t)pid, SIGTERM), 0);
+    for (int k = 0; k < 200 && kill((pid_t)pid, 0) == 0; k++) {
+        struct timespec ts = {0, 25000000};
+        nanosleep(&ts, NULL);
+    }
+    cr_assert_eq(count_entries(dir), 0, "a temporary is left in %s", dir);
+}
+
+Test(cli_places, rtz_rhumb_legs_are_loxodromes)
+{
+    zm_leg legs[2];
+    memset(legs, 0, sizeof legs);
+    for (int k = 0; k < 2; k++) {
+        legs[k].t_start_s = 1.7e9 + k * 3600;
+        legs[k].t_end_s = legs[k].t_start_s + 3600;
+        legs[k].lat_start_deg = 40;
+        legs[k].lon_start_deg = -30 + 0.2 * k;
+        legs[k].lat_end_deg = 40;
+        legs[k].lon_end_deg = -30 + 0.2 * (k + 1);
+        legs[k].distance_m = 17000;
+        legs[k].heading_rad = legs[k].cog_rad = M_PI / 2;
+        legs[k].stw_mps = legs[k].sog_mps = 4.7;
+    }
+    zm_voyage v;
+    memset(&v, 0, sizeof v);
+    v.legs = legs;
+    v.nlegs = 2;
+    zm_voyage_totals(&v, 3.114);
+    for (int rh = 0; rh < 2; rh++) {
+        v.rhumb = rh;
+        char *text = NULL;
+        size_t len = 0;
+        FILE *f = open_memstream(&text, &len);
+        zm_error err = {0};
+        cr_assert_eq(zm_route_write_rtz(f, &v, &err), ZM_OK, "%s", err.msg);
+        fclose(f);
+        cr_assert(strstr(text, rh ? "geometryType=\"Loxodrome\"" : "geometryType=\"Orthodrome\""),
+                  "%s", text);
+        cr_assert(!strstr(text, rh ? "Orthodrome" : "Loxodrome"), "%s", text);
+        free(text);
+    }
+}
