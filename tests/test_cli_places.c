@@ -51,9 +51,8 @@ static run *route(const char *fc, const char *more)
 {
     char a[1024];
     snprintf(a, sizeof a,
-             "route --ship ships/bulker-185.ship --forecast %s/%s --depart 2026-01-10T06:00Z "
-             "--quiet %s",
-             dir, fc, more);
+             "route --ship ships/bulker-185.ship --forecast %s/%s %s --quiet %s", dir, fc,
+             strstr(more, "--depart") ? "" : "--depart 2026-01-10T06:00Z", more);
     return zm(a);
 }
 
