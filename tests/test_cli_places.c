@@ -248,3 +248,46 @@ Test(cli_places, rtz_rhumb_legs_are_loxodromes)
         free(text);
     }
 }
+
+/* Plan, sail, audit: the route's own CSV, RTZ and GPX audited as tracks give
+ * the planned distance and duration, and the CSV and RTZ its fuel. */
+Test(cli_places, route_files_audit_as_tracks, .init = setup, .fini = teardown, .timeout = 240)
+{
+    synth("calm.nc", "38,46,-32,-18");
+    char more[512];
+    snprintf(more, sizeof more,
+             "--from 42,-28 --to 42,-22 --no-land --out %s/r.csv --out %s/r.rtz --out %s/r.gpx",
+             dir, dir, dir);
+    run *r = route("calm.nc", more);
+    cr_assert_eq(r->code, 0, "%s", r->err);
+    double nm, h, t;
+    const char *p = strstr(r->out, "minimum time");
+    cr_assert(p && sscanf(p, "minimum time %lf nm %lf h", &nm, &h) == 2, "%s", r->out);
+    p = strstr(p, "fuel");
+    cr_assert(p && sscanf(p, "fuel %lf t", &t) == 1, "%s", r->out);
+    free(r);
+    const char *ext[] = {"csv", "rtz", "gpx"};
+    for (int k = 0; k < 3; k++) {
+        char a[512];
+        snprintf(a, sizeof a,
+                 "audit --ship ships/bulker-185.ship --forecast %s/calm.nc --track %s/r.%s", dir,
+                 dir, ext[k]);
+        r = zm(a);
+        cr_assert_eq(r->code, 0, "%s: %s", ext[k], r->err);
+        double anm, ah, pred, rep;
+        p = strstr(r->out, "legs ");
+        cr_assert(p && (p = strstr(p, "), ")) && sscanf(p, "), %lf nm in %lf h", &anm, &ah) == 2,
+                  "%s: %s", ext[k], r->out);
+        cr_assert(fabs(anm - nm) < 0.15 && fabs(ah - h) < 0.015, "%s: %.1f nm %.2f h, planned %.1f %.2f",
+                  ext[k], anm, ah, nm, h);
+        p = strstr(r->out, "fuel predicted ");
+        cr_assert(p && sscanf(p, "fuel predicted %lf t", &pred) == 1, "%s", r->out);
+        cr_assert(fabs(pred - t) < 0.02, "%s: predicted %.3f t, planned %.2f t", ext[k], pred, t);
+        if (k < 2) {
+            p = strstr(p, "reported ");
+            cr_assert(p && sscanf(p, "reported %lf t", &rep) == 1, "%s", r->out);
+            cr_assert(fabs(rep - t) < 0.02, "%s: reported %.3f t, planned %.2f t", ext[k], rep, t);
+        }
+        free(r);
+    }
+}

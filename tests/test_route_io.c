@@ -317,7 +317,7 @@ Test(route_io, csv_rows_read_back)
                          "hs_m,t1_s,wave_from_deg,wind_mps,wind_from_deg,current_east_mps,"
                          "current_north_mps,safety,safety_detail,reduced_because\n";
     cr_assert(strncmp(s, header, strlen(header)) == 0, "header: %.300s", s);
-    cr_assert_eq(count(s, "\n"), 5, "header + one row per leg");
+    cr_assert_eq(count(s, "\n"), 6, "header + one row per leg + the arrival");
     const char *row = s + strlen(header);
     static const char *const times[4] = {"2026-01-14T00:00:00Z", "2026-01-14T10:00:00Z",
                                          "2026-01-14T22:00:00Z", "2026-01-15T08:00:00Z"};
@@ -365,6 +365,11 @@ Test(route_io, csv_rows_read_back)
         cr_assert_str_eq(tail, tails[i]);
         row = eol + 1;
     }
+    /* the arrival: its time and position, the leg fields empty */
+    char arr[160];
+    snprintf(arr, sizeof arr, "%s,%.7f,%.7f,,,,,,,,,,,,,,,arrival,,\n", "2026-01-15T17:30:00Z",
+             wp_lat[4], zm_route_lon_deg(wp_lon[4], 7));
+    cr_assert_str_eq(row, arr);
     free(s);
     zm_voyage_free(&v);
 }

@@ -1,5 +1,6 @@
-/* Route as CSV: a header line and one row per leg (start time and position,
- * the ship's state and the weather met), in knots and degrees.
+/* Route as CSV: a header line, one row per leg (start time and position,
+ * the ship's state and the weather met), in knots and degrees, and a last
+ * row for the arrival (time and position only, safety "arrival").
  * SPDX-License-Identifier: MIT */
 #include <gsl/gsl_const_mksa.h>
 #include <string.h>
@@ -58,6 +59,14 @@ int zm_route_write_csv(FILE *f, const zm_voyage *v, zm_error *err)
         put_field(f, l->reduced_because);
         fputc('\n', f);
     }
+    /* the arrival: time and position, no leg leaving it (so that the file
+     * read as a track, zm_track_read, has every leg) */
+    const zm_leg *last = &v->legs[v->nlegs - 1];
+    char t[ZM_ROUTE_TIME_LEN];
+    if ((rc = zm_route_time_utc(last->t_end_s, t, err)) != ZM_OK)
+        return zm_error_prefix(err, "arrival: ");
+    fprintf(f, "%s,%.7f,%.7f,,,,,,,,,,,,,,,arrival,,\n", t, last->lat_end_deg,
+            zm_route_lon_deg(last->lon_end_deg, 7));
     if (ferror(f))
         return zm_error_set(err, ZM_EIO, "write error");
     return ZM_OK;

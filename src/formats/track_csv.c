@@ -37,6 +37,15 @@ static const struct {
     {"fuel_total_kg", C_FUEL_TOTAL, 1}, {"fuel_total_t", C_FUEL_TOTAL, 1e3},
 };
 
+/* Columns of zermelo's own route CSV (zm_route_write_csv) that a track does
+ * not use: a header with all of these is a route file, whose rows give the
+ * leg leaving the row's point (a track's, the leg arriving). */
+static const char *const route_only[] = {"cog_deg",       "hs_m",          "t1_s",
+                                         "wave_from_deg", "wind_mps",      "wind_from_deg",
+                                         "current_east_mps", "current_north_mps", "safety",
+                                         "safety_detail", "reduced_because"};
+#define N_ROUTE_ONLY (int)(sizeof route_only / sizeof route_only[0])
+
 typedef struct column {
     col_kind kind;
     double to_si;
@@ -92,7 +101,8 @@ static int split(char *line, char **field, int max)
     }
 }
 
-static int set_header(track_builder *b, char *text, int line, column *cols, int *ncols)
+static int set_header(track_builder *b, char *text, int line, column *cols, int *ncols,
+                      int *route_layout)
 {
     char *f[MAX_COLS + 1];
     int n = split(text, f, MAX_COLS);
@@ -100,6 +110,15 @@ static int set_header(track_builder *b, char *text, int line, column *cols, int 
         return tb_fatal(b, ZM_TRACK_SYNTAX, line, "header: unterminated quote");
     if (n > MAX_COLS)
         return tb_fatal(b, ZM_TRACK_SYNTAX, line, "header: more than %d columns", MAX_COLS);
+    /* zermelo's route CSV: its own columns ignored, measurements shifted */
+    int nroute = 0;
+    for (int r = 0; r < N_ROUTE_ONLY; r++)
+        for (int k = 0; k < n; k++)
+            if (strcasecmp(f[k], route_only[r]) == 0) {
+                nroute++;
+                break;
+            }
+    *route_layout = nroute == N_ROUTE_ONLY;
     int seen[C_FUEL_TOTAL + 1] = {0};
     for (int k = 0; k < n; k++) {
         column *c = &cols[k];
@@ -108,6 +127,14 @@ static int set_header(track_builder *b, char *text, int line, column *cols, int 
         c->to_si = 1;
         if (f[k][0] == '_' || strcmp(f[k], "-") == 0)
             continue;
+        if (*route_layout) {
+            int r;
+            for (r = 0; r < N_ROUTE_ONLY; r++)
+                if (strcasecmp(f[k], route_only[r]) == 0)
+                    break;
+            if (r < N_ROUTE_ONLY)
+                continue;
+        }
         size_t j;
         for (j = 0; j < sizeof names / sizeof names[0]; j++)
             if (strcasecmp(f[k], names[j].name) == 0)
@@ -156,7 +183,10 @@ static int set_header(track_builder *b, char *text, int line, column *cols, int 
     return ZM_OK;
 }
 
-static int parse_row(track_builder *b, char *text, int line, const column *cols, int ncols)
+/* held: in a route CSV, the measurements of the leg leaving the previous
+ * row, which belong to this row's point (NULL: a track CSV). */
+static int parse_row(track_builder *b, char *text, int line, const column *cols, int ncols,
+                     zm_track_point *held)
 {
     char *f[MAX_COLS + 1];
     int n = split(text, f, MAX_COLS);
@@ -205,18 +235,30 @@ static int parse_row(track_builder *b, char *text, int line, const column *cols,
         case C_IGNORE: break;
         }
     }
+    if (held) {
+        zm_track_point leaving = p;
+        p.stw_mps = held->stw_mps;
+        p.sog_mps = held->sog_mps;
+        p.heading_rad = held->heading_rad;
+        p.prop_rev_s = held->prop_rev_s;
+        p.power_w = held->power_w;
+        p.fuel_kg = held->fuel_kg;
+        *held = leaving;
+    }
     return tb_add(b, &p);
 }
 
 int zm_track_read_csv(FILE *f, track_builder *b)
 {
     column cols[MAX_COLS];
-    int ncols = 0, have_header = 0, line = 0, rc = ZM_OK;
+    int ncols = 0, have_header = 0, line = 0, rc = ZM_OK, route_layout = 0;
+    zm_track_point held;
+    tb_point_init(&held, 0);
     char buf[MAX_LINE];
     if (b->o->columns) {
         char tmp[MAX_LINE];
         snprintf(tmp, sizeof tmp, "%s", b->o->columns);
-        if ((rc = set_header(b, tmp, 0, cols, &ncols)))
+        if ((rc = set_header(b, tmp, 0, cols, &ncols, &route_layout)))
             return zm_error_prefix(b->err, "--columns: ");
         have_header = 1;
     }
@@ -244,12 +286,12 @@ int zm_track_read_csv(FILE *f, track_builder *b)
             continue;
         char *row = s;
         if (!have_header) {
-            if ((rc = set_header(b, row, line, cols, &ncols)))
+            if ((rc = set_header(b, row, line, cols, &ncols, &route_layout)))
                 return rc;
             have_header = 1;
             continue;
         }
-        if ((rc = parse_row(b, row, line, cols, ncols)))
+        if ((rc = parse_row(b, row, line, cols, ncols, route_layout ? &held : NULL)))
             return rc;
     }
     if (ferror(f))
