@@ -205,11 +205,14 @@ Test(cli, route_json_files_and_errors, .timeout = 120)
     cr_assert(strstr(r->err, "outside the forecast"), "%s", r->err);
     cr_assert(access("" TMPD "zm-cli-route-bad.csv", F_OK) != 0, "no partial output");
     free(r);
-    /* a destination beyond the forecast's region: every route blocked */
+    /* a destination beyond the forecast's region: refused before the
+     * search, named, with what the forecast covers */
     r = zm("route --ship ships/bulker-185.ship --forecast " TMPD "zm-cli-route.nc --from 42,-28 "
            "--to 49,-23 --depart 2026-01-10T06:00Z --resolution 0.5 --quiet");
-    cr_assert_eq(r->code, 6, "exit %d: %s", r->code, r->err);
-    cr_assert(strstr(r->err, "every route is blocked"), "%s", r->err);
+    cr_assert_eq(r->code, 4, "exit %d: %s", r->code, r->err);
+    cr_assert(strstr(r->err, "destination 49.0000,-23.0000 lies outside the forecast, which "
+                             "around the route covers lat"),
+              "%s", r->err);
     free(r);
     r = zm("route --ship ships/bulker-185.ship --forecast " TMPD "zm-cli-route.nc --from 42,-28 "
            "--to 44,-23 --depart 2026-01-10T06:00Z --out " TMPD "x.kml");
