@@ -309,3 +309,129 @@ Test(track, mutated_files_never_crash, .timeout = 60)
         remove(dst);
     }
 }
+
+/* A track written to a temporary file (name in path). */
+static void write_tmp(char *path, const char *suffix, const char *text)
+{
+    snprintf(path, 64, "/tmp/zm-track-XXXXXX%s", suffix);
+    int fd = mkstemps(path, (int)strlen(suffix));
+    cr_assert(fd >= 0);
+    FILE *f = fdopen(fd, "w");
+    cr_assert(f);
+    fputs(text, f);
+    fclose(f);
+}
+
+/* Issue 14: a truncated GPX (a download cut short) or one closing the
+ * wrong element is a syntax error naming the file and line, not a short
+ * track; with skip_bad, a note says so. */
+Test(track, truncated_or_misnested_xml_is_refused)
+{
+    const char *head = "<?xml version=\"1.0\"?>\n<gpx version=\"1.1\">\n<trk><trkseg>\n"
+                       "<trkpt lat=\"53\" lon=\"-20\"><time>2026-01-12T00:00:00Z</time></trkpt>\n"
+                       "<trkpt lat=\"53\" lon=\"-19.6\"><time>2026-01-12T01:00:00Z</time></trkpt>\n";
+    const struct {
+        const char *tail, *what;
+        int line;
+    } cases[] = {
+        {"<trkpt lat=\"53\" lon=\"-19.2\"><time>2026-01-12T02:0", "ends inside <time>", 6},
+        {"<trkpt lat=\"53\" lon=\"-19.2\"><time>2026-01-12T02:00:00Z</time></trkpt>\n",
+         "ends inside <trkseg> (opened on line 3)", 7},
+        {"</trk></trkseg></gpx>\n", "end tag </trk> where <trkseg> of line 3 is open", 6},
+        {"</trkseg></trk></gpx>\n</gpx>\n", "end tag </gpx> without its start tag", 7},
+    };
+    for (size_t k = 0; k < sizeof cases / sizeof cases[0]; k++) {
+        char text[1024], path[64], where[96];
+        snprintf(text, sizeof text, "%s%s", head, cases[k].tail);
+        write_tmp(path, ".gpx", text);
+        snprintf(where, sizeof where, "%s:%d: ", path, cases[k].line);
+        zm_track t;
+        zm_error err = {0};
+        zm_track_problem p = ZM_TRACK_OK;
+        int rc = read_track(path, 0, &t, &p, &err);
+        cr_expect_eq(rc, ZM_EPARSE, "case %zu: rc %d (%s)", k, rc, err.msg);
+        cr_expect_eq(p, ZM_TRACK_SYNTAX, "case %zu", k);
+        cr_expect(strstr(err.msg, where) && strstr(err.msg, cases[k].what), "case %zu: '%s'", k,
+                  err.msg);
+        cr_assert_eq(read_track(path, 1, &t, &p, &err), ZM_OK, "case %zu: %s", k, err.msg);
+        cr_expect_eq(t.nnotes, 1, "case %zu: %d notes", k, t.nnotes);
+        if (t.nnotes)
+            cr_expect(strstr(t.notes[0].text, cases[k].what), "case %zu: note '%s'", k,
+                      t.notes[0].text);
+        zm_track_free(&t);
+        remove(path);
+    }
+    /* the complete file reads */
+    char text[1024], path[64];
+    snprintf(text, sizeof text, "%s</trkseg></trk></gpx>\n", head);
+    write_tmp(path, ".gpx", text);
+    zm_track t;
+    zm_error err = {0};
+    cr_assert_eq(read_track(path, 0, &t, NULL, &err), ZM_OK, "%s", err.msg);
+    cr_assert_eq(t.npoints, 2);
+    zm_track_free(&t);
+    remove(path);
+}
+
+/* Issue 14: an RTZ waypoint left (etd) before it was reached (eta). */
+Test(track, rtz_etd_before_eta_is_refused)
+{
+    const char *text =
+        "<?xml version=\"1.0\"?>\n<route version=\"1.2\"><waypoints>\n"
+        "<waypoint id=\"1\"><position lat=\"53\" lon=\"-20\"/></waypoint>\n"
+        "<waypoint id=\"7\"><position lat=\"53\" lon=\"-19.3\"/></waypoint>\n"
+        "<waypoint id=\"3\"><position lat=\"53\" lon=\"-18.6\"/></waypoint>\n"
+        "</waypoints><schedules><schedule id=\"1\"><calculated>\n"
+        "<scheduleElement waypointId=\"1\" etd=\"2026-01-12T00:00:00Z\"/>\n"
+        "<scheduleElement waypointId=\"7\" eta=\"2026-01-12T03:00:00Z\" "
+        "etd=\"2026-01-12T02:00:00Z\"/>\n"
+        "<scheduleElement waypointId=\"3\" eta=\"2026-01-12T05:00:00Z\"/>\n"
+        "</calculated></schedule></schedules></route>\n";
+    char path[64], where[96];
+    write_tmp(path, ".rtz", text);
+    snprintf(where, sizeof where, "%s:8: ", path);
+    zm_track t;
+    zm_error err = {0};
+    zm_track_problem p = ZM_TRACK_OK;
+    cr_assert_eq(read_track(path, 0, &t, &p, &err), ZM_ERANGE, "%s", err.msg);
+    cr_assert_eq(p, ZM_TRACK_UNORDERED_TIME);
+    cr_assert(strstr(err.msg, where) &&
+                  strstr(err.msg, "waypoint 7: etd 2026-01-12T02:00:00Z is before its eta "
+                                  "2026-01-12T03:00:00Z (1.00 h)"),
+              "%s", err.msg);
+    remove(path);
+}
+
+/* Issue 14: numbers are plain decimals in every track format: no
+ * hexadecimal, inf or nan where a position or power is read. */
+Test(track, numbers_are_plain_decimals)
+{
+    const struct {
+        const char *suffix, *text, *what;
+    } cases[] = {
+        {".csv", "time,lat,lon\n2026-01-12T00:00Z,53,-20\n2026-01-12T01:00Z,0x35,-19.6\n",
+         "column 2 'lat': '0x35' is not a number"},
+        {".csv", "time,lat,lon\n2026-01-12T00:00Z,53,-20\n2026-01-12T01:00Z,53,nan\n",
+         "column 3 'lon': 'nan' is not a number"},
+        {".gpx",
+         "<gpx><trk><trkseg>\n<trkpt lat=\"53\" lon=\"-20\"><time>2026-01-12T00:00:00Z</time>"
+         "</trkpt>\n<trkpt lat=\"0x35\" lon=\"-19\"><time>2026-01-12T01:00:00Z</time></trkpt>\n"
+         "</trkseg></trk></gpx>\n",
+         "<trkpt> lat '0x35' is not a number"},
+        {".gpx",
+         "<gpx><trk><trkseg>\n<trkpt lat=\"53\" lon=\"-20\"><time>2026-01-12T00:00:00Z</time>"
+         "</trkpt>\n<trkpt lat=\"53\" lon=\"INF\"><time>2026-01-12T01:00:00Z</time></trkpt>\n"
+         "</trkseg></trk></gpx>\n",
+         "<trkpt> lon 'INF' is not a number"},
+    };
+    for (size_t k = 0; k < sizeof cases / sizeof cases[0]; k++) {
+        char path[64];
+        write_tmp(path, cases[k].suffix, cases[k].text);
+        zm_track t;
+        zm_error err = {0};
+        int rc = read_track(path, 0, &t, NULL, &err);
+        cr_expect_eq(rc, ZM_EPARSE, "case %zu: rc %d (%s)", k, rc, err.msg);
+        cr_expect(strstr(err.msg, cases[k].what), "case %zu: '%s'", k, err.msg);
+        remove(path);
+    }
+}

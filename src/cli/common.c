@@ -8,6 +8,7 @@
 #include <sys/stat.h>
 #include <unistd.h>
 
+#include "../core/parse.h"
 #include "cli.h"
 
 cli_opt *cli_get(cli_opt *opts, int nopts, const char *name)
@@ -75,12 +76,12 @@ int cli_parse(const char *cmd, int argc, char **argv, cli_opt *opts, int nopts, 
 
 int cli_number(const char *cmd, const char *opt, const char *text, double *out)
 {
-    char *end;
-    errno = 0;
-    double v = strtod(text, &end);
+    const char *end = text;
+    double v = 0;
+    int bad = zm_parse_decimal(text, &v, &end) != 0; /* plain decimals: no hex, inf, nan */
     while (*end == ' ')
         end++;
-    if (end == text || *end != '\0' || errno == ERANGE || !isfinite(v)) {
+    if (bad || *end != '\0') {
         fprintf(stderr, "zermelo %s: option '--%s': '%s' is not a number\n", cmd, opt, text);
         return EXIT_USAGE;
     }

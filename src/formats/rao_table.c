@@ -10,6 +10,7 @@
 #include <string.h>
 #include <strings.h>
 
+#include "../core/parse.h"
 #include "zermelo/seakeeping.h"
 
 #define RAO_COLS 7
@@ -82,10 +83,9 @@ int zm_rao_table_load(const char *path, zm_rao_table **out, zm_error *err)
             }
         }
         for (int k = 0; k < RAO_COLS; k++) {
-            char *end;
             const char *s = col[k] < nf ? fld[col[k]] : "";
-            double v = strtod(s, &end);
-            if (end == s || *end != '\0' || !isfinite(v)) {
+            double v;
+            if (zm_parse_finite(s, &v) != 0) {
                 rc = zm_error_set(err, ZM_EPARSE, "%s:%d: column '%s': not a number ('%s')", path,
                                   lineno, rao_cols[k], s);
                 goto done;

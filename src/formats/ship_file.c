@@ -448,6 +448,66 @@ static int unknown_key(ctx *c, const section *s, const char *name)
 }
 
 
+/* Magnitudes no ship has, in the file's unit: beyond them a value is a typing
+ * or unit error (a beam of 1e308 m, a length in mm), refused with its key
+ * and line before anything is computed from it. Signs and the usual ranges
+ * are checked later, per key (pos, nonneg, warnings). The bounds are the
+ * largest ships built, with margin: Seawise Giant (1979, 458 m LOA, 24.6 m
+ * draught, 565 000 t deadweight, 657 000 t displacement), Pioneering Spirit
+ * (2014, 124 m beam), the largest marine diesels (80 MW, e.g. Wartsila
+ * RT-flex96C) and propellers (about 11 m); SFOC below 72 g/kWh would be a
+ * thermal efficiency above 100 % even on LNG (3600 / 50 MJ/kg). Every other
+ * number of the format stays below a million in its unit. */
+static const struct {
+    int k;
+    double lo, hi; /* |value| at most hi; value at least lo (when lo > 0) */
+    const char *unit, *why;
+} plausible[] = {
+    {K_DWT, 0, 1e6, "t", "the largest ship carried 565 000 t"},
+    {K_VSERV, 0, 60, "kn", "the fastest ships sail about 58 kn"},
+    {K_LPP, 0, 500, "m", "the longest ship built was 458 m"},
+    {K_LWL, 0, 500, "m", "the longest ship built was 458 m"},
+    {K_LOA, 0, 500, "m", "the longest ship built was 458 m"},
+    {K_BEAM, 0, 150, "m", "the widest ship built is 124 m"},
+    {K_TF, 0, 40, "m", "the deepest draught built was 24.6 m"},
+    {K_TA, 0, 40, "m", "the deepest draught built was 24.6 m"},
+    {K_DISP, 0, 1e6, "m^3", "the largest ship displaced 657 000 t"},
+    {K_S, 0, 1e5, "m^2", "the largest hulls wet about 45 000 m^2"},
+    {K_ABT, 0, 1e4, "m^2", "larger than any midship section"},
+    {K_AT, 0, 1e4, "m^2", "larger than any midship section"},
+    {K_SAPP, 0, 1e4, "m^2", "larger than any midship section"},
+    {K_AXV, 0, 1e5, "m^2", "larger than any ship's side"},
+    {K_AYV, 0, 1e5, "m^2", "larger than any ship's side"},
+    {K_AOD, 0, 1e5, "m^2", "larger than any ship's side"},
+    {K_D, 0, 20, "m", "the largest propellers are about 11 m"},
+    {K_MCRP, 0, 2e5, "kW", "the largest marine engines give 80 MW"},
+    {K_MCRN, 0, 2e4, "rpm", "faster than any marine engine"},
+    {K_SFOC, 72, 1000, "g/kWh", "below 72 the engine would be more than 100 % efficient"},
+};
+#define PLAUSIBLE_ANY 1e6 /* every other number, in its unit */
+
+/* 0 if v is plausible for key k; else a message in why. */
+static int implausible(int k, double v, char *why, size_t len)
+{
+    double lo = 0, hi = PLAUSIBLE_ANY;
+    const char *unit = "", *reason = "no number of a ship file reaches a million in its unit";
+    for (size_t i = 0; i < sizeof plausible / sizeof plausible[0]; i++)
+        if (plausible[i].k == k) {
+            lo = plausible[i].lo;
+            hi = plausible[i].hi;
+            unit = plausible[i].unit;
+            reason = plausible[i].why;
+        }
+    if (fabs(v) <= hi && !(lo > 0 && v < lo))
+        return 0;
+    if (lo > 0)
+        snprintf(why, len, "implausible value: outside %g-%g %s (%s)", lo, hi, unit, reason);
+    else
+        snprintf(why, len, "implausible value: beyond %g%s%s (%s)", hi, *unit ? " " : "", unit,
+                 reason);
+    return 1;
+}
+
 /* inih's handler: one key = value of the section the reader last saw. */
 static int on_key(void *user, const char *section_name, const char *name, const char *value)
 {
@@ -478,7 +538,15 @@ static int on_key(void *user, const char *section_name, const char *name, const 
     }
     if (keys[k].kind == V_NUM || keys[k].kind == V_INT) {
         if (zm_parse_finite(value, &e->num) != 0) {
-            fail(c, ZM_EPARSE, c->lineno, s->label, name, "not a number (got '%s')", value);
+            fail(c, ZM_EPARSE, c->lineno, s->label, name, "not a number (got '%s')%s", value,
+                 strpbrk(value, "0123456789iInN") ? "; ship files take plain decimal "
+                                                     "numbers (no unit, hexadecimal, inf or nan)"
+                                                   : "");
+            return 1;
+        }
+        char why[160];
+        if (implausible(k, e->num, why, sizeof why)) {
+            fail(c, ZM_ERANGE, c->lineno, s->label, name, "%s (got %s)", why, value);
             return 1;
         }
         if (keys[k].kind == V_INT && !(e->num == floor(e->num) && fabs(e->num) < 1e6)) {

@@ -10,6 +10,7 @@
 
 #include <gsl/gsl_const_mksa.h>
 
+#include "../core/parse.h"
 #include "track_internal.h"
 
 #define KNOT GSL_CONST_MKSA_KNOT
@@ -183,10 +184,7 @@ static int parse_row(track_builder *b, char *text, int line, const column *cols,
                 return tb_problem(b, ZM_TRACK_SYNTAX, line, "column %d '%s': %s", k + 1,
                                   c->name, why);
         } else {
-            char *end;
-            errno = 0;
-            v = strtod(f[k], &end);
-            if (end == f[k] || *end || errno == ERANGE || !isfinite(v))
+            if (zm_parse_finite(f[k], &v) != 0)
                 return tb_problem(b, ZM_TRACK_SYNTAX, line, "column %d '%s': '%s' is not a number",
                                   k + 1, c->name, f[k]);
             v *= c->to_si;

@@ -2,7 +2,9 @@
  * their schedule. A small scanner (elements, attributes, text, the five
  * predefined entities and character references; comments, processing
  * instructions and declarations skipped) that keeps line numbers for the
- * messages; namespace prefixes are ignored.
+ * messages; namespace prefixes are ignored. Every element must be closed by
+ * its own end tag: a file that ends inside an element (a truncated
+ * download) or closes the wrong one is a syntax error naming the line.
  * SPDX-License-Identifier: MIT */
 #include <errno.h>
 #include <math.h>
@@ -13,12 +15,14 @@
 
 #include <gsl/gsl_const_mksa.h>
 
+#include "../core/parse.h"
 #include "track_internal.h"
 
 #define KNOT GSL_CONST_MKSA_KNOT
 #define MAX_ATTR 32
 #define MAX_NAME 64
 #define MAX_VALUE 256
+#define MAX_DEPTH 64 /* GPX and RTZ nest 5-6 deep */
 
 typedef struct xml_attrs {
     int n;
@@ -116,8 +120,18 @@ static int xml_scan(const char *text, const xml_handler *h, track_builder *b)
     xml_attrs *a = malloc(sizeof *a);
     if (!a)
         return zm_error_set(b->err, ZM_ENOMEM, "%s: out of memory", b->t->path);
+    /* the open elements, innermost last */
+    struct {
+        char name[MAX_NAME];
+        int line;
+    } open_el[MAX_DEPTH];
+    int depth = 0, complete = 0; /* complete: the scan reached the end of the text */
     rc = ZM_OK;
-    while (*p && !rc) {
+    while (!rc) {
+        if (!*p) {
+            complete = 1;
+            break;
+        }
         if (*p != '<') {
             line += *p == '\n';
             p++;
@@ -164,6 +178,17 @@ static int xml_scan(const char *text, const xml_handler *h, track_builder *b)
                 break;
             }
             p++;
+            if (depth == 0 || strcmp(open_el[depth - 1].name, name) != 0) {
+                if (depth == 0)
+                    rc = tb_problem(b, ZM_TRACK_SYNTAX, tag_line,
+                                    "end tag </%s> without its start tag", name);
+                else
+                    rc = tb_problem(b, ZM_TRACK_SYNTAX, tag_line,
+                                    "end tag </%s> where <%s> of line %d is open", name,
+                                    open_el[depth - 1].name, open_el[depth - 1].line);
+                break;
+            }
+            depth--;
             if (decode(text_start, (size_t)(lt - text_start), textbuf, sizeof textbuf)) {
                 rc = tb_problem(b, ZM_TRACK_SYNTAX, tag_line, "bad entity in <%s>", name);
                 break;
@@ -215,6 +240,15 @@ static int xml_scan(const char *text, const xml_handler *h, track_builder *b)
         }
         if (rc)
             break;
+        if (!self) {
+            if (depth == MAX_DEPTH) {
+                rc = tb_problem(b, ZM_TRACK_SYNTAX, tag_line,
+                                "<%s>: elements nested deeper than %d", name, MAX_DEPTH);
+                break;
+            }
+            snprintf(open_el[depth].name, sizeof open_el[depth].name, "%s", name);
+            open_el[depth++].line = tag_line;
+        }
         if (h->start && (rc = h->start(h->ctx, name, a, tag_line)))
             break;
         if (self && h->end)
@@ -222,6 +256,12 @@ static int xml_scan(const char *text, const xml_handler *h, track_builder *b)
         text_start = p;
     }
     free(a);
+    /* the file ended inside an element: truncated (a syntax error above
+     * already said where the document went wrong) */
+    if (!rc && complete && depth > 0)
+        rc = tb_problem(b, ZM_TRACK_SYNTAX, line,
+                        "the file ends inside <%s> (opened on line %d): truncated?",
+                        open_el[depth - 1].name, open_el[depth - 1].line);
     /* in skip_bad mode a syntax error is a note, but the rest of the
      * document cannot be trusted: stop there */
     return rc;
@@ -230,12 +270,12 @@ static int xml_scan(const char *text, const xml_handler *h, track_builder *b)
 static int number(track_builder *b, int line, const char *elem, const char *name,
                   const char *text, double *out)
 {
-    char *end;
-    errno = 0;
-    double v = strtod(text, &end);
+    const char *end = text;
+    double v = 0;
+    int bad = zm_parse_decimal(text, &v, &end) != 0;
     while (*end == ' ')
         end++;
-    if (end == text || *end || errno == ERANGE || !isfinite(v))
+    if (bad || *end)
         return tb_problem(b, ZM_TRACK_SYNTAX, line, "<%s> %s '%s' is not a number", elem, name,
                           text);
     *out = v;
@@ -328,6 +368,7 @@ typedef struct rtz_wp {
 typedef struct rtz_sched {
     char id[32];
     double eta, etd, speed_kn, rpm, fuel_t, stw_kn, power_kw;
+    char eta_text[40], etd_text[40]; /* as written, for messages */
     int line;
 } rtz_sched;
 
@@ -399,8 +440,10 @@ static int rtz_start(void *ctx, const char *name, const xml_attrs *a, int line)
         const char *v;
         if ((v = attr(a, "eta")) && (r = timeval(b, line, "scheduleElement eta", v, &s->eta)) <= 0)
             return r;
+        snprintf(s->eta_text, sizeof s->eta_text, "%s", v ? v : "");
         if ((v = attr(a, "etd")) && (r = timeval(b, line, "scheduleElement etd", v, &s->etd)) <= 0)
             return r;
+        snprintf(s->etd_text, sizeof s->etd_text, "%s", v ? v : "");
         const struct {
             const char *n;
             double *dst;
@@ -465,6 +508,14 @@ static int rtz_emit(rtz_ctx *c)
         if (!s || (isnan(s->eta) && isnan(s->etd))) {
             if ((rc = tb_problem(b, ZM_TRACK_SYNTAX, s ? s->line : w->line,
                                  "waypoint %s has no eta or etd in the schedule", w->id)))
+                return rc;
+            continue;
+        }
+        if (!isnan(s->eta) && !isnan(s->etd) && s->etd < s->eta) {
+            /* a ship cannot leave a waypoint before it arrives */
+            if ((rc = tb_problem(b, ZM_TRACK_UNORDERED_TIME, s->line,
+                                 "waypoint %s: etd %s is before its eta %s (%.2f h)", w->id,
+                                 s->etd_text, s->eta_text, (s->eta - s->etd) / 3600)))
                 return rc;
             continue;
         }
