@@ -123,6 +123,51 @@ int zm_forecast_time_range(const zm_forecast *fc, double *t_start_s, double *t_e
  * without them). For the router's A* bound. */
 double zm_forecast_max_current(const zm_forecast *fc);
 
+/* ---- plausibility ------------------------------------------------------
+ * A value outside what the sea, the wind or a current can physically be is
+ * not weather but a wrong unit or variable (Hs declared in 'furlong' or
+ * 'km', which udunits converts faithfully to 400 m or 2000 m; a current in
+ * cm/s declared m/s) or a damaged file. These bounds are physical, not the
+ * models': a value inside them may still be beyond what a ship model
+ * covers (the CLI's `speed --hs 25` is refused by the model's own range). */
+
+/* The physically possible values of a role in SI: [*lo, *hi], with the
+ * reason in *why (static text). Hs 0-30 m (the highest significant wave
+ * height measured is 19 m, the highest single waves about 30 m); periods
+ * 0-40 s (wind sea and swell lie within 2-30 s; longer waves are infragravity
+ * motion, not in a wave model's spectrum); wind components -100..100 m/s
+ * (the strongest 10 m wind measured, hurricane Patricia 2015, was 96 m/s);
+ * current components -12..12 m/s (the strongest tidal currents, e.g.
+ * Saltstraumen, reach about 10 m/s; ocean currents stay below 3 m/s); the
+ * wave direction any finite angle (readers wrap it into [0, 2 pi)).
+ * ZM_EINVAL for a role out of range. */
+int zm_field_role_range(zm_field_role role, double *lo, double *hi, const char **why);
+
+/* What zm_field_check_values found in one field. */
+typedef struct zm_field_check {
+    size_t n;                 /* values (nt * nlat * nlon) */
+    size_t nmissing;          /* NaN (no data) */
+    size_t nbad;              /* outside zm_field_role_range */
+    double lo, hi;            /* the range checked [SI] */
+    double bad_min, bad_max;  /* smallest and largest bad value [SI]; NaN if none */
+    size_t first;             /* storage index of the first bad value */
+    double first_value;       /* it [SI] */
+    double first_time_s, first_lat_deg, first_lon_deg; /* where it is */
+} zm_field_check;
+
+/* Counts a field's missing values and those outside its role's physical
+ * range, and locates the first (time, latitude, longitude of its grid
+ * point). No allocation; the field is not changed. */
+void zm_field_check_values(const zm_field *f, zm_field_check *out);
+
+/* Every field of the forecast, in role order: ZM_ERANGE for the first field
+ * with values outside its role's range, the message naming the file, the
+ * variable, the units the file declared, how many values, their extremes
+ * and where the first lies; ZM_EPARSE for a field of which every value is
+ * missing (within the region read: no data where the voyage goes). ZM_OK
+ * otherwise. Call it before a search: the router trusts the values. */
+int zm_forecast_check_values(const zm_forecast *fc, zm_error *err);
+
 typedef enum zm_sample_status {
     ZM_SAMPLE_OK = 0,
     ZM_SAMPLE_NO_DATA,   /* inside the grid, but no valid value at or around the point */

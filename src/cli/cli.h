@@ -45,6 +45,12 @@ int cli_exit_code(int zm_status);
 int cli_fail(const char *cmd, int rc, const zm_error *err);
 void cli_print_warnings(const char *cmd, const zm_warnings *w);
 
+/* The forecast's values against what is physically possible
+ * (zm_forecast_check_values): prints the problem and returns EXIT_RANGE
+ * (values that cannot be true: a wrong unit or variable) or EXIT_INPUT (a
+ * field with no value at all), else EXIT_OK. Before sampling or a search. */
+int cli_check_forecast(const char *cmd, const zm_forecast *fc);
+
 /* Loads the ship file and the condition (NULL = default). */
 int cli_load_ship(const char *cmd, const char *path, const char *condition, zm_ship **ship,
                   int *cond_index);
@@ -80,6 +86,12 @@ void cli_report_models(const char *cmd, const cli_models *m, int stats);
  * "fuel=Fkg/h", "speed=Vkn". */
 int cli_engine_setting(const char *cmd, const char *text, const zm_ship *ship,
                        zm_engine_setting *out);
+/* A setting the engine can hold: power, rpm or fuel rate above the
+ * continuous range (MCR; the overload limit with s->overload) is refused
+ * with a message naming `what` (e.g. "--engine 'power=120%'") and the ship's
+ * MCR; returns EXIT_UNATTAINABLE, else EXIT_OK. */
+int cli_check_setting(const char *cmd, const char *what, const zm_ship *ship,
+                      const zm_engine_setting *s);
 /* Human description of a setting ("power 85.0 % MCR"). */
 void cli_describe_setting(const zm_ship *ship, const zm_engine_setting *s, char *buf,
                           size_t len);

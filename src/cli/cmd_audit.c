@@ -459,11 +459,17 @@ int cmd_audit(int argc, char **argv)
          (rc = cli_number(cmd, "coast-distance", cli_get(o, n, "coast-distance")->value,
                           &coast_nm))))
         return rc;
-    if (!(max_gap_h >= 0) || !(res_deg > 0.005 && res_deg <= 5) || !(coast_nm >= 0)) {
-        fprintf(stderr, "zermelo %s: --max-gap must be > 0 h, --resolution in (0.005, 5] deg, "
-                        "--coast-distance >= 0 nm\n",
-                cmd);
-        return EXIT_RANGE;
+    /* a limit given is a limit: 0 is not "the default" */
+    const char *bad_opt = cli_get(o, n, "max-gap")->value && !(max_gap_h > 0) ? "max-gap"
+                          : !(res_deg > 0.005 && res_deg <= 5)                 ? "resolution"
+                          : !(coast_nm >= 0 && coast_nm <= 100)                ? "coast-distance"
+                                                                               : NULL;
+    if (bad_opt) {
+        fprintf(stderr,
+                "zermelo %s: option '--%s': --max-gap must be above 0 h, --resolution in "
+                "(0.005, 5] deg, --coast-distance in 0-100 nm (got %s)\n",
+                cmd, bad_opt, cli_get(o, n, bad_opt)->value);
+        return EXIT_USAGE;
     }
     int calibrate = cli_get(o, n, "calibrate")->count > 0;
     if (cli_get(o, n, "calibrated-ship")->value && !calibrate) {
@@ -533,6 +539,8 @@ int cmd_audit(int argc, char **argv)
         code = cli_fail(cmd, rc, &err);
         goto done;
     }
+    if ((code = cli_check_forecast(cmd, fc)))
+        goto done;
     if (!cli_get(o, n, "no-land")->count) {
         zm_landmask_opts lm;
         memset(&lm, 0, sizeof lm);

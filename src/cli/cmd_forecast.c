@@ -189,18 +189,44 @@ static void steps(const zm_field *f, double *lo, double *hi)
     }
 }
 
-/* What routing needs and the files lack; returns how many are missing. */
+/* A field with at least one value (all missing counts as absent). */
+static int has_values(const zm_forecast *fc, zm_field_role r)
+{
+    const zm_field *f = zm_forecast_field(fc, r);
+    return f && f->missing_share < 1;
+}
+
+/* What routing needs and the files lack (or hold with every value
+ * missing, which need[] says); returns how many are missing. */
 static int missing_for_routing(const zm_forecast *fc, const char **need, const char **optional,
                                int *nopt)
 {
     int n = 0;
     *nopt = 0;
-    if (!zm_forecast_field(fc, ZM_ROLE_HS))
-        need[n++] = "hs (significant wave height)";
-    if (!zm_forecast_field(fc, ZM_ROLE_T1))
-        need[n++] = "t1 (mean wave period; or tm10, tm02, tp to derive it)";
-    if (!zm_forecast_field(fc, ZM_ROLE_WAVE_FROM))
-        need[n++] = "wave_from (mean wave direction)";
+    static const struct {
+        zm_field_role r;
+        const char *absent, *empty;
+    } waves[] = {
+        {ZM_ROLE_HS, "hs (significant wave height)",
+         "hs (significant wave height): every value is missing"},
+        {ZM_ROLE_T1, "t1 (mean wave period; or tm10, tm02, tp to derive it)",
+         "t1 (mean wave period): every value is missing"},
+        {ZM_ROLE_WAVE_FROM, "wave_from (mean wave direction)",
+         "wave_from (mean wave direction): every value is missing"},
+    };
+    for (int k = 0; k < 3; k++)
+        if (!has_values(fc, waves[k].r))
+            need[n++] = zm_forecast_field(fc, waves[k].r) ? waves[k].empty : waves[k].absent;
+    static const struct {
+        zm_field_role r;
+        const char *empty;
+    } pairs[] = {{ZM_ROLE_WIND_U, "wind_u (wind): every value is missing"},
+                 {ZM_ROLE_WIND_V, "wind_v (wind): every value is missing"},
+                 {ZM_ROLE_CURRENT_U, "current_u (current): every value is missing"},
+                 {ZM_ROLE_CURRENT_V, "current_v (current): every value is missing"}};
+    for (int k = 0; k < 4; k++)
+        if (zm_forecast_field(fc, pairs[k].r) && !has_values(fc, pairs[k].r))
+            need[n++] = pairs[k].empty;
     int wu = !!zm_forecast_field(fc, ZM_ROLE_WIND_U), wv = !!zm_forecast_field(fc, ZM_ROLE_WIND_V);
     int cu = !!zm_forecast_field(fc, ZM_ROLE_CURRENT_U);
     int cv = !!zm_forecast_field(fc, ZM_ROLE_CURRENT_V);
@@ -214,6 +240,21 @@ static int missing_for_routing(const zm_forecast *fc, const char **need, const c
                        : "current_u (current_v alone gives no current)";
     else if (!cu)
         optional[(*nopt)++] = "current (current_u, current_v)";
+    return n;
+}
+
+/* Fields with values that cannot be true (zm_forecast_check_values). */
+static int implausible_fields(const zm_forecast *fc)
+{
+    int n = 0;
+    for (int role = 0; role < ZM_ROLE_COUNT; role++) {
+        const zm_field *f = zm_forecast_field(fc, (zm_field_role)role);
+        zm_field_check c;
+        if (f) {
+            zm_field_check_values(f, &c);
+            n += c.nbad > 0;
+        }
+    }
     return n;
 }
 
@@ -264,12 +305,18 @@ static void info_json(const zm_forecast *fc, const char **files, int nfiles)
         json_num(&j, "step_min_h", lo / 3600, 4);
         json_num(&j, "step_max_h", hi / 3600, 4);
         json_num(&j, "missing_share", f->missing_share, 5);
+        zm_field_check c;
+        zm_field_check_values(f, &c);
+        json_num(&j, "plausible_min", c.lo, 6);
+        json_num(&j, "plausible_max", c.hi, 6);
+        json_int(&j, "implausible_values", (long)c.nbad);
         json_obj_end(&j);
     }
     json_arr_end(&j);
-    const char *need[8], *opt[4];
+    const char *need[12], *opt[4];
     int nopt, nneed = missing_for_routing(fc, need, opt, &nopt);
-    json_bool(&j, "routing_possible", nneed == 0 && isfinite(a) && isfinite(r.lat_min));
+    json_bool(&j, "routing_possible", nneed == 0 && isfinite(a) && isfinite(r.lat_min) &&
+                                          implausible_fields(fc) == 0);
     json_arr(&j, "missing_for_routing");
     for (int k = 0; k < nneed; k++)
         json_str(&j, NULL, need[k]);
@@ -308,6 +355,14 @@ static void info_human(const zm_forecast *fc)
                    t1, lo / 3600, hi / 3600, 100 * f->missing_share);
         else
             printf("           1 time %s, missing %.1f %%\n", t0, 100 * f->missing_share);
+        zm_field_check c;
+        zm_field_check_values(f, &c);
+        if (c.nbad > 0)
+            printf("           NOT PLAUSIBLE: %zu values outside %g..%g (SI), %.4g..%.4g; "
+                   "the units declared ('%s') or the variable are wrong?\n",
+                   c.nbad, c.lo, c.hi, c.bad_min, c.bad_max, f->units);
+        else if (c.n > 0 && c.nmissing == c.n)
+            printf("           no value: every value is missing\n");
     }
     double a, b;
     common_time(fc, &a, &b);
@@ -320,10 +375,14 @@ static void info_human(const zm_forecast *fc)
         printf(", lat %.4f..%.4f, lon %.4f..%.4f\n", r.lat_min, r.lat_max, r.lon_min, r.lon_max);
     else
         printf(", no common region\n");
-    const char *need[8], *opt[4];
+    const char *need[12], *opt[4];
     int nopt, nneed = missing_for_routing(fc, need, opt, &nopt);
-    if (nneed == 0)
+    int nbad = implausible_fields(fc);
+    if (nneed == 0 && nbad == 0)
         printf("routing: all needed fields present\n");
+    else if (nbad > 0)
+        printf("routing: not possible: %d field%s with values that cannot be true\n", nbad,
+               nbad > 1 ? "s" : "");
     for (int k = 0; k < nneed; k++)
         printf("missing for routing: %s\n", need[k]);
     for (int k = 0; k < nopt; k++)
@@ -375,8 +434,12 @@ static int cmd_info(int argc, char **argv)
         info_json(fc, files, nfiles);
     else
         info_human(fc);
+    /* values that cannot be true: listed above, the first in detail here */
+    zm_error err = {0};
+    rc = zm_forecast_check_values(fc, &err) == ZM_ERANGE ? cli_fail(cmd, ZM_ERANGE, &err)
+                                                          : EXIT_OK;
     zm_forecast_destroy(fc);
-    return EXIT_OK;
+    return rc;
 }
 
 /* ---- sample ------------------------------------------------------------ */
@@ -517,6 +580,10 @@ static int cmd_sample(int argc, char **argv)
     zm_forecast *fc = NULL;
     if ((rc = open_files(cmd, files, nfiles, cli_get(o, n, "var"), cli_get(o, n, "vars"), &fc)))
         return rc;
+    if ((rc = cli_check_forecast(cmd, fc))) {
+        zm_forecast_destroy(fc);
+        return rc;
+    }
     zm_sample s;
     zm_forecast_sample(fc, t, lat, lon, &s);
     if (cli_get(o, n, "json")->count)

@@ -454,6 +454,32 @@ static int route_main(int argc, char **argv, int compare)
         fprintf(stderr, "zermelo %s: --neighbourhood must be 16 or 32\n", cmd);
         return EXIT_USAGE;
     }
+    /* Limits as given: no value means "no limit" (0 is not a way to say it),
+     * so that a mistyped limit is never taken as none. */
+    if (!(q.resolution_deg > 0.005 && q.resolution_deg <= 5)) {
+        fprintf(stderr, "zermelo %s: option '--resolution': must lie in (0.005, 5] deg, got %g\n",
+                cmd, q.resolution_deg);
+        return EXIT_USAGE;
+    }
+    if (cli_get(o, n, "max-hs")->value && !(max_hs > 0)) {
+        fprintf(stderr,
+                "zermelo %s: option '--max-hs': must be above 0 m, got %g (leave the option out "
+                "for no limit)\n",
+                cmd, max_hs);
+        return EXIT_USAGE;
+    }
+    if (cli_get(o, n, "max-wind")->value && !(max_wind > 0)) {
+        fprintf(stderr,
+                "zermelo %s: option '--max-wind': must be above 0 m/s, got %g (leave the option "
+                "out for no limit)\n",
+                cmd, max_wind);
+        return EXIT_USAGE;
+    }
+    if (!(coast_nm >= 0 && coast_nm <= 100)) {
+        fprintf(stderr, "zermelo %s: option '--coast-distance': must lie in 0-100 nm, got %g\n",
+                cmd, coast_nm);
+        return EXIT_USAGE;
+    }
     q.neighbourhood = (int)nb;
     /* default: OMP_NUM_THREADS where set (as for the response-model builds),
      * else every processor online */
@@ -508,6 +534,14 @@ static int route_main(int argc, char **argv, int compare)
                   : (cfg.settings[0] = zm_speed_default_setting(ship), EXIT_OK))) {
         zm_ship_destroy(ship);
         return rc;
+    }
+    if (cli_get(o, n, "engine")->value) { /* the router keeps to the continuous range */
+        char what[160];
+        snprintf(what, sizeof what, "--engine '%s'", cli_get(o, n, "engine")->value);
+        if ((rc = cli_check_setting(cmd, what, ship, &cfg.settings[0]))) {
+            zm_ship_destroy(ship);
+            return rc;
+        }
     }
     if (cfg.settings[0].mode == ZM_MODE_SPEED) {
         fprintf(stderr, "zermelo %s: a constant-speed setting is not supported by the router yet; "
@@ -602,6 +636,8 @@ static int route_main(int argc, char **argv, int compare)
         code = cli_fail(cmd, rc, &err);
         goto done;
     }
+    if ((code = cli_check_forecast(cmd, fc)))
+        goto done;
     double ts, te;
     if (zm_forecast_time_range(fc, &ts, &te) == ZM_OK &&
         (q.t_depart_s < ts || q.t_depart_s >= te)) {

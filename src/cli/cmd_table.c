@@ -56,6 +56,15 @@ static int parse_vary(const char *cmd, const char *text, range *r)
         fprintf(stderr, "zermelo %s: --vary '%s': need FROM <= TO and STEP > 0\n", cmd, text);
         return EXIT_USAGE;
     }
+    /* magnitudes: no negative wave height, period, wind or current; the
+     * engine's power and rpm above 0 (directions take any angle) */
+    int magnitude = r->id == V_HS || r->id == V_T1 || r->id == V_WIND || r->id == V_CURRENT;
+    int engine = r->id == V_POWER || r->id == V_RPM;
+    if ((magnitude && !(r->lo >= 0)) || (engine && !(r->lo > 0))) {
+        fprintf(stderr, "zermelo %s: --vary '%s': %s must be %s 0 %s, got FROM %g\n", cmd, text,
+                vars[r->id].name, engine ? "above" : "at least", vars[r->id].unit, r->lo);
+        return EXIT_USAGE;
+    }
     r->n = (int)floor((r->hi - r->lo) / r->step + 1e-9) + 1;
     if (r->n > 1000) {
         fprintf(stderr, "zermelo %s: --vary '%s': more than 1000 values\n", cmd, text);
@@ -167,6 +176,21 @@ int cmd_table(int argc, char **argv)
         zm_ship_destroy(ship);
         return rc;
     }
+    /* a varied power or rpm the engine cannot hold: refused, not clamped */
+    for (int i = 0; i < nr; i++)
+        if (r[i].id == V_POWER || r[i].id == V_RPM) {
+            zm_engine_setting top = base.engine;
+            double hi = r[i].lo + (r[i].n - 1) * r[i].step;
+            top.mode = r[i].id == V_POWER ? ZM_MODE_POWER : ZM_MODE_REVS;
+            top.value = r[i].id == V_POWER ? hi / 100 * ship->engine.mcr_power_w : hi / 60;
+            char what[96];
+            snprintf(what, sizeof what, "--vary %s up to %g %s", vars[r[i].id].name, hi,
+                     vars[r[i].id].unit);
+            if ((rc = cli_check_setting(cmd, what, ship, &top))) {
+                zm_ship_destroy(ship);
+                return rc;
+            }
+        }
     base.ship = ship;
     int csv = cli_get(o, n, "csv")->count > 0, json = cli_get(o, n, "json")->count > 0;
     char set[160];

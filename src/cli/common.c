@@ -118,6 +118,13 @@ int cli_exit_code(int rc)
     }
 }
 
+int cli_check_forecast(const char *cmd, const zm_forecast *fc)
+{
+    zm_error err = {0};
+    int rc = zm_forecast_check_values(fc, &err);
+    return rc ? cli_fail(cmd, rc, &err) : EXIT_OK;
+}
+
 int cli_fail(const char *cmd, int rc, const zm_error *err)
 {
     fprintf(stderr, "zermelo %s: %s\n", cmd, err && err->msg[0] ? err->msg : zm_strerror(rc));
@@ -232,6 +239,57 @@ int cli_engine_setting(const char *cmd, const char *text, const zm_ship *ship,
     if (!(out->value > 0)) {
         fprintf(stderr, "zermelo %s: --engine '%s': the value must be positive\n", cmd, text);
         return EXIT_RANGE;
+    }
+    return EXIT_OK;
+}
+
+int cli_check_setting(const char *cmd, const char *what, const zm_ship *ship,
+                      const zm_engine_setting *s)
+{
+    const zm_engine *e = &ship->engine;
+    const double tol = 1 + 1e-9;
+    double mcr_kw = e->mcr_power_w / 1000, ov = e->overload_power_frac;
+    if (s->mode == ZM_MODE_POWER) {
+        double pct = 100 * s->value / e->mcr_power_w;
+        if (s->value > ov * e->mcr_power_w * tol) {
+            fprintf(stderr,
+                    "zermelo %s: %s: %.0f kW is %.0f %% of the ship's MCR (%.0f kW), above "
+                    "even its overload limit %.0f %% MCR (%.0f kW)\n",
+                    cmd, what, s->value / 1000, pct, mcr_kw, 100 * ov, ov * mcr_kw);
+            return EXIT_UNATTAINABLE;
+        }
+        if (!s->overload && s->value > e->mcr_power_w * tol) {
+            fprintf(stderr,
+                    "zermelo %s: %s: %.0f kW is %.1f %% of the ship's MCR (%.0f kW), above the "
+                    "continuous range; the overload range (--overload, where offered) allows "
+                    "up to %.0f %% MCR (%.0f kW)\n",
+                    cmd, what, s->value / 1000, pct, mcr_kw, 100 * ov, ov * mcr_kw);
+            return EXIT_UNATTAINABLE;
+        }
+    } else if (s->mode == ZM_MODE_REVS) {
+        double n_cont = zm_engine_max_rev(e, 0) * 60, n_ov = zm_engine_max_rev(e, 1) * 60;
+        double rpm = s->value * 60, mcr_rpm = e->mcr_rev_s * 60;
+        if (rpm > n_ov * tol || (!s->overload && rpm > n_cont * tol)) {
+            fprintf(stderr,
+                    "zermelo %s: %s: %.1f rpm is %.0f %% of the ship's MCR speed (%.1f rpm), "
+                    "above its %s limit %.1f rpm%s\n",
+                    cmd, what, rpm, 100 * rpm / mcr_rpm, mcr_rpm,
+                    rpm > n_ov * tol ? "overload" : "continuous", rpm > n_ov * tol ? n_ov : n_cont,
+                    rpm > n_ov * tol ? "" : " (--overload, where offered, allows more)");
+            return EXIT_UNATTAINABLE;
+        }
+    } else if (s->mode == ZM_MODE_FUEL) {
+        double f_cont = zm_engine_fuel_rate(e, e->mcr_power_w) * 3600;
+        double f_ov = zm_engine_fuel_rate(e, ov * e->mcr_power_w) * 3600;
+        double f = s->value * 3600;
+        if (f > f_ov * tol || (!s->overload && f > f_cont * tol)) {
+            fprintf(stderr,
+                    "zermelo %s: %s: %.1f kg/h is more than the engine burns at %s (%.1f kg/h; "
+                    "MCR %.0f kW)\n",
+                    cmd, what, f, f > f_ov * tol ? "its overload limit" : "MCR",
+                    f > f_ov * tol ? f_ov : f_cont, mcr_kw);
+            return EXIT_UNATTAINABLE;
+        }
     }
     return EXIT_OK;
 }

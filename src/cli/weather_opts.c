@@ -71,5 +71,10 @@ int engine_from_opts(const char *cmd, cli_opt *o, int n, const zm_ship *ship,
         *set = zm_speed_default_setting(ship);
     cli_opt *ov = cli_get(o, n, "overload");
     set->overload = ov && ov->count > 0;
+    if (!rc && e && e->value) {
+        char what[160];
+        snprintf(what, sizeof what, "--engine '%s'", e->value);
+        rc = cli_check_setting(cmd, what, ship, set);
+    }
     return rc;
 }

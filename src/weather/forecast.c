@@ -8,6 +8,7 @@
 #include <stdio.h>
 #include <stdlib.h>
 #include <string.h>
+#include <time.h>
 
 #include "weather_internal.h"
 #include "zermelo/forecast.h"
@@ -1014,4 +1015,140 @@ double zm_forecast_max_current(const zm_forecast *fc)
         m2 += (double)mx * (double)mx;
     }
     return sqrt(m2);
+}
+
+/* ---- plausibility ------------------------------------------------------ */
+
+int zm_field_role_range(zm_field_role role, double *lo, double *hi, const char **why)
+{
+    static const struct {
+        double lo, hi;
+        const char *why;
+    } r[ZM_ROLE_COUNT] = {
+        [ZM_ROLE_HS] = {0, 30,
+                        "significant wave height is never negative; the highest measured is "
+                        "19 m, the highest single waves about 30 m"},
+        [ZM_ROLE_T1] = {0, 40, "wind sea and swell periods lie within 2-30 s"},
+        [ZM_ROLE_TM10] = {0, 40, "wind sea and swell periods lie within 2-30 s"},
+        [ZM_ROLE_TM02] = {0, 40, "wind sea and swell periods lie within 2-30 s"},
+        [ZM_ROLE_TP] = {0, 40, "wind sea and swell periods lie within 2-30 s"},
+        [ZM_ROLE_WAVE_FROM] = {-HUGE_VAL, HUGE_VAL, "any finite angle is a direction"},
+        [ZM_ROLE_WIND_U] = {-100, 100, "the strongest 10 m wind measured was 96 m/s"},
+        [ZM_ROLE_WIND_V] = {-100, 100, "the strongest 10 m wind measured was 96 m/s"},
+        [ZM_ROLE_CURRENT_U] = {-12, 12, "the strongest tidal currents reach about 10 m/s"},
+        [ZM_ROLE_CURRENT_V] = {-12, 12, "the strongest tidal currents reach about 10 m/s"},
+    };
+    if ((int)role < 0 || role >= ZM_ROLE_COUNT)
+        return ZM_EINVAL;
+    if (lo)
+        *lo = r[role].lo;
+    if (hi)
+        *hi = r[role].hi;
+    if (why)
+        *why = r[role].why;
+    return ZM_OK;
+}
+
+void zm_field_check_values(const zm_field *f, zm_field_check *out)
+{
+    memset(out, 0, sizeof *out);
+    out->bad_min = out->bad_max = out->first_value = NAN;
+    out->first_time_s = out->first_lat_deg = out->first_lon_deg = NAN;
+    if (zm_field_role_range(f->role, &out->lo, &out->hi, NULL) != ZM_OK || !f->data ||
+        f->nt < 1 || f->nlat < 1 || f->nlon < 1)
+        return;
+    size_t n = (size_t)f->nt * (size_t)f->nlat * (size_t)f->nlon;
+    const float lo = (float)out->lo, hi = (float)out->hi;
+    size_t nmiss = 0, nbad = 0, first = n;
+    float bmin = INFINITY, bmax = -INFINITY;
+    for (size_t k = 0; k < n; k++) {
+        float v = f->data[k];
+        if (isnan(v)) {
+            nmiss++;
+        } else if (v < lo || v > hi) {
+            if (nbad++ == 0)
+                first = k;
+            bmin = fminf(bmin, v);
+            bmax = fmaxf(bmax, v);
+        }
+    }
+    out->n = n;
+    out->nmissing = nmiss;
+    out->nbad = nbad;
+    if (nbad == 0)
+        return;
+    out->bad_min = (double)bmin;
+    out->bad_max = (double)bmax;
+    out->first = first;
+    out->first_value = (double)f->data[first];
+    size_t plane = (size_t)f->nlat * (size_t)f->nlon;
+    size_t k = first / plane, j = first % plane / (size_t)f->nlon, i = first % (size_t)f->nlon;
+    out->first_time_s = f->time_s ? f->time_s[k] : (double)NAN;
+    out->first_lat_deg = f->lat0_deg + (double)j * f->dlat_deg;
+    double lon = remainder(f->lon0_deg + (double)i * f->dlon_deg, 360.0);
+    out->first_lon_deg = lon == 180 ? -180 : lon;
+}
+
+/* "2023-07-20T06:00Z" */
+static void utc_text(double t_s, char *buf, size_t len)
+{
+    time_t t = (time_t)floor(t_s);
+    struct tm tm;
+    if (!isfinite(t_s) || !gmtime_r(&t, &tm) || !strftime(buf, len, "%Y-%m-%dT%H:%MZ", &tm))
+        snprintf(buf, len, "t = %.0f s", t_s);
+}
+
+/* SI unit of a role, for messages. */
+static const char *role_unit(zm_field_role r)
+{
+    switch (r) {
+    case ZM_ROLE_HS: return "m";
+    case ZM_ROLE_T1:
+    case ZM_ROLE_TM10:
+    case ZM_ROLE_TM02:
+    case ZM_ROLE_TP: return "s";
+    case ZM_ROLE_WAVE_FROM: return "rad";
+    default: return "m/s";
+    }
+}
+
+int zm_forecast_check_values(const zm_forecast *fc, zm_error *err)
+{
+    if (!fc)
+        return zm_error_set(err, ZM_EINVAL, "forecast: no forecast to check");
+    for (int r = 0; r < ZM_ROLE_COUNT; r++) {
+        const zm_field *f = zm_forecast_field(fc, (zm_field_role)r);
+        if (!f)
+            continue;
+        zm_field_check c;
+        zm_field_check_values(f, &c);
+        const char *why = "";
+        zm_field_role_range(f->role, NULL, NULL, &why);
+        const char *u = role_unit(f->role);
+        char units[96];
+        snprintf(units, sizeof units, "%s%s%s", f->units[0] ? "declared in '" : "declared in no unit",
+                 f->units, f->units[0] ? "'" : "");
+        if (c.nbad > 0) {
+            char when[40];
+            utc_text(c.first_time_s, when, sizeof when);
+            char conv[200] = "";
+            if (f->conversion[0])
+                snprintf(conv, sizeof conv, "; %s", f->conversion);
+            return zm_error_set(
+                err, ZM_ERANGE,
+                "%s: variable '%s' (%s, %s%s): %zu of %zu values are not physically possible "
+                "(outside %g..%g %s: %s); they span %.4g..%.4g %s, the first %.4g %s at %s, "
+                "%.4f %s %.4f %s. A wrong unit in the file, or the wrong variable?",
+                f->file, f->variable, role_names[r], units, conv, c.nbad, c.n, c.lo, c.hi, u, why,
+                c.bad_min, c.bad_max, u, c.first_value, u, when, fabs(c.first_lat_deg),
+                c.first_lat_deg < 0 ? "S" : "N", fabs(c.first_lon_deg),
+                c.first_lon_deg < 0 ? "W" : "E");
+        }
+        if (c.n > 0 && c.nmissing == c.n)
+            return zm_error_set(err, ZM_EPARSE,
+                                "%s: variable '%s' (%s) has no value: all %zu values are missing "
+                                "in the region and times read",
+                                f->file, f->variable, role_names[r], c.n);
+    }
+    return ZM_OK;
 }
