@@ -424,7 +424,11 @@ static int cmd_info(int argc, char **argv)
                "joined in time; otherwise a role found in more than one comes from the first\n"
                "(with a warning). --var names a variable for a role (hs, t1, tm10, tm02, tp,\n"
                "wave_from, wind_u, wind_v, current_u, current_v); --vars FILE reads such\n"
-               "names from lines 'ROLE = NAME' ('#' comments). Times are UTC.\n");
+               "names from lines 'ROLE = NAME' ('#' comments). Times are UTC.\n"
+               "Values that cannot physically be true (Hs outside 0-30 m, periods 0-40 s, wind\n"
+               "beyond 100 m/s, current beyond 12 m/s: a wrong unit or variable) mark their\n"
+               "field NOT PLAUSIBLE and exit 4; a field with every value missing counts as\n"
+               "missing for routing.\n");
         return EXIT_OK;
     }
     zm_forecast *fc = NULL;
