@@ -350,3 +350,30 @@ Test(plausible, cli_engine_settings_beyond_mcr)
     cr_expect(strstr(r->err, "the ship's MCR (7900 kW)"), "%s", r->err);
     free(r);
 }
+
+/* RAO tables take plain decimals: hexadecimal ('0x1'), 'nan' and 'inf',
+ * which strtod would read, are refused naming file, line and column. */
+Test(plausible, rao_table_plain_decimals)
+{
+    const char *head = "omega_rad_s,heading_deg,heave_m_m,heave_phase_deg,pitch_deg_m,"
+                       "pitch_phase_deg,roll_deg_m\n0.4,0,1,0,1,90,0\n";
+    const char *rows[] = {"0.5,0,0x1,0,1,90,0\n", "0.5,0,1,nan,1,90,0\n", "0.5,0,1,0,INF,90,0\n"};
+    const char *cols[] = {"heave_m_m", "heave_phase_deg", "pitch_deg_m"};
+    for (int k = 0; k < 3; k++) {
+        char path[] = TMPD "zm-plaus-rao-XXXXXX";
+        int fd = mkstemp(path);
+        cr_assert(fd >= 0);
+        FILE *f = fdopen(fd, "w");
+        fprintf(f, "%s%s0.4,180,1,0,1,90,0\n0.5,180,1,0,1,90,0\n", head, rows[k]);
+        fclose(f);
+        zm_rao_table *t = NULL;
+        zm_error err = {0};
+        cr_expect_eq(zm_rao_table_load(path, &t, &err), ZM_EPARSE, "row %d: %s", k, err.msg);
+        char where[160];
+        snprintf(where, sizeof where, "%s:3: column '%s': not a number", path, cols[k]);
+        cr_expect(strstr(err.msg, where), "row %d: '%s' not in '%s'", k, where, err.msg);
+        cr_expect_null(t);
+        zm_rao_table_destroy(t);
+        remove(path);
+    }
+}
