@@ -129,9 +129,11 @@ Test(holtrop, hm1982_speed_terms_25kn)
 }
 
 /* Forces at 25 kn against the paper [PUB]. The paper's sums use its rounded
- * 1+k1 = 1.156 (R_F(1+k1) 0.40 kN below ours), an R_W 0.27 kN (0.05 %) above
- * the formulas evaluated unrounded (its rounded c1..lambda give 557.00), and
- * an R_A 1.41 kN above 1/2 rho V^2 S C_A with its own C_A (physics.md §1.2). */
+ * 1+k1 = 1.156 (R_F(1+k1) 0.40 kN below ours) and an R_W 0.27 kN (0.05 %)
+ * above the formulas evaluated unrounded (its rounded c1..lambda give
+ * 557.00). Its R_A = 221.98 kN is 1/2 rho V^2 (S + S_APP) C_A: 1.41 kN above
+ * the same with S alone (physics.md §1.2 calls that an inconsistency), 0.09 kN
+ * from ours with the unrounded C_A. */
 Test(holtrop, hm1982_forces_25kn)
 {
     zm_hull h = hm82_ship();
@@ -141,31 +143,36 @@ Test(holtrop, hm1982_forces_25kn)
     near("R_W [kN]", r.wave_n / 1e3, 557.11, 0.5);         /* 556.84, see above */
     near("R_B [kN]", r.bulb_n / 1e3, 0.049, 5e-4);         /* 0.0492 */
     near("R_TR [kN]", r.transom_n / 1e3, 0.0, 0.0);        /* Fn_T > 5: dry transom */
-    /* R_A tested against the paper's C_A = 0.000352, not its R_A = 221.98 kN. */
+    /* 0.32 kN = q (S + S_APP) times half a unit in the last printed digit of
+     * C_A = 0.000352 (5e-7); with S alone R_A is 220.57 kN and fails. */
+    near("R_A [kN]", r.correlation_n / 1e3, 221.98, 0.32);
     double q = 0.5 * SEA.rho_kg_m3 * r.speed_mps * r.speed_mps;
-    /* 0.32 kN = q S times half a unit in the last digit of C_A (5e-7). */
-    near("R_A [kN] = q S C_A", r.correlation_n / 1e3, q * 7381.45 * 0.000352 / 1e3, 0.32);
-    near("R_A - paper's R_A [kN]", r.correlation_n / 1e3 - 221.98, -1.41, 0.05);
-    /* R_T and P_E: the paper's figures within the 1.3 kN (0.07 %) explained above. */
-    near("R_T [kN]", r.total_n / 1e3, 1793.26, 2.0);
-    near("P_E [kW]", r.effective_power_w / 1e3, 23063.0, 25.0);
-    /* Regression values [CALC, physics.md §1.3]: unrounded sums. */
-    near("R_T [kN] (CALC)", r.total_n / 1e3, 1791.98, 0.05);
-    near("P_E [kW] (CALC)", r.effective_power_w / 1e3, 23047.0, 1.0);
+    near("R_A = q (S + S_APP) C_A [N]", r.correlation_n, q * (r.wetted_surface_m2 + 50.0) * r.ca,
+         1e-9 * r.correlation_n);
+    /* R_T and P_E: the paper's figures within the 0.76 kN its rounded 1+k1,
+     * R_W and C_A explain (0.40 + 0.27 + 0.09 kN, above): 0.8 kN, 10 kW. */
+    near("R_T [kN]", r.total_n / 1e3, 1793.26, 0.8);
+    near("P_E [kW]", r.effective_power_w / 1e3, 23063.0, 10.0);
+    /* Regression values [CALC]: unrounded sums (physics.md §1.3's 1791.98 kN
+     * and 23047 kW had R_A on S alone; + 1.50 kN with S + S_APP). */
+    near("R_T [kN] (CALC)", r.total_n / 1e3, 1793.48, 0.05);
+    near("P_E [kW] (CALC)", r.effective_power_w / 1e3, 23066.0, 1.0);
     double sum = r.form_factor * r.friction_n + r.appendages_n + r.wave_n + r.bulb_n +
                  r.transom_n + r.correlation_n;
     near("R_T = sum of components [N]", r.total_n, sum, 1e-6 * sum);
 }
 
-/* Other speeds, 1982 formulas [CALC, physics.md §1.3]; 0.05 kN = rounding. */
+/* Other speeds, 1982 formulas [CALC, physics.md §1.3, there 514.1 and 948.7
+ * kN with R_A on S alone; here on S + S_APP]; 0.05 kN = rounding. */
 Test(holtrop, hm1982_other_speeds)
 {
     zm_hull h = hm82_ship();
-    near("R_T(15 kn) [kN]", run(&h, ZM_RES_HOLTROP1982, 15.0 * KN).total_n / 1e3, 514.1, 0.05);
-    near("R_T(20 kn) [kN]", run(&h, ZM_RES_HOLTROP1982, 20.0 * KN).total_n / 1e3, 948.7, 0.05);
+    near("R_T(15 kn) [kN]", run(&h, ZM_RES_HOLTROP1982, 15.0 * KN).total_n / 1e3, 514.6, 0.05);
+    near("R_T(20 kn) [kN]", run(&h, ZM_RES_HOLTROP1982, 20.0 * KN).total_n / 1e3, 949.6, 0.05);
 }
 
-/* The 1982 ship with the 1984 formulas [CALC, physics.md §1.3]. */
+/* The 1982 ship with the 1984 formulas [CALC, physics.md §1.3: 1813.8 kN and
+ * 23 328 kW there with R_A on S alone, + 1.50 kN with S + S_APP]. */
 Test(holtrop, h1984_on_hm1982_ship)
 {
     zm_hull h = hm82_ship();
@@ -173,8 +180,8 @@ Test(holtrop, h1984_on_hm1982_ship)
     near("1+k1", r.form_factor, 1.1851, 5e-5);
     near("c14", r.c14, 1.11, 1e-12);
     near("R_W [kN]", r.wave_n / 1e3, 553.79, 0.01);
-    near("R_T [kN]", r.total_n / 1e3, 1813.8, 0.05);
-    near("P_E [kW]", r.effective_power_w / 1e3, 23328.0, 1.0);
+    near("R_T [kN]", r.total_n / 1e3, 1815.3, 0.05);
+    near("P_E [kW]", r.effective_power_w / 1e3, 23347.0, 1.0);
     /* Fn 0.287 < 0.40: branch A only, m4 = 0.4 c15 exp(-0.034 Fn^-3.29). */
     near("m4", r.m4, 0.4 * -1.69385 * exp(-0.034 * pow(r.froude, -3.29)), 1e-12);
     cr_assert_eq(r.c12, 0.0, "c12 is not a 1984 quantity");
@@ -184,11 +191,11 @@ Test(holtrop, h1984_on_hm1982_ship)
 
 /* Holtrop (1984) high-speed example at 25-35 kn (Fn 0.58-0.81: the R_W-B
  * branch with c17, m3) [PUB, printed in kN in the paper, as transcribed in
- * xdyn's test]. Our R_W is within 0.54 kN of every printed (1-kN) value:
- * inside the rounding except 618.54 vs 618 at 35 kn. R_T comes out
- * 0.45-0.55 % below the printed totals at every speed; adding 1/2 rho V^2
- * S_APP C_A (allowance also on the appendage area) would reproduce all six
- * within their rounding — not in the printed formula, so not done here. */
+ * xdyn's test HoltropMennenForceModelTest.cpp]. Our R_W is within 0.54 kN of
+ * every printed (1-kN) value: inside the rounding except 618.54 vs 618 at 35
+ * kn. R_T: the printed totals include R_A = 1/2 rho V^2 (S + S_APP) C_A, the
+ * allowance on the whole wetted surface (holtrop.c, R_A); with S alone they
+ * came out 0.40-0.53 % low at every speed. */
 Test(holtrop, h1984_high_speed_example)
 {
     zm_hull h = h84_ship();
@@ -208,9 +215,15 @@ Test(holtrop, h1984_high_speed_example)
         /* R_APP and R_TR depend on nu (not printed): 1 kN. */
         near("R_APP [kN]", r.appendages_n / 1e3, rapp[i], 1.0);
         near("R_TR [kN]", r.transom_n / 1e3, rtr[i], 1.0);
-        /* 1 % as in xdyn's test; the systematic 0.5 % is explained above. */
-        near("R_T [kN]", r.total_n / 1e3, rt[i], 0.01 * rt[i]);
-        cr_assert(r.total_n / 1e3 < rt[i], "R_T below the printed value (see comment)");
+        double q = 0.5 * SEA.rho_kg_m3 * r.speed_mps * r.speed_mps;
+        near("R_A = q (S + S_APP) C_A [N]", r.correlation_n, q * (584.9 + 50.0) * r.ca,
+             1e-9 * r.correlation_n);
+        /* The printed totals are whole kN [PUB, Holtrop 1984's table, as
+         * transcribed in xdyn's test]: 0.5 kN is their rounding, 0.1 kN more
+         * the R_W difference above (0.54 kN at 35 kn; at 31 kn our total is
+         * 0.55 kN above): 0.6 kN. With the allowance on S alone R_T is
+         * 2.7-4.7 kN low (0.40-0.53 %) and fails it. */
+        near("R_T [kN]", r.total_n / 1e3, rt[i], 0.6);
     }
 }
 
@@ -335,8 +348,8 @@ Test(holtrop, roughness_allowance)
     cr_assert(dca > 1e-4 && dca < 4e-4, "dC_A %g of the expected size", dca);
     near("C_A includes dC_A", r.ca, base.ca + dca, 1e-15);
     double q = 0.5 * SEA.rho_kg_m3 * r.speed_mps * r.speed_mps;
-    near("R_A grows by q S dC_A [N]", r.correlation_n - base.correlation_n,
-         q * r.wetted_surface_m2 * dca, 1e-6);
+    near("R_A grows by q (S + S_APP) dC_A [N]", r.correlation_n - base.correlation_n,
+         q * (r.wetted_surface_m2 + h.appendage_area_m2) * dca, 1e-6);
     /* Below 150 um by bits: continuous start of the allowance. */
     h.roughness_m = 150.0001e-6;
     cr_assert(run(&h, ZM_RES_HOLTROP1984, 14.2 * KN).ca_roughness < 1e-9);

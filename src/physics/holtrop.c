@@ -494,8 +494,14 @@ int zm_holtrop_eval(const zm_holtrop_hull *p, const zm_water *water, double spee
         if (out->fnt < 5.0)
             out->transom_n = q * p->at * 0.2 * (1.0 - 0.2 * out->fnt);
     }
-    /* HM82 p. 168: R_A = 1/2 rho V^2 S C_A. */
-    out->correlation_n = q * p->S * p->ca;
+    /* HM82 p. 168: R_A = 1/2 rho V^2 S C_A, with S the total wetted surface
+     * S + S_APP as both papers' worked examples evaluate it: HM82's R_A =
+     * 221.98 kN at 25 kn is q (7381.45 + 50) m2 x 0.000352 (q x 7381.45 m2
+     * would need C_A = 0.000355), and H84's six totals R_T at 25-35 kn
+     * (50 m ship, S_APP = 50 m2) are reproduced to their 1-kN rounding only
+     * so (0.40-0.53 % low with S alone). H84 p. 274 likewise weights the form
+     * factor by S_APP/S_tot. */
+    out->correlation_n = q * (p->S + p->sapp) * p->ca;
     out->total_n = p->form_factor * out->friction_n + out->appendages_n + out->wave_n +
                    out->bulb_n + out->transom_n + out->correlation_n;
     out->effective_power_w = out->total_n * U;
