@@ -113,7 +113,7 @@ int cmd_table(int argc, char **argv)
                "power (%% MCR), rpm. The ship heads north, so --wave-from and the other\n"
                "directions are relative to the bow. --t1-from-hs sets T1 = 3.86 sqrt(Hs)\n"
                "(IMO MEPC.1/Circ.796 wave relation); --wind-with-waves makes the wind come from\n"
-               "the waves' direction.\n");
+               "the waves' direction (without --wind-from).\n");
         return EXIT_OK;
     }
     cli_opt *vo = cli_get(o, n, "vary");
@@ -143,10 +143,11 @@ int cmd_table(int argc, char **argv)
     memset(&base, 0, sizeof base);
     /* With derived T1 or wind direction the corresponding options are optional. */
     cli_opt *t1o = cli_get(o, n, "t1");
-    int varies_t1 = 0, varies_hs = 0;
+    int varies_t1 = 0, varies_hs = 0, varies_wave_rel = 0;
     for (int i = 0; i < nr; i++) {
         varies_t1 |= r[i].id == V_T1;
         varies_hs |= r[i].id == V_HS;
+        varies_wave_rel |= r[i].id == V_WAVE_REL;
     }
     if (varies_hs && !t1_from_hs && !t1o->value && !varies_t1) {
         fprintf(stderr, "zermelo %s: --vary hs needs --t1 S, --vary t1=... or --t1-from-hs\n",
@@ -155,8 +156,23 @@ int cmd_table(int argc, char **argv)
     }
     if (t1_from_hs && !t1o->value)
         t1o->value = "1";
-    if (varies_hs && !cli_get(o, n, "wave-from")->value)
+    if ((varies_hs || varies_wave_rel) && !cli_get(o, n, "wave-from")->value)
         cli_get(o, n, "wave-from")->value = "0";
+    if (wind_with_waves) {
+        /* The wind's direction is the waves' (set per cell below): a direction
+         * of its own would contradict it. */
+        int varies_wind_rel = 0;
+        for (int i = 0; i < nr; i++)
+            varies_wind_rel |= r[i].id == V_WIND_REL;
+        if (cli_get(o, n, "wind-from")->value || varies_wind_rel) {
+            fprintf(stderr,
+                    "zermelo %s: --wind-with-waves takes the wind's direction from the waves; "
+                    "give it without --wind-from and --vary wind-rel\n",
+                    cmd);
+            return EXIT_USAGE;
+        }
+        cli_get(o, n, "wind-from")->value = "0";
+    }
     if ((rc = weather_from_opts(cmd, o, n, &base.sea)))
         return rc;
     zm_ship *ship = NULL;

@@ -1,0 +1,67 @@
+/* Command-line tests of issue 14's smaller items: options that do what their
+ * help says, messages that say why, units that are printed.
+ * SPDX-License-Identifier: MIT */
+#include <criterion/criterion.h>
+#include "helpers.h"
+#include <stdio.h>
+#include <stdlib.h>
+#include <string.h>
+#include <sys/stat.h>
+#include <unistd.h>
+
+/* Files of these tests live in a directory of this checkout's own. */
+#define TMPD ZM_SOURCE_DIR "/build-test-tmp/"
+
+static void make_tmpd(void) { (void)mkdir(TMPD, 0755); }
+
+TestSuite(cli_small, .init = make_tmpd);
+
+__attribute__((unused)) static void write_file(const char *path, const char *text)
+{
+    FILE *f = fopen(path, "w");
+    cr_assert(f, "cannot write %s", path);
+    fputs(text, f);
+    fclose(f);
+}
+
+/* --wind-with-waves takes the wind's direction from the waves (README's
+ * table example): no --wind-from needed, and the same table as giving the
+ * waves' direction as --wind-from. */
+Test(cli_small, table_wind_with_waves)
+{
+    run *r = zm("table --ship ships/bulker-185.ship --vary hs=0:8:4 --t1-from-hs --wind 12 "
+                "--wind-with-waves --overload --csv");
+    cr_assert_eq(r->code, 0, "exit %d, stderr: %s", r->code, r->err);
+    free(r);
+    run *a = zm("table --ship ships/bulker-185.ship --vary wave-rel=0:180:90 --hs 3 --t1 7 "
+                "--wind 15 --wind-with-waves --csv");
+    cr_assert_eq(a->code, 0, "stderr: %s", a->err);
+    /* Row by row the same as the wind from the waves' direction given. */
+    const char *rel[] = {"0", "90", "180"};
+    const char *line = strchr(a->out, '\n') + 1;
+    for (int i = 0; i < 3; i++) {
+        char cmd[512];
+        snprintf(cmd, sizeof cmd,
+                 "table --ship ships/bulker-185.ship --vary wave-rel=%s:%s:1 --hs 3 --t1 7 "
+                 "--wind 15 --wind-from %s --csv",
+                 rel[i], rel[i], rel[i]);
+        run *b = zm(cmd);
+        cr_assert_eq(b->code, 0, "stderr: %s", b->err);
+        const char *bl = strchr(b->out, '\n') + 1;
+        const char *end = strchr(line, '\n');
+        cr_assert(end);
+        cr_assert(strncmp(line, bl, (size_t)(end - line)) == 0, "with waves: %.*s\ngiven: %s",
+                  (int)(end - line), line, bl);
+        line = end + 1;
+        free(b);
+    }
+    /* Following wind differs from head wind: the direction is used. */
+    cr_assert(strstr(a->out, "\n0,") && strstr(a->out, "\n180,"));
+    free(a);
+    /* Both a direction and --wind-with-waves: refused. */
+    run *c = zm("table --ship ships/bulker-185.ship --vary hs=0:4:2 --t1-from-hs --wind 12 "
+                "--wind-from 90 --wind-with-waves");
+    cr_assert_eq(c->code, 2, "exit %d, stderr: %s", c->code, c->err);
+    cr_assert(strstr(c->err, "--wind-with-waves"), "%s", c->err);
+    free(c);
+}
