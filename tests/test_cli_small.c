@@ -65,3 +65,33 @@ Test(cli_small, table_wind_with_waves)
     cr_assert(strstr(c->err, "--wind-with-waves"), "%s", c->err);
     free(c);
 }
+
+/* No negative zero in what is printed: wind from dead astern gives side
+ * forces of -0 (and savings can round to -0.00 h); JSON and text print 0. */
+static int has_negative_zero(const char *s)
+{
+    for (const char *p = s; (p = strstr(p, "-0")); p++) {
+        const char *q = p + 2;
+        if (*q == '.')
+            for (q++; *q == '0'; q++)
+                ;
+        if (!(*q >= '0' && *q <= '9') && !(p[2] == '.' && q == p + 3))
+            return 1;
+    }
+    return 0;
+}
+
+Test(cli_small, no_negative_zero)
+{
+    run *r = zm("speed --ship ships/bulker-185.ship --heading 0 --wind 12 --wind-from 180 --json");
+    cr_assert_eq(r->code, 0, "stderr: %s", r->err);
+    cr_assert(!has_negative_zero(r->out), "negative zero in\n%s", r->out);
+    free(r);
+    r = zm("speed --ship ships/bulker-185.ship --heading 0 --wind 12 --wind-from 180");
+    cr_assert_eq(r->code, 0, "stderr: %s", r->err);
+    cr_assert(!has_negative_zero(r->out), "negative zero in\n%s", r->out);
+    free(r);
+    r = zm("table --ship ships/bulker-185.ship --vary wind-rel=0:180:90 --wind 15 --wind-from 0 --csv");
+    cr_assert(!has_negative_zero(r->out), "negative zero in\n%s", r->out);
+    free(r);
+}

@@ -96,6 +96,10 @@ void json_obj_end(json_w *j);
 void json_arr(json_w *j, const char *key);
 void json_arr_end(json_w *j);
 void json_num(json_w *j, const char *key, double v, int decimals); /* non-finite -> null */
+/* v, or +0 where printing it with this many decimals would show a negative
+ * zero ("-0.00"): for every printed quantity that can be a rounding away
+ * from zero on either side (savings, side forces, drift). */
+double cli_nz(double v, int decimals);
 void json_int(json_w *j, const char *key, long v);
 void json_str(json_w *j, const char *key, const char *s);
 void json_bool(json_w *j, const char *key, int v);

@@ -355,13 +355,15 @@ static void print_text(const zm_ship *ship, const zm_track *t, const zm_audit_re
             printf("  minimum time: %.1f nm in %.2f h, saves %.2f h\n",
                    h->min_time.distance_m / NM_M,
                    (h->min_time.t_arrive_s - h->min_time.t_depart_s) / 3600,
-                   (r->duration_s - (h->min_time.t_arrive_s - h->min_time.t_depart_s)) / 3600);
+                   cli_nz((r->duration_s - (h->min_time.t_arrive_s - h->min_time.t_depart_s)) / 3600,
+                          2));
         else
             printf("  minimum time: %s\n", h->why_min_time);
         if (h->have_min_fuel)
             printf("  minimum fuel arriving by the same time: %.3f t, saves %.3f t against the "
                    "sailed track's predicted fuel\n",
-                   h->min_fuel.fuel_kg / 1000, (r->fuel_model_kg - h->min_fuel.fuel_kg) / 1000);
+                   h->min_fuel.fuel_kg / 1000,
+                   cli_nz((r->fuel_model_kg - h->min_fuel.fuel_kg) / 1000, 3));
         else
             printf("  minimum fuel: %s\n", h->why_min_fuel);
     }

@@ -195,21 +195,21 @@ static int compare_routes(const char *cmd, const zm_route_request *q, const zm_s
         }
         if (have[0])
             printf("minimum time saves %.2f h against the great circle\n",
-                   (v[0].t_arrive_s - v[1].t_arrive_s) / 3600);
+                   cli_nz((v[0].t_arrive_s - v[1].t_arrive_s) / 3600, 2));
         if (have[4])
             printf("minimum time saves %.2f h against the rhumb line\n",
-                   (v[4].t_arrive_s - v[1].t_arrive_s) / 3600);
+                   cli_nz((v[4].t_arrive_s - v[1].t_arrive_s) / 3600, 2));
         if (have[1] && have[2])
             printf("minimum fuel saves %.2f t (%.1f %%) against the minimum-time route, arriving "
                    "%.2f h later\n",
-                   (v[1].fuel_kg - v[2].fuel_kg) / 1000,
-                   100 * (v[1].fuel_kg - v[2].fuel_kg) / v[1].fuel_kg,
-                   (v[2].t_arrive_s - v[1].t_arrive_s) / 3600);
+                   cli_nz((v[1].fuel_kg - v[2].fuel_kg) / 1000, 2),
+                   cli_nz(100 * (v[1].fuel_kg - v[2].fuel_kg) / v[1].fuel_kg, 1),
+                   cli_nz((v[2].t_arrive_s - v[1].t_arrive_s) / 3600, 2));
         if (have[2] && have[3])
             printf("minimum fuel saves %.2f t (%.1f %%) against the great circle arriving by the "
                    "same time\n",
-                   (v[3].fuel_kg - v[2].fuel_kg) / 1000,
-                   100 * (v[3].fuel_kg - v[2].fuel_kg) / v[3].fuel_kg);
+                   cli_nz((v[3].fuel_kg - v[2].fuel_kg) / 1000, 2),
+                   cli_nz(100 * (v[3].fuel_kg - v[2].fuel_kg) / v[3].fuel_kg, 1));
     }
     for (int k = 0; k < NR; k++)
         if (have[k])
@@ -822,11 +822,11 @@ static int route_main(int argc, char **argv, int compare)
                 printf("  note: %s\n", bl[b]->warnings.text[i]);
             if (fuel_objective)
                 printf("fuel saved against the %s: %.2f t (%.1f %%)\n", bl_name[b],
-                       (bl[b]->fuel_kg - best.fuel_kg) / 1000,
-                       100 * (bl[b]->fuel_kg - best.fuel_kg) / bl[b]->fuel_kg);
+                       cli_nz((bl[b]->fuel_kg - best.fuel_kg) / 1000, 2),
+                       cli_nz(100 * (bl[b]->fuel_kg - best.fuel_kg) / bl[b]->fuel_kg, 1));
             else
                 printf("time saved against the %s: %.2f h\n", bl_name[b],
-                       (bl[b]->t_arrive_s - best.t_arrive_s) / 3600);
+                       cli_nz((bl[b]->t_arrive_s - best.t_arrive_s) / 3600, 2));
         }
     }
 done:

@@ -52,11 +52,12 @@ static void print_human(const zm_ship *ship, const zm_condition *c, const zm_spe
            r->limit ? ", limit: " : "", r->limit ? zm_engine_limit_name(r->limit) : "");
     printf("  speed through water %8.2f kn   (calm %.2f kn, loss %.2f kn)\n",
            r->stw_mps * KN_PER_MPS, r->calm_stw_mps * KN_PER_MPS,
-           (r->calm_stw_mps - r->stw_mps) * KN_PER_MPS);
+           cli_nz((r->calm_stw_mps - r->stw_mps) * KN_PER_MPS, 2));
     printf("  speed over ground   %8.2f kn   course over ground %.1f deg\n",
            r->sog_mps * KN_PER_MPS, deg360(r->cog_rad));
     printf("  heading             %8.1f deg  drift %.2f deg, rudder %.2f deg\n",
-           deg360(r->heading_rad), r->drift_rad * DEG_PER_RAD, r->rudder_rad * DEG_PER_RAD);
+           deg360(r->heading_rad), cli_nz(r->drift_rad * DEG_PER_RAD, 2),
+           cli_nz(r->rudder_rad * DEG_PER_RAD, 2));
     printf("  propeller           %8.1f rpm  (engine %.1f rpm), J %.3f, K_T %.4f, 10K_Q %.4f\n",
            r->prop_rev_s * 60, r->engine_rev_s * 60, r->advance_ratio, r->kt, 10 * r->kq);
     printf("  brake power         %8.0f kW   (%.1f %% MCR), fuel %.0f kg/h\n", r->power_w / 1000,
@@ -67,8 +68,8 @@ static void print_human(const zm_ship *ship, const zm_condition *c, const zm_spe
     const zm_force *f[] = {&r->wave, &r->wind, &r->water, &r->rudder};
     const char *name[] = {"waves", "wind", "hull (water)", "rudder"};
     for (int i = 0; i < 4; i++)
-        printf("    %-14s %12.1f %10.1f %12.1f\n", name[i], f[i]->x_n / 1000, f[i]->y_n / 1000,
-               f[i]->mz_nm / 1000);
+        printf("    %-14s %12.1f %10.1f %12.1f\n", name[i], cli_nz(f[i]->x_n / 1000, 1),
+               cli_nz(f[i]->y_n / 1000, 1), cli_nz(f[i]->mz_nm / 1000, 1));
     if (!sk->have) {
         printf("  seakeeping          not computed: %s\n", sk->why);
         return;

@@ -281,8 +281,9 @@ int cmd_table(int argc, char **argv)
                 printf("%.3f,,%.4f,,,,,,,%s,%s\n", q.sea.t1_s, calm, limit, status);
             else
                 printf("%.3f,%.4f,%.4f,%.4f,%.3f,%.3f,%.2f,%.1f,%.1f,%s,%s\n", q.sea.t1_s, V, calm,
-                       calm - V, res.drift_rad * DEG_PER_RAD, res.rudder_rad * DEG_PER_RAD,
-                       res.prop_rev_s * 60, res.power_w / 1000, res.fuel_kg_s * 3600, limit,
+                       cli_nz(calm - V, 4), cli_nz(res.drift_rad * DEG_PER_RAD, 3),
+                       cli_nz(res.rudder_rad * DEG_PER_RAD, 3), res.prop_rev_s * 60,
+                       res.power_w / 1000, res.fuel_kg_s * 3600, limit,
                        status);
         } else {
             for (int i = 0; i < nr; i++)
@@ -291,8 +292,9 @@ int cmd_table(int argc, char **argv)
                 printf("%8.2f%9s  %s: %s\n", q.sea.t1_s, "-", status, err.msg);
             else
                 printf("%8.2f%9.2f%9.2f%8.2f%8.2f%8.1f%9.0f%10.0f  %s%s%s\n", q.sea.t1_s, V,
-                       calm - V, res.drift_rad * DEG_PER_RAD, res.rudder_rad * DEG_PER_RAD,
-                       res.prop_rev_s * 60, res.power_w / 1000, res.fuel_kg_s * 3600, status,
+                       cli_nz(calm - V, 2), cli_nz(res.drift_rad * DEG_PER_RAD, 2),
+                       cli_nz(res.rudder_rad * DEG_PER_RAD, 2), res.prop_rev_s * 60,
+                       res.power_w / 1000, res.fuel_kg_s * 3600, status,
                        res.limit ? " " : "", res.limit ? limit : "");
         }
     }

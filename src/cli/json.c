@@ -59,7 +59,19 @@ void json_num(json_w *j, const char *key, double v, int decimals)
     if (!isfinite(v))
         fputs("null", j->f);
     else
-        fprintf(j->f, "%.*f", decimals, v);
+        fprintf(j->f, "%.*f", decimals, cli_nz(v, decimals));
+}
+
+double cli_nz(double v, int decimals)
+{
+    if (!(v <= 0.0))
+        return v;
+    char b[64];
+    snprintf(b, sizeof b, "%.*f", decimals, v);
+    for (const char *p = b; *p; p++)
+        if (*p != '-' && *p != '0' && *p != '.')
+            return v;
+    return 0.0;
 }
 
 void json_int(json_w *j, const char *key, long v)
