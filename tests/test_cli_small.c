@@ -95,3 +95,40 @@ Test(cli_small, no_negative_zero)
     cr_assert(!has_negative_zero(r->out), "negative zero in\n%s", r->out);
     free(r);
 }
+
+/* A file that cannot be opened: the message says why (strerror), for the
+ * forecast readers (netCDF, GRIB), the vars file and the ship's RAO table. */
+Test(cli_small, cannot_open_says_why)
+{
+    const char *cmds[] = {"forecast info build-test-tmp/absent.nc",
+                          "forecast info build-test-tmp/absent.grib2",
+                          "forecast info --vars build-test-tmp/absent.vars ships/bulker-185.ship"};
+    for (int i = 0; i < 3; i++) {
+        run *r = zm(cmds[i]);
+        cr_assert_eq(r->code, 3, "%s: exit %d, %s", cmds[i], r->code, r->err);
+        cr_assert(strstr(r->err, "cannot open") && strstr(r->err, "No such file or directory"),
+                  "%s: %s", cmds[i], r->err);
+        free(r);
+    }
+    /* The RAO table named by a ship file. */
+    FILE *in = fopen(ZM_SOURCE_DIR "/ships/bulker-185.ship", "r");
+    cr_assert(in);
+    char text[65536];
+    size_t n = fread(text, 1, sizeof text - 1, in);
+    fclose(in);
+    text[n] = '\0';
+    char *sk = strstr(text, "[seakeeping]");
+    FILE *out = fopen(TMPD "rao-absent.ship", "w");
+    cr_assert(out);
+    if (sk) {
+        fwrite(text, 1, (size_t)(sk - text) + strlen("[seakeeping]"), out);
+        fprintf(out, "\nrao_table = absent-rao.csv%s", sk + strlen("[seakeeping]"));
+    } else {
+        fprintf(out, "%s\n[seakeeping]\nrao_table = absent-rao.csv\n", text);
+    }
+    fclose(out);
+    run *r = zm("resistance --ship build-test-tmp/rao-absent.ship --speed 12");
+    cr_assert_neq(r->code, 0);
+    cr_assert(strstr(r->err, "No such file or directory"), "%s", r->err);
+    free(r);
+}

@@ -2,6 +2,7 @@
  * small file of "ROLE = NAME" lines ("--vars FILE"), shared by every command
  * that opens forecasts.
  * SPDX-License-Identifier: MIT */
+#include <errno.h>
 #include <ctype.h>
 #include <stdio.h>
 #include <string.h>
@@ -70,7 +71,8 @@ int cli_var_overrides(const char *cmd, const cli_opt *var, const cli_opt *vars_f
         return EXIT_OK;
     FILE *f = fopen(vars_file->value, "r");
     if (!f) {
-        fprintf(stderr, "zermelo %s: --vars %s: cannot open it\n", cmd, vars_file->value);
+        fprintf(stderr, "zermelo %s: --vars %s: cannot open it: %s\n", cmd, vars_file->value,
+                strerror(errno));
         return EXIT_INPUT;
     }
     char line[512], where[320];

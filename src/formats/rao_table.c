@@ -3,6 +3,7 @@
  * built by the physics from plain arrays (zm_rao_table_create, rao.c). The
  * layout: ships/README.md and zermelo/seakeeping.h.
  * SPDX-License-Identifier: MIT */
+#include <errno.h>
 #include <ctype.h>
 #include <math.h>
 #include <stdio.h>
@@ -37,7 +38,7 @@ int zm_rao_table_load(const char *path, zm_rao_table **out, zm_error *err)
     *out = NULL;
     FILE *f = fopen(path, "r");
     if (!f)
-        return zm_error_set(err, ZM_EIO, "%s: cannot open RAO table", path);
+        return zm_error_set(err, ZM_EIO, "%s: cannot open RAO table: %s", path, strerror(errno));
     char line[1024];
     int lineno = 0, col[RAO_COLS], have_header = 0, n = 0, cap = 0, rc = ZM_OK;
     double *rows = NULL;

@@ -2,6 +2,7 @@
  * derived once from the period the files have, and the sampler (bilinear in
  * space, linear in time, NaN-aware, explicit "outside").
  * SPDX-License-Identifier: MIT */
+#include <errno.h>
 #include <gsl/gsl_math.h> /* M_PI, M_SQRT2 */
 #include <math.h>
 #include <stdint.h>
@@ -790,7 +791,7 @@ int zm_forecast_sniff(const char *path, zm_error *err)
     }
     FILE *f = fopen(path, "rb");
     if (!f) {
-        zm_error_set(err, ZM_EIO, "%s: cannot open", path);
+        zm_error_set(err, ZM_EIO, "%s: cannot open: %s", path, strerror(errno));
         return -1;
     }
     unsigned char b[4096];

@@ -2,6 +2,7 @@
  * parameter and level into fields on the internal layout (weather_internal.h).
  * Parameters are fixed by the GRIB tables, so units need no guessing.
  * SPDX-License-Identifier: MIT */
+#include <errno.h>
 #include "weather_internal.h"
 
 #include <eccodes.h>
@@ -707,7 +708,7 @@ int zm_read_grib(const char *path, const zm_forecast_options *opt, zm_field **fi
     *nfields = 0;
     FILE *fp = fopen(path, "rb");
     if (!fp)
-        return zm_error_set(err, ZM_EIO, "%s: cannot open", path);
+        return zm_error_set(err, ZM_EIO, "%s: cannot open: %s", path, strerror(errno));
     cand_list l = {NULL, 0, 0};
     zm_field *out = NULL;
     int nout = 0;

@@ -2,6 +2,7 @@
  * their dimensions by coordinate metadata, reads only the region and time
  * window by hyperslabs, and writes them on the internal layout of forecast.h.
  * SPDX-License-Identifier: MIT */
+#include <errno.h>
 #include "cftime.h"
 #include "../formats/nc4_direct.h"
 #include "units.h"
@@ -378,7 +379,7 @@ static int check_truncated(const char *path, zm_error *err)
 {
     FILE *f = fopen(path, "rb");
     if (!f)
-        return zm_error_set(err, ZM_EIO, "%s: cannot open", path);
+        return zm_error_set(err, ZM_EIO, "%s: cannot open: %s", path, strerror(errno));
     struct stat sb;
     if (fstat(fileno(f), &sb) != 0) {
         fclose(f);
