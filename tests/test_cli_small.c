@@ -16,7 +16,7 @@ static void make_tmpd(void) { (void)mkdir(TMPD, 0755); }
 
 TestSuite(cli_small, .init = make_tmpd);
 
-__attribute__((unused)) static void write_file(const char *path, const char *text)
+static void write_file(const char *path, const char *text)
 {
     FILE *f = fopen(path, "w");
     cr_assert(f, "cannot write %s", path);
@@ -130,5 +130,20 @@ Test(cli_small, cannot_open_says_why)
     run *r = zm("resistance --ship build-test-tmp/rao-absent.ship --speed 12");
     cr_assert_neq(r->code, 0);
     cr_assert(strstr(r->err, "No such file or directory"), "%s", r->err);
+    free(r);
+}
+
+/* A vars file saved with a UTF-8 byte-order mark: its first role is read as
+ * "hs", not "\xEF\xBB\xBFhs". */
+Test(cli_small, vars_file_with_bom)
+{
+    write_file(TMPD "bom.vars", "\xEF\xBB\xBFhs = VHM0\nt1 = VTM01\n");
+    run *s = zm("synth --scenario calm --region 40,42,-30,-28 --res 1 --hours 6 --out "
+                "build-test-tmp/bom.nc");
+    cr_assert_eq(s->code, 0, "%s", s->err);
+    free(s);
+    run *r = zm("forecast info --vars build-test-tmp/bom.vars build-test-tmp/bom.nc");
+    cr_assert_eq(r->code, 0, "exit %d: %s", r->code, r->err);
+    cr_assert(!strstr(r->err, "unknown role"), "%s", r->err);
     free(r);
 }

@@ -81,6 +81,8 @@ int cli_var_overrides(const char *cmd, const cli_opt *var, const cli_opt *vars_f
     while (rc == EXIT_OK && fgets(line, sizeof line, f)) {
         lineno++;
         char *p = line;
+        if (lineno == 1 && strncmp(p, "\xEF\xBB\xBF", 3) == 0)
+            p += 3; /* a UTF-8 byte-order mark, as some editors write */
         while (isspace((unsigned char)*p))
             p++;
         if (!*p || *p == '#' || *p == ';' || *p == '[')

@@ -87,10 +87,13 @@ int zm_table_load_csv(const char *path, const char *const *want, int nwant, zm_t
 
     while (getline(&buf, &bufcap, fp) >= 0) {
         lineno++;
-        char *hash = strchr(buf, '#'); /* comment to the end of the line */
+        char *start = buf;
+        if (lineno == 1 && strncmp(start, "\xEF\xBB\xBF", 3) == 0)
+            start += 3; /* a UTF-8 byte-order mark, as spreadsheets write */
+        char *hash = strchr(start, '#'); /* comment to the end of the line */
         if (hash)
             *hash = '\0';
-        char *line = trim(buf);
+        char *line = trim(start);
         if (*line == '\0')
             continue;
         int n = split(line, field, MAX_FIELDS);

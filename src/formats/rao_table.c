@@ -46,6 +46,8 @@ int zm_rao_table_load(const char *path, zm_rao_table **out, zm_error *err)
     while (fgets(line, sizeof line, f)) {
         lineno++;
         char *p = line;
+        if (lineno == 1 && strncmp(p, "\xEF\xBB\xBF", 3) == 0)
+            p += 3; /* a UTF-8 byte-order mark, as spreadsheets write */
         while (isspace((unsigned char)*p))
             p++;
         if (*p == '#' || *p == '\0')
