@@ -147,3 +147,23 @@ Test(cli_small, vars_file_with_bom)
     cr_assert(!strstr(r->err, "unknown role"), "%s", r->err);
     free(r);
 }
+
+/* synth uniform-current: values not given are zero (its help), so a period
+ * and wave direction without --hs is calm water with them; a magnitude
+ * without its direction is still refused. */
+Test(cli_small, synth_missing_values_are_zero)
+{
+    run *r = zm("synth --scenario uniform-current --t1 8 --wave-from 0 --region 40,42,-30,-28 "
+                "--res 1 --hours 6 --out build-test-tmp/t1only.nc");
+    cr_assert_eq(r->code, 0, "exit %d: %s", r->code, r->err);
+    free(r);
+    r = zm("forecast sample build-test-tmp/t1only.nc --pos 41,-29 --at 2026-01-10T03:00Z --json");
+    cr_assert_eq(r->code, 0, "exit %d: %s", r->code, r->err);
+    cr_assert(strstr(r->out, "\"hs_m\": 0.0000,") && strstr(r->out, "\"t1_s\": 8.0000,"), "%s", r->out);
+    free(r);
+    r = zm("synth --scenario uniform-current --hs 2 --t1 8 --region 40,42,-30,-28 --res 1 "
+           "--hours 6 --out build-test-tmp/nodir.nc");
+    cr_assert_eq(r->code, 2, "exit %d: %s", r->code, r->err);
+    cr_assert(strstr(r->err, "--wave-from"), "%s", r->err);
+    free(r);
+}

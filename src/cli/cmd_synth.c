@@ -108,8 +108,8 @@ int cmd_synth(int argc, char **argv)
             "names (VHM0, VTM01, VTM02, VMDR, uo, vo, eastward_wind, northward_wind), for\n"
             "demos and tests; the file is written to a temporary name and renamed into place.\n"
             "Scenarios: calm (no waves, wind or current); uniform-current (the given fields\n"
-            "everywhere, zero unless given; directions true, waves and wind 'from', current\n"
-            "'to'); north-atlantic-storm (a winter low from 40N 60W to 58N 10W over 10 days,\n"
+            "everywhere, zero unless given, a magnitude with its direction; directions true,\n"
+            "waves and wind 'from', current 'to'); north-atlantic-storm (a winter low from 40N 60W to 58N 10W over 10 days,\n"
             "waves grown from its wind, swell ahead, a Gulf-Stream-like current).\n"
             "Default grid: 0.25 deg over 20..65 N, -80..10 E, 3-hourly for 240 h from\n"
             "2026-01-10T00:00Z. See forecasts/README.md.\n");
@@ -143,9 +143,11 @@ int cmd_synth(int argc, char **argv)
                     cmd, m->value ? uni[i][0] : uni[i][1]);
             return EXIT_USAGE;
         }
-        if (d && !!m->value != !!d->value) {
-            fprintf(stderr, "zermelo %s: give --%s together with --%s\n", cmd, uni[i][0],
-                    uni[i][1]);
+        /* A magnitude not given is zero (the help); a direction is never
+         * assumed, so a magnitude needs its direction. */
+        if (d && m->value && !d->value) {
+            fprintf(stderr, "zermelo %s: --%s needs --%s DEG (no direction is assumed)\n", cmd,
+                    uni[i][0], uni[i][1]);
             return EXIT_USAGE;
         }
         if (m->value && (rc = cli_number(cmd, uni[i][0], m->value, mag[i])))
