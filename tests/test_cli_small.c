@@ -167,3 +167,33 @@ Test(cli_small, synth_missing_values_are_zero)
     cr_assert(strstr(r->err, "--wave-from"), "%s", r->err);
     free(r);
 }
+
+/* A ship file for calm-water resistance alone needs no [propeller], [rudder]
+ * or [engine]; a command that needs them names what is missing (exit 3). */
+Test(cli_small, resistance_only_ship_file)
+{
+    FILE *in = fopen(ZM_SOURCE_DIR "/ships/holtrop-mennen-1982.ship", "r");
+    cr_assert(in);
+    static char text[65536];
+    size_t n = fread(text, 1, sizeof text - 1, in);
+    fclose(in);
+    text[n] = '\0';
+    char *cut = strstr(text, "\n[propeller]");
+    char *keep = strstr(text, "\n[seakeeping]");
+    cr_assert(cut && keep && keep > cut);
+    memmove(cut, keep, strlen(keep) + 1);
+    write_file(TMPD "resistance-only.ship", text);
+    run *r = zm("resistance --ship build-test-tmp/resistance-only.ship --speed 25 --json");
+    cr_assert_eq(r->code, 0, "exit %d: %s", r->code, r->err);
+    run *full = zm("resistance --ship ships/holtrop-mennen-1982.ship --speed 25 --json");
+    cr_assert_eq(full->code, 0, "%s", full->err);
+    cr_assert_str_eq(r->out, full->out, "the same hull gives the same resistance");
+    free(r);
+    free(full);
+    r = zm("speed --ship build-test-tmp/resistance-only.ship --heading 0");
+    cr_assert_eq(r->code, 3, "exit %d: %s", r->code, r->err);
+    cr_assert(strstr(r->err, "[propeller], [rudder], [engine]") &&
+                  strstr(r->err, "resistance-only.ship") && strstr(r->err, "zermelo speed"),
+              "%s", r->err);
+    free(r);
+}

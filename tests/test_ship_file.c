@@ -645,8 +645,7 @@ static const mutation MUTATIONS[] = {
      "[ship] resistance_curve: required key missing (resistance_method = table)"},
     {"sfoc_base_g_kwh = 171", "sfoc_base_g_kwh = 171\n[x]", NULL, ZM_EPARSE, "[x]",
      "[x]: unknown section"},
-    {"[rudder]", NULL, "[manoeuvring]", ZM_EPARSE, NULL,
-     "[rudder] area_m2: required key missing (the file has no [rudder] section)"},
+    /* (a file without [rudder] loads: test_ship_parts.c) */
     {"[condition loaded]", NULL, "[propeller]", ZM_EPARSE, NULL,
      "[condition]: no loading condition"},
     /* tables */

@@ -58,6 +58,16 @@ typedef struct zm_corrections {
     double waves;
 } zm_corrections;
 
+/* Sections a ship file may leave out when it is used only for calm-water
+ * resistance (zm_ship.missing; 0 = the ship is complete, as a ship built in
+ * memory is). */
+enum {
+    ZM_SHIP_NO_PROPELLER = 1,
+    ZM_SHIP_NO_RUDDER = 2,
+    ZM_SHIP_NO_ENGINE = 4,
+    ZM_SHIP_PROPULSION = ZM_SHIP_NO_PROPELLER | ZM_SHIP_NO_RUDDER | ZM_SHIP_NO_ENGINE
+};
+
 typedef struct zm_ship {
     char name[ZM_NAME_LEN];
     char type[ZM_NAME_LEN];       /* "bulk carrier", "container ship", "tanker", ... */
@@ -78,6 +88,7 @@ typedef struct zm_ship {
     zm_wave_options waves;
     zm_seakeeping_data seakeeping;
     zm_corrections corrections;
+    unsigned missing;             /* ZM_SHIP_NO_* of the sections the file did not have */
     zm_table *owned_tables[ZM_MAX_CONDITIONS + 4]; /* tables this ship owns (freed by destroy) */
 } zm_ship;
 
@@ -87,6 +98,11 @@ typedef struct zm_ship {
 int zm_ship_load(const char *path, zm_ship **out, zm_warnings *warn, zm_error *err);
 
 void zm_ship_destroy(zm_ship *ship);
+
+/* ZM_OK if the ship has every section of parts (ZM_SHIP_NO_* bits, e.g.
+ * ZM_SHIP_PROPULSION), else ZM_EINVAL with a message naming the file, the
+ * missing sections and, if given, what needs them ("speed", ...). */
+int zm_ship_require(const zm_ship *ship, unsigned parts, const char *what, zm_error *err);
 
 /* Index of the condition called name (NULL = default), or ZM_EINVAL with a
  * message listing the conditions that exist. */

@@ -48,6 +48,10 @@ void cli_print_warnings(const char *cmd, const zm_warnings *w);
 /* Loads the ship file and the condition (NULL = default). */
 int cli_load_ship(const char *cmd, const char *path, const char *condition, zm_ship **ship,
                   int *cond_index);
+/* The same for a command that needs only some of the sections: parts are
+ * the ZM_SHIP_NO_* bits it needs (0 for calm-water resistance). */
+int cli_load_ship_parts(const char *cmd, const char *path, const char *condition, unsigned parts,
+                        zm_ship **ship, int *cond_index);
 
 /* The response models' file cache of route, compare and audit:
  * $ZERMELO_CACHE_DIR, else $XDG_CACHE_HOME/zermelo, else

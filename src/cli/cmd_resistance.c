@@ -44,7 +44,7 @@ int cmd_resistance(int argc, char **argv)
     }
     zm_ship *ship = NULL;
     int ci;
-    if ((rc = cli_load_ship(cmd, o[0].value, o[1].value, &ship, &ci)))
+    if ((rc = cli_load_ship_parts(cmd, o[0].value, o[1].value, 0, &ship, &ci)))
         return rc;
     zm_resistance_method m = ship->resistance_method;
     if (o[4].value) {

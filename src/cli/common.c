@@ -134,6 +134,12 @@ void cli_print_warnings(const char *cmd, const zm_warnings *w)
 int cli_load_ship(const char *cmd, const char *path, const char *condition, zm_ship **ship,
                   int *cond_index)
 {
+    return cli_load_ship_parts(cmd, path, condition, ZM_SHIP_PROPULSION, ship, cond_index);
+}
+
+int cli_load_ship_parts(const char *cmd, const char *path, const char *condition, unsigned parts,
+                        zm_ship **ship, int *cond_index)
+{
     zm_error err = {0};
     zm_warnings warn = {0};
     if (!path) {
@@ -145,6 +151,12 @@ int cli_load_ship(const char *cmd, const char *path, const char *condition, zm_s
     if (rc)
         return cli_fail(cmd, rc, &err);
     rc = zm_ship_find_condition(*ship, condition, cond_index, &err);
+    if (!rc) {
+        char what[64];
+        snprintf(what, sizeof what, "zermelo %s", cmd);
+        if ((rc = zm_ship_require(*ship, parts, what, &err)))
+            rc = ZM_EPARSE; /* the file lacks what the command needs: an input error */
+    }
     if (rc) {
         zm_ship_destroy(*ship);
         *ship = NULL;

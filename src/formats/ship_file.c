@@ -1058,6 +1058,10 @@ static int resolve_rudder(ctx *c, zm_ship *ship)
 {
     val v[K_COUNT];
     double lpp = ship->cond[ship->default_condition].hull.lpp_m;
+    if (!c->single[S_RUDDER]) {
+        ship->missing |= ZM_SHIP_NO_RUDDER;
+        goto derivatives;
+    }
     TRY(get(c, NULL, K_AR, 1, 0, &v[K_AR]));
     TRY(get(c, NULL, K_HR, 1, 0, &v[K_HR]));
     TRY(get(c, NULL, K_RX, 0, UNSET, &v[K_RX])); /* ZM_UNSET = -0.5 Lpp (manoeuvring.h) */
@@ -1091,6 +1095,7 @@ static int resolve_rudder(ctx *c, zm_ship *ship)
     r->kappa = v[K_KAPPA].v;
     r->l_r_ratio = v[K_LRR].v;
 
+derivatives:;
     val m[6];
     for (int k = K_XVV; k <= K_NVVV; k++)
         TRY(get(c, NULL, k, 0, UNSET, &m[k - K_XVV]));
@@ -1257,9 +1262,17 @@ static int resolve(ctx *c, zm_ship *ship)
         TRY(resolve_condition(c, ship, c->cond[i], blendermann_default, &ship->cond[i]));
     ship->ncond = c->ncond;
     TRY(resolve_default(c, ship));
-    TRY(resolve_propeller(c, ship));
+    /* [propeller], [rudder] and [engine] are optional for a ship used only
+     * for calm-water resistance; what needs them says so (zm_ship_require). */
+    if (c->single[S_PROP])
+        TRY(resolve_propeller(c, ship));
+    else
+        ship->missing |= ZM_SHIP_NO_PROPELLER;
     TRY(resolve_rudder(c, ship));
-    TRY(resolve_engine(c, ship));
+    if (c->single[S_ENGINE])
+        TRY(resolve_engine(c, ship));
+    else
+        ship->missing |= ZM_SHIP_NO_ENGINE;
     TRY(resolve_seakeeping(c, ship));
     TRY(resolve_corrections(c, ship));
     return ZM_OK;
@@ -1325,6 +1338,27 @@ done:
     }
     *out = ship;
     return ZM_OK;
+}
+
+int zm_ship_require(const zm_ship *ship, unsigned parts, const char *what, zm_error *err)
+{
+    if (!ship)
+        return zm_error_set(err, ZM_EINVAL, "no ship given");
+    unsigned m = ship->missing & parts;
+    if (!m)
+        return ZM_OK;
+    static const char *const name[3] = {"[propeller]", "[rudder]", "[engine]"};
+    char list[64] = "";
+    size_t len = 0;
+    int k = 0;
+    for (int i = 0; i < 3; i++)
+        if (m & (1u << i))
+            len += (size_t)snprintf(list + len, sizeof list - len, "%s%s", k++ ? ", " : "",
+                                    name[i]);
+    return zm_error_set(err, ZM_EINVAL, "%s: no %s section%s%s%s (the file has only what calm-water "
+                        "resistance needs)",
+                        ship->path[0] ? ship->path : "ship", list, k > 1 ? "s" : "",
+                        what ? ": needed by " : "", what ? what : "");
 }
 
 void zm_ship_destroy(zm_ship *ship)

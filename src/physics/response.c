@@ -365,6 +365,9 @@ static int build_one(const zm_ship *ship, int condition, const zm_engine_setting
                             "constant speed");
     if (condition < 0 || condition >= ship->ncond)
         return zm_error_set(err, ZM_EINVAL, "loading condition index %d out of range", condition);
+    int rc0 = zm_ship_require(ship, ZM_SHIP_PROPULSION, "the response model", err);
+    if (rc0)
+        return rc0;
     zm_response *m = calloc(1, sizeof *m);
     if (!m)
         return zm_error_set(err, ZM_ENOMEM, "response model: out of memory");

@@ -693,6 +693,9 @@ static int check_request(const zm_speed_request *req, zm_speed_result *res, zm_e
     if (req->condition < 0 || req->condition >= req->ship->ncond)
         return zm_error_set(err, ZM_EINVAL, "loading condition index %d out of range 0-%d",
                             req->condition, req->ship->ncond - 1);
+    int rc = zm_ship_require(req->ship, ZM_SHIP_PROPULSION, "the speed solver", err);
+    if (rc)
+        return rc;
     if (!isfinite(req->heading_rad))
         return zm_error_set(err, ZM_EINVAL, "heading must be finite");
     const zm_engine_setting *s = &req->engine;
