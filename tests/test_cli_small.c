@@ -197,3 +197,28 @@ Test(cli_small, resistance_only_ship_file)
               "%s", r->err);
     free(r);
 }
+
+/* A ship outside Fujiwara's range (B/L_OA 0.30) is warned about by the
+ * commands that use the wind loads, naming the file and condition. */
+Test(cli_small, fujiwara_range_warning)
+{
+    FILE *in = fopen(ZM_SOURCE_DIR "/ships/holtrop-mennen-1982.ship", "r");
+    cr_assert(in);
+    static char text[65536];
+    size_t n = fread(text, 1, sizeof text - 1, in);
+    fclose(in);
+    text[n] = '\0';
+    /* L_OA 210 m with a beam of 63 m (the windage takes the hull's beam). */
+    char *b = strstr(text, "beam_m = 32.0");
+    cr_assert(b);
+    memcpy(b, "beam_m = 63.0", 13);
+    write_file(TMPD "wide.ship", text);
+    run *r = zm("speed --ship build-test-tmp/wide.ship --heading 0");
+    cr_assert(strstr(r->err, "wide.ship: condition design: B/L_OA = 0.300") &&
+                  strstr(r->err, "Fujiwara"),
+              "exit %d: %s", r->code, r->err);
+    free(r);
+    r = zm("speed --ship ships/holtrop-mennen-1982.ship --heading 0");
+    cr_assert(!strstr(r->err, "Fujiwara"), "%s", r->err);
+    free(r);
+}

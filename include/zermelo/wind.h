@@ -51,6 +51,14 @@ enum { ZM_WIND_COL_ANGLE = 0, ZM_WIND_COL_CX = 1, ZM_WIND_COL_CY = 2, ZM_WIND_CO
  * wind_height_m, which it does not use) on every call. */
 int zm_windage_check(const zm_windage *w, zm_error *err);
 
+/* Warns (one line each, prefixed by label, e.g. the condition's name) where
+ * the geometry lies outside what Fujiwara's regression was fitted to: B/L_OA
+ * outside 0.10-0.25 (L_OA/B 4-10), or inconsistent as a projection (A_OD >
+ * A_LV, H_C >= H_BR). Nothing for a ship with
+ * a coefficient table (w->coefficients), which replaces the regression. w
+ * must pass zm_windage_check. */
+void zm_windage_range_warnings(const zm_windage *w, const char *label, zm_warnings *warn);
+
 /* Longitudinal wind resistance coefficient C_AA (positive = resistance) of
  * Fujiwara et al. (2005) as in ISO 15016:2015 Annex C, at relative wind
  * angle rel_angle_rad (0 = from ahead; symmetric: only |angle| matters; any

@@ -157,6 +157,15 @@ int cli_load_ship_parts(const char *cmd, const char *path, const char *condition
         if ((rc = zm_ship_require(*ship, parts, what, &err)))
             rc = ZM_EPARSE; /* the file lacks what the command needs: an input error */
     }
+    if (!rc && parts) { /* the commands that use the wind loads */
+        zm_warnings ww = {0};
+        for (int i = 0; i < (*ship)->ncond; i++) {
+            char label[ZM_NAME_LEN + 32];
+            snprintf(label, sizeof label, "%s: condition %s", path, (*ship)->cond[i].name);
+            zm_windage_range_warnings(&(*ship)->cond[i].windage, label, &ww);
+        }
+        cli_print_warnings(cmd, &ww);
+    }
     if (rc) {
         zm_ship_destroy(*ship);
         *ship = NULL;

@@ -132,6 +132,42 @@ int zm_windage_check(const zm_windage *w, zm_error *err)
     return need_positive(w->wind_height_m, "wind_height_m", err);
 }
 
+/* Range of the regression. Fujiwara, Ueno & Ikeda (2005) fitted their
+ * component model to wind-tunnel data of conventional merchant ships (car
+ * carriers, container ships, tankers, bulk carriers, LNG carriers, ferries,
+ * passenger ships); ISO 15016:2015 Annex C gives no range of its own. The
+ * bounds below are the L_OA/B span of such hulls, 4-10, not a table of the
+ * paper (whose stated parameter ranges could not be consulted for this
+ * implementation): outside them the coefficients C_LF, C_ALF, which are linear
+ * in B/L_OA, are extrapolated. The other checks are geometric: A_OD is a
+ * part of A_LV, and the centroid of A_LV lies below its top. (A_XV and A_LV
+ * are not bounded by B H_BR and L_OA H_BR: funnels and masts rise above the
+ * bridge.) */
+#define FUJIWARA_BL_MIN 0.10
+#define FUJIWARA_BL_MAX 0.25
+
+void zm_windage_range_warnings(const zm_windage *w, const char *label, zm_warnings *warn)
+{
+    if (!w || w->coefficients || !(w->loa_m > 0) || !(w->beam_m > 0))
+        return;
+    const char *l = label ? label : "windage";
+    const double bl = w->beam_m / w->loa_m;
+    if (!(bl >= FUJIWARA_BL_MIN && bl <= FUJIWARA_BL_MAX))
+        zm_warn(warn,
+                "%s: B/L_OA = %.3f outside %.2f-%.2f (L_OA/B 4-10) of the merchant ships "
+                "Fujiwara's wind regression was fitted to: C_AA extrapolated",
+                l, bl, FUJIWARA_BL_MIN, FUJIWARA_BL_MAX);
+    if (w->superstructure_lateral_area_m2 > w->lateral_area_m2)
+        zm_warn(warn, "%s: superstructure_lateral_area_m2 (A_OD) %.0f m2 exceeds lateral_area_m2 "
+                      "(A_LV) %.0f m2, of which it is a part",
+                l, w->superstructure_lateral_area_m2, w->lateral_area_m2);
+    if (w->bridge_height_m > 0 && w->lateral_centroid_height_m >= w->bridge_height_m)
+        zm_warn(warn,
+                "%s: lateral_centroid_height_m (H_C) %.1f m not below bridge_height_m (H_BR) "
+                "%.1f m",
+                l, w->lateral_centroid_height_m, w->bridge_height_m);
+}
+
 /* ISO 15016:2015 eq. (C.1), Fujiwara et al. (2005):
  * C_AA = C_LF cos psi + C_XLI (sin psi - 1/2 sin psi cos^2 psi) sin psi cos psi
  *        + C_ALF sin psi cos^3 psi,
