@@ -93,8 +93,32 @@ Test(audit, replay_of_a_planned_route, .timeout = 300)
     r = zm("audit --ship " SHIP " --forecast " STORM " --track " DIR "/route.rtz --no-land "
            "--no-hindsight --out " DIR "/audit.json --out " DIR "/audit.csv");
     cr_assert_eq(r->code, 0, "%s\n%s", r->out, r->err);
+    /* exceedances in the units of zermelo seakeeping: accelerations in g */
+    int nacc = 0;
+    for (const char *p = strstr(r->out, "\nexceedances: "); p && (p = strstr(p, "\n  leg "));
+         p++) {
+        const char *eol = strchr(p + 1, '\n');
+        int len = eol ? (int)(eol - p) : (int)strlen(p);
+        const char *acc = strstr(p, ": acc_"); /* acc_vert_fp, acc_lat_bridge, ... */
+        if (acc && acc < p + len) {
+            const char *g = strstr(p, " g; warning ");
+            cr_assert(g && g < p + len, "no unit: %.*s", len, p + 1);
+            nacc++;
+        }
+    }
     free(r);
     char *a = slurp(DIR "/audit.json");
+    for (const char *p = strstr(a, "\"exceedances\": "); (p = strstr(p, "\"criterion\": "));
+         p++) {
+        const char *u = strstr(p, "\"unit\": ");
+        cr_assert(u && u < strstr(p, "\"limit\": "), "exceedance without its unit");
+        if (strncmp(p + 13, "\"acc_", 5) == 0) {
+            cr_assert(strncmp(u + 8, "\"g\"", 3) == 0, "%.80s", u);
+            cr_assert(num_after(p, "limit") < 2.0, "a limit in g is below 2: %.120s", p);
+        }
+    }
+    cr_log_info("replay: %d acceleration exceedances printed in g", nacc);
+    cr_assert(nacc > 0, "the storm route has lateral-acceleration warnings to print");
     const char *tot = section(a, "totals");
     double a_dist = num_after(tot, "distance_nm"), a_dur = num_after(tot, "duration_h"),
            a_dur_model = num_after(tot, "duration_h_model"),

@@ -104,6 +104,11 @@ void json_num(json_w *j, const char *key, double v, int decimals); /* non-finite
  * zero ("-0.00"): for every printed quantity that can be a rounding away
  * from zero on either side (savings, side forces, drift). */
 double cli_nz(double v, int decimals);
+
+/* How a seakeeping criterion (ZM_CRIT_*) is shown: its SI value times
+ * *factor in the returned unit ("g" for accelerations, "deg" for roll, ""
+ * for probabilities), the same in seakeeping and audit. */
+const char *cli_criterion_unit(int criterion, double *factor);
 void json_int(json_w *j, const char *key, long v);
 void json_str(json_w *j, const char *key, const char *s);
 void json_bool(json_w *j, const char *key, int v);

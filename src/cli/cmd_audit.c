@@ -150,9 +150,11 @@ static void write_json(FILE *f, const zm_ship *ship, const zm_track *t, const zm
         json_num(&j, "lon", e->lon_deg, 4);
         json_str(&j, "criterion", zm_criteria_name(e->criterion));
         json_str(&j, "status", zm_sk_status_name(e->status));
-        json_num(&j, "value", e->value, 5);
-        json_num(&j, "warning", e->warning, 5);
-        json_num(&j, "limit", e->limit, 5);
+        double uf; /* in the units of zermelo seakeeping: g, deg */
+        json_str(&j, "unit", cli_criterion_unit(e->criterion, &uf));
+        json_num(&j, "value", e->value * uf, 5);
+        json_num(&j, "warning", e->warning * uf, 5);
+        json_num(&j, "limit", e->limit * uf, 5);
         json_obj_end(&j);
     }
     json_arr_end(&j);
@@ -326,10 +328,14 @@ static void print_text(const zm_ship *ship, const zm_track *t, const zm_audit_re
         const zm_audit_exceedance *e = &r->exc[i];
         char ts[40];
         iso_time_format(e->t_s, ts, sizeof ts);
-        printf("  leg %d (line %d) %s %.3f,%.3f: %s %s (%.4g; warning %.4g, limit %.4g)\n",
+        double f;
+        const char *u = cli_criterion_unit(e->criterion, &f);
+        const char *sp = u[0] ? " " : "";
+        printf("  leg %d (line %d) %s %.3f,%.3f: %s %s (%.4g%s%s; warning %.4g%s%s, limit "
+               "%.4g%s%s)\n",
                e->leg + 1, r->legs[e->leg].line, ts, e->lat_deg, e->lon_deg,
-               zm_criteria_name(e->criterion), zm_sk_status_name(e->status), e->value,
-               e->warning, e->limit);
+               zm_criteria_name(e->criterion), zm_sk_status_name(e->status), e->value * f, sp, u,
+               e->warning * f, sp, u, e->limit * f, sp, u);
     }
     if (r->speed[0].n || r->fuel[0].n) {
         printf("model - reported (calm: wind < 8.0 m/s and Hs < 2 m):\n");

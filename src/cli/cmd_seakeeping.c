@@ -60,9 +60,11 @@ static void print_json(const zm_ship *ship, const zm_condition *c, double stw_mp
         if (!cr->enabled[k])
             continue;
         /* accelerations in g, roll in degrees, probabilities as they are */
-        double f = k == ZM_CRIT_ROLL ? DEG_PER_RAD : k <= ZM_CRIT_ACC_LAT ? 1.0 / ZM_G : 1.0;
+        double f;
+        const char *u = cli_criterion_unit(k, &f);
         json_obj(&j, NULL);
         json_str(&j, "name", zm_criteria_name(k));
+        json_str(&j, "unit", u);
         json_num(&j, "value", r->value[k] * f, 6);
         json_num(&j, "warning", cr->warning[k] * f, 6);
         json_num(&j, "limit", cr->limit[k] * f, 6);
@@ -95,8 +97,8 @@ static void print_human(const zm_ship *ship, const zm_condition *c, double stw_m
     for (int k = 0; k < ZM_CRIT_COUNT; k++) {
         if (!cr->enabled[k])
             continue;
-        double f = k == ZM_CRIT_ROLL ? DEG_PER_RAD : k <= ZM_CRIT_ACC_LAT ? 1.0 / ZM_G : 1.0;
-        const char *u = k == ZM_CRIT_ROLL ? "deg" : k <= ZM_CRIT_ACC_LAT ? "g" : "";
+        double f;
+        const char *u = cli_criterion_unit(k, &f);
         printf("  %-24s %10.4f %10.4f %10.4f  %s %s\n", zm_criteria_name(k), r->value[k] * f,
                cr->warning[k] * f, cr->limit[k] * f, zm_sk_status_name(r->status[k]), u);
     }

@@ -384,3 +384,17 @@ void cli_report_models(const char *cmd, const cli_models *m, int stats)
         printf("models: built %d response models in %.2f s (%s)\n", c->nmodels, c->wall_s,
                c->path[0] ? "not saved" : "no cache");
 }
+
+const char *cli_criterion_unit(int criterion, double *factor)
+{
+    if (criterion == ZM_CRIT_ROLL) {
+        *factor = DEG_PER_RAD;
+        return "deg";
+    }
+    if (criterion <= ZM_CRIT_ACC_LAT) { /* the accelerations */
+        *factor = 1.0 / ZM_G;
+        return "g";
+    }
+    *factor = 1.0;
+    return "";
+}
