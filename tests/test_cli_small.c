@@ -222,3 +222,22 @@ Test(cli_small, fujiwara_range_warning)
     cr_assert(!strstr(r->err, "Fujiwara"), "%s", r->err);
     free(r);
 }
+
+/* forecast info shows GRIB names as shortName/paramId; --var takes them
+ * back (on the real GFS file of ../shared/data when present; the local-table
+ * names paramN/tableT are tested in test_read_grib.c). */
+Test(cli_small, grib_names_info_shows_var_accepts)
+{
+    const char *path = ZM_SOURCE_DIR "/../shared/data/gfs-global-2p5deg_2011-01-10.grib2";
+    if (access(path, R_OK) != 0)
+        cr_skip_test("%s absent (../shared/data not available)", path);
+    run *r = zm("forecast info ../shared/data/gfs-global-2p5deg_2011-01-10.grib2");
+    cr_assert(strstr(r->out, "'10u/165'"), "%s", r->out);
+    free(r);
+    r = zm("forecast info --var wind_u=10u/165 --var wind_v=10v/166 "
+           "../shared/data/gfs-global-2p5deg_2011-01-10.grib2");
+    cr_assert(strstr(r->out, "wind_u") && strstr(r->out, "'10u/165'") &&
+                  strstr(r->out, "wind_v"),
+              "exit %d\n%s\n%s", r->code, r->out, r->err);
+    free(r);
+}

@@ -469,6 +469,15 @@ Test(read_grib, grib2_overrides, .init = setup_dir, .fini = cleanup_dir)
     check_analytic(dir, 3, steps, PI / 180.0, 1);
     free_fields(f, n);
 
+    /* The names forecast info shows ("shortName/paramId") are accepted. */
+    zm_var_override ov3[] = {{ZM_ROLE_HS, "shww/140234"}, {ZM_ROLE_WAVE_FROM, "DIRPW/260233"}};
+    opt = (zm_forecast_options){.overrides = ov3, .noverrides = 2};
+    cr_assert_eq(zm_read_grib(path, &opt, &f, &n, NULL, &err), ZM_OK, "%s", err.msg);
+    cr_assert(find(f, n, ZM_ROLE_HS) && find(f, n, ZM_ROLE_WAVE_FROM));
+    cr_assert_str_eq(find(f, n, ZM_ROLE_HS)->variable, "shww/140234");
+    cr_assert_str_eq(find(f, n, ZM_ROLE_WAVE_FROM)->variable, "dirpw/260233");
+    free_fields(f, n);
+
     /* NCEP's name for swh is accepted too. */
     zm_var_override ov2[] = {{ZM_ROLE_HS, "HTSGW"}};
     opt = (zm_forecast_options){.overrides = ov2, .noverrides = 1};
@@ -572,6 +581,16 @@ Test(read_grib, grib1_metno_local_table, .init = setup_dir, .fini = cleanup_dir)
     check_analytic(hs, 0, st, 1.0, 1);
     check_analytic(dir, 1, st, PI / 180.0, 1);
     cr_assert(hs->missing_share > 0.05, "6 of 45 points are land");
+    free_fields(f, n);
+    /* The names forecast info shows for these local-table messages are what
+     * --var accepts: here Hs and wave direction named explicitly. */
+    zm_var_override ov[] = {{ZM_ROLE_HS, "param100/table128"},
+                            {ZM_ROLE_WAVE_FROM, "param107/table128"}};
+    zm_forecast_options opt = {.overrides = ov, .noverrides = 2};
+    cr_assert_eq(zm_read_grib(path, &opt, &f, &n, NULL, &err), ZM_OK, "%s", err.msg);
+    cr_assert_eq(n, 2);
+    cr_assert(find(f, n, ZM_ROLE_HS) && find(f, n, ZM_ROLE_WAVE_FROM));
+    cr_assert_str_eq(find(f, n, ZM_ROLE_HS)->variable, "param100/table128");
     free_fields(f, n);
 }
 

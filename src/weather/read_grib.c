@@ -190,12 +190,15 @@ static int alias_matches(const char *name, const char *sn)
     return 0;
 }
 
-static int override_matches(const char *name, const char *sn, long pid)
+/* A user's --var name for a message: its paramId, its shortName, an NCEP
+ * alias, or the name forecast info shows for it (variable: "swh/140229",
+ * "param100/table128"), so that what info lists can be given back. */
+static int override_matches(const char *name, const char *sn, long pid, const char *variable)
 {
     char num[32];
     snprintf(num, sizeof num, "%ld", pid);
     return strcmp(name, num) == 0 || (known_short_name(sn) && strcasecmp(name, sn) == 0) ||
-           alias_matches(name, sn);
+           alias_matches(name, sn) || strcasecmp(name, variable) == 0;
 }
 
 static const char *override_for(const zm_forecast_options *opt, int role)
@@ -361,7 +364,7 @@ static int scan(FILE *fp, const char *path, const zm_forecast_options *opt, cand
             c.height_m = height;
             c.note = note;
             if (ov) {
-                take = override_matches(ov, c.short_name, c.param_id);
+                take = override_matches(ov, c.short_name, c.param_id, c.variable);
                 if (take && r != role) {
                     /* A user's name outside our tables: no level preference,
                      * but a wind still needs its height. */
