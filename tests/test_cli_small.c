@@ -241,3 +241,22 @@ Test(cli_small, grib_names_info_shows_var_accepts)
               "exit %d\n%s\n%s", r->code, r->out, r->err);
     free(r);
 }
+
+/* A file with Hs but no period: sample shows Hs and says a period is needed
+ * (was: Hs null, status "ok"). */
+Test(cli_small, sample_hs_without_period)
+{
+    cr_assert_eq(system("ncgen -k nc4 -o '" TMPD "hs_no_period.nc' '" ZM_SOURCE_DIR
+                        "/tests/fixtures/cdl/hs_no_period.cdl'"),
+                 0);
+    run *r = zm("forecast sample build-test-tmp/hs_no_period.nc --pos 41,-29 "
+                "--at 2026-01-10T03:00Z --json");
+    cr_assert_eq(r->code, 0, "%s", r->err);
+    cr_assert(strstr(r->out, "\"status\": \"no period\"") && strstr(r->out, "\"hs_m\": 2.5000") &&
+                  strstr(r->out, "no wave period"),
+              "%s", r->out);
+    free(r);
+    r = zm("forecast sample build-test-tmp/hs_no_period.nc --pos 41,-29 --at 2026-01-10T03:00Z");
+    cr_assert(strstr(r->out, "Hs 2.50 m, no period"), "%s", r->out);
+    free(r);
+}

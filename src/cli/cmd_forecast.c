@@ -391,6 +391,21 @@ static int overall(const zm_sample *s)
     return st;
 }
 
+/* Hs where the waves lack only a period (GFS-Wave HTSGW, met.no WAM without
+ * a period): *hs set and 1 if Hs samples ok there but no T1 (nor a period to
+ * derive it from) is in the files. */
+static int hs_without_period(const zm_forecast *fc, double t, double lat, double lon,
+                             const zm_sample *s, double *hs)
+{
+    if (s->waves == ZM_SAMPLE_OK || zm_forecast_field(fc, ZM_ROLE_T1))
+        return 0;
+    return zm_forecast_sample_role(fc, ZM_ROLE_HS, t, lat, lon, hs) == ZM_SAMPLE_OK;
+}
+
+#define NO_PERIOD_NOTE                                                                             \
+    "the files have Hs but no wave period (T1, Tm-10, Tm02 or Tp); routing needs one and "       \
+    "none is assumed"
+
 static void sample_json(const zm_forecast *fc, double t, double lat, double lon,
                         const zm_sample *s)
 {
@@ -403,11 +418,16 @@ static void sample_json(const zm_forecast *fc, double t, double lat, double lon,
     json_time(&j, "time", t);
     json_num(&j, "lat_deg", lat, 6);
     json_num(&j, "lon_deg", lon, 6);
-    json_str(&j, "status", zm_sample_status_name((zm_sample_status)overall(s)));
-    json_str(&j, "waves_status", zm_sample_status_name(s->waves));
+    double hs_only = 0;
+    int no_period = hs_without_period(fc, t, lat, lon, s, &hs_only);
+    json_str(&j, "status",
+             no_period ? "no period" : zm_sample_status_name((zm_sample_status)overall(s)));
+    json_str(&j, "waves_status", no_period ? "no period" : zm_sample_status_name(s->waves));
+    if (no_period)
+        json_str(&j, "waves_note", NO_PERIOD_NOTE);
     json_str(&j, "wind_status", zm_sample_status_name(s->wind));
     json_str(&j, "current_status", zm_sample_status_name(s->current));
-    json_num(&j, "hs_m", wv ? e->hs_m : NA, 4);
+    json_num(&j, "hs_m", wv ? e->hs_m : no_period ? hs_only : NA, 4);
     json_num(&j, "t1_s", wv ? e->t1_s : NA, 4);
     json_num(&j, "wave_from_deg", wv ? deg360(e->wave_from_rad) : NA, 3);
     json_num(&j, "wind_speed_mps", wi ? e->wind_speed_mps : NA, 4);
@@ -453,9 +473,14 @@ static void sample_human(const zm_forecast *fc, double t, double lat, double lon
     char ts[32];
     time_text(t, ts, sizeof ts);
     const zm_sea_state *e = &s->sea;
+    double hs_only = 0;
+    int no_period = hs_without_period(fc, t, lat, lon, s, &hs_only);
     printf("%s at %.5f %s, %.5f %s: %s\n", ts, fabs(lat), lat < 0 ? "S" : "N", fabs(lon),
-           lon < 0 ? "W" : "E", zm_sample_status_name((zm_sample_status)overall(s)));
-    if (s->waves == ZM_SAMPLE_OK)
+           lon < 0 ? "W" : "E",
+           no_period ? "no period" : zm_sample_status_name((zm_sample_status)overall(s)));
+    if (no_period)
+        printf("  waves    Hs %.2f m, no period: %s\n", hs_only, NO_PERIOD_NOTE);
+    else if (s->waves == ZM_SAMPLE_OK)
         printf("  waves    Hs %.2f m, T1 %.2f s, from %.0f deg\n", e->hs_m, e->t1_s,
                deg360(e->wave_from_rad));
     else
