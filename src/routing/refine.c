@@ -590,7 +590,9 @@ int zm_route_refine(const zm_leg_evaluator *ev, const zm_refine_opts *o, zm_voya
         goto out;
     double dur1, fuel1, f1 = value(&p, blocked, &dur1, &fuel1);
     int feasible = blocked < 0 && !(p.eta_s > 0 && p.t0 + dur1 > p.eta_s);
-    int better = feasible && (f1 < f_orig * (1 - 1e-12) || (late0 && p.t0 + dur1 <= p.eta_s));
+    /* A gain below 1e-7 of the objective (3 ms on an 8 h voyage) is the
+     * rounding of re-summed legs, not a better route: the grid route stays. */
+    int better = feasible && (f1 < f_orig * (1 - 1e-7) || (late0 && p.t0 + dur1 <= p.eta_s));
     st.evaluations = (int)p.evals;
     if (!better) {
         zm_warn(&v->warnings,
