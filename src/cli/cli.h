@@ -57,6 +57,10 @@ int cli_check_forecast(const char *cmd, const zm_forecast *fc);
 /* Loads the ship file and the condition (NULL = default). */
 int cli_load_ship(const char *cmd, const char *path, const char *condition, zm_ship **ship,
                   int *cond_index);
+/* The same for a command that needs only some of the sections: parts are
+ * the ZM_SHIP_NO_* bits it needs (0 for calm-water resistance). */
+int cli_load_ship_parts(const char *cmd, const char *path, const char *condition, unsigned parts,
+                        zm_ship **ship, int *cond_index);
 
 /* The response models' file cache of route, compare and audit:
  * $ZERMELO_CACHE_DIR, else $XDG_CACHE_HOME/zermelo, else
@@ -111,6 +115,15 @@ void json_obj_end(json_w *j);
 void json_arr(json_w *j, const char *key);
 void json_arr_end(json_w *j);
 void json_num(json_w *j, const char *key, double v, int decimals); /* non-finite -> null */
+/* v, or +0 where printing it with this many decimals would show a negative
+ * zero ("-0.00"): for every printed quantity that can be a rounding away
+ * from zero on either side (savings, side forces, drift). */
+double cli_nz(double v, int decimals);
+
+/* How a seakeeping criterion (ZM_CRIT_*) is shown: its SI value times
+ * *factor in the returned unit ("g" for accelerations, "deg" for roll, ""
+ * for probabilities), the same in seakeeping and audit. */
+const char *cli_criterion_unit(int criterion, double *factor);
 void json_int(json_w *j, const char *key, long v);
 void json_str(json_w *j, const char *key, const char *s);
 void json_bool(json_w *j, const char *key, int v);

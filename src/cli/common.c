@@ -143,6 +143,12 @@ void cli_print_warnings(const char *cmd, const zm_warnings *w)
 int cli_load_ship(const char *cmd, const char *path, const char *condition, zm_ship **ship,
                   int *cond_index)
 {
+    return cli_load_ship_parts(cmd, path, condition, ZM_SHIP_PROPULSION, ship, cond_index);
+}
+
+int cli_load_ship_parts(const char *cmd, const char *path, const char *condition, unsigned parts,
+                        zm_ship **ship, int *cond_index)
+{
     zm_error err = {0};
     zm_warnings warn = {0};
     if (!path) {
@@ -154,6 +160,21 @@ int cli_load_ship(const char *cmd, const char *path, const char *condition, zm_s
     if (rc)
         return cli_fail(cmd, rc, &err);
     rc = zm_ship_find_condition(*ship, condition, cond_index, &err);
+    if (!rc) {
+        char what[64];
+        snprintf(what, sizeof what, "zermelo %s", cmd);
+        if ((rc = zm_ship_require(*ship, parts, what, &err)))
+            rc = ZM_EPARSE; /* the file lacks what the command needs: an input error */
+    }
+    if (!rc && parts) { /* the commands that use the wind loads */
+        zm_warnings ww = {0};
+        for (int i = 0; i < (*ship)->ncond; i++) {
+            char label[ZM_NAME_LEN + 32];
+            snprintf(label, sizeof label, "%s: condition %s", path, (*ship)->cond[i].name);
+            zm_windage_range_warnings(&(*ship)->cond[i].windage, label, &ww);
+        }
+        cli_print_warnings(cmd, &ww);
+    }
     if (rc) {
         zm_ship_destroy(*ship);
         *ship = NULL;
@@ -452,4 +473,18 @@ void cli_install_signal_cleanup(void)
             continue;
         sigaction(sigs[k], &sa, NULL);
     }
+}
+
+const char *cli_criterion_unit(int criterion, double *factor)
+{
+    if (criterion == ZM_CRIT_ROLL) {
+        *factor = DEG_PER_RAD;
+        return "deg";
+    }
+    if (criterion <= ZM_CRIT_ACC_LAT) { /* the accelerations */
+        *factor = 1.0 / ZM_G;
+        return "g";
+    }
+    *factor = 1.0;
+    return "";
 }

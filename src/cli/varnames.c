@@ -2,6 +2,7 @@
  * small file of "ROLE = NAME" lines ("--vars FILE"), shared by every command
  * that opens forecasts.
  * SPDX-License-Identifier: MIT */
+#include <errno.h>
 #include <ctype.h>
 #include <stdio.h>
 #include <string.h>
@@ -70,7 +71,8 @@ int cli_var_overrides(const char *cmd, const cli_opt *var, const cli_opt *vars_f
         return EXIT_OK;
     FILE *f = fopen(vars_file->value, "r");
     if (!f) {
-        fprintf(stderr, "zermelo %s: --vars %s: cannot open it\n", cmd, vars_file->value);
+        fprintf(stderr, "zermelo %s: --vars %s: cannot open it: %s\n", cmd, vars_file->value,
+                strerror(errno));
         return EXIT_INPUT;
     }
     char line[512], where[320];
@@ -79,6 +81,8 @@ int cli_var_overrides(const char *cmd, const cli_opt *var, const cli_opt *vars_f
     while (rc == EXIT_OK && fgets(line, sizeof line, f)) {
         lineno++;
         char *p = line;
+        if (lineno == 1 && strncmp(p, "\xEF\xBB\xBF", 3) == 0)
+            p += 3; /* a UTF-8 byte-order mark, as some editors write */
         while (isspace((unsigned char)*p))
             p++;
         if (!*p || *p == '#' || *p == ';' || *p == '[')

@@ -3,6 +3,7 @@
  * built by the physics from plain arrays (zm_rao_table_create, rao.c). The
  * layout: ships/README.md and zermelo/seakeeping.h.
  * SPDX-License-Identifier: MIT */
+#include <errno.h>
 #include <ctype.h>
 #include <math.h>
 #include <stdio.h>
@@ -38,7 +39,7 @@ int zm_rao_table_load(const char *path, zm_rao_table **out, zm_error *err)
     *out = NULL;
     FILE *f = fopen(path, "r");
     if (!f)
-        return zm_error_set(err, ZM_EIO, "%s: cannot open RAO table", path);
+        return zm_error_set(err, ZM_EIO, "%s: cannot open RAO table: %s", path, strerror(errno));
     char line[1024];
     int lineno = 0, col[RAO_COLS], have_header = 0, n = 0, cap = 0, rc = ZM_OK;
     double *rows = NULL;
@@ -46,6 +47,8 @@ int zm_rao_table_load(const char *path, zm_rao_table **out, zm_error *err)
     while (fgets(line, sizeof line, f)) {
         lineno++;
         char *p = line;
+        if (lineno == 1 && strncmp(p, "\xEF\xBB\xBF", 3) == 0)
+            p += 3; /* a UTF-8 byte-order mark, as spreadsheets write */
         while (isspace((unsigned char)*p))
             p++;
         if (*p == '#' || *p == '\0')
