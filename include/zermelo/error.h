@@ -17,7 +17,8 @@ enum {
     ZM_EPARSE = -4,        /* a file's syntax or a key is wrong */
     ZM_ENOMEM = -5,        /* allocation failed */
     ZM_ENOCONV = -6,       /* an iterative solver did not converge */
-    ZM_ENOTATTAINABLE = -7 /* the engine cannot reach the requested point */
+    ZM_ENOTATTAINABLE = -7, /* the engine cannot reach the requested point */
+    ZM_EDAMAGED = -8        /* a file is damaged: its reader crashed, hung or ran out of memory */
 };
 
 #define ZM_ERROR_MSG_LEN 512

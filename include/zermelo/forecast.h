@@ -90,6 +90,18 @@ typedef struct zm_forecast zm_forecast;
 int zm_forecast_open(const char *const *paths, int npaths, const zm_forecast_options *opt,
                      zm_forecast **out, zm_warnings *warn, zm_error *err);
 
+/* Damaged files (README "Damaged files"): zm_forecast_open checks each
+ * file's structure cheaply first (GRIB lengths and end markers, a classic
+ * netCDF header's counts against the file's size), then reads it in a child
+ * process with a time and a memory limit, so that a file that crashes, hangs
+ * or exhausts the libraries underneath (ecCodes, netCDF-C, HDF5) gives
+ * ZM_EDAMAGED ("FILE is damaged: the reader crashed (signal 11, ...)")
+ * instead of ending the program. On by default; timeout_s <= 0 means 60 s
+ * plus 0.1 s per MB of the file, memory_mb <= 0 three quarters of the
+ * machine's memory. enabled 0 reads in this process (faster by a fork and a
+ * copy; for trusted files). Not thread-safe: set it before opening. */
+void zm_forecast_set_guard(int enabled, double timeout_s, double memory_mb);
+
 /* Adds a field built in memory (tests, synthetic scenarios); the forecast
  * takes ownership of f->time_s and f->data (on every return, also on error:
  * both are set to NULL in *f). A role the forecast already has, an empty or

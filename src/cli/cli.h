@@ -16,7 +16,8 @@ enum {
     EXIT_INPUT = 3,       /* a ship or table file could not be read or is wrong */
     EXIT_RANGE = 4,       /* a value is impossible or outside the model's range */
     EXIT_NOCONV = 5,      /* the solver did not converge */
-    EXIT_UNATTAINABLE = 6 /* the requested operating point is beyond the engine */
+    EXIT_UNATTAINABLE = 6, /* the requested operating point is beyond the engine */
+    EXIT_DAMAGED = 7       /* a forecast or track file is damaged: its reader crashed or hung */
 };
 
 #define KN_PER_MPS (1.0 / 0.514444444444444)

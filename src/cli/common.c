@@ -113,6 +113,7 @@ int cli_exit_code(int rc)
     case ZM_ERANGE: return EXIT_RANGE;
     case ZM_ENOCONV: return EXIT_NOCONV;
     case ZM_ENOTATTAINABLE: return EXIT_UNATTAINABLE;
+    case ZM_EDAMAGED: return EXIT_DAMAGED;
     default: return EXIT_INTERNAL;
     }
 }

@@ -25,7 +25,8 @@ static void usage(FILE *f)
             "  version      print the version\n"
             "\n"
             "exit codes: 0 ok, 1 internal error, 2 usage, 3 input file, 4 value out of range,\n"
-            "            5 solver did not converge, 6 beyond the engine's limits\n",
+            "            5 solver did not converge, 6 beyond the engine's limits,\n"
+            "            7 a forecast file is damaged (its reader crashed, hung or ran out of memory)\n",
             ZM_VERSION);
 }
 

@@ -58,6 +58,7 @@ const char *zm_strerror(int code)
     case ZM_ENOMEM: return "out of memory";
     case ZM_ENOCONV: return "solver did not converge";
     case ZM_ENOTATTAINABLE: return "not attainable within the engine's limits";
+    case ZM_EDAMAGED: return "the file is damaged: its reader crashed, hung or ran out of memory";
     default: return "unknown error";
     }
 }

@@ -9,6 +9,7 @@
 #include <stdlib.h>
 #include <string.h>
 
+#include "file_guard.h"
 #include "weather_internal.h"
 #include "zermelo/forecast.h"
 
@@ -921,8 +922,7 @@ int zm_forecast_open(const char *const *paths, int npaths, const zm_forecast_opt
         }
         zm_field *fields = NULL;
         int nf = 0;
-        rc = kind ? zm_read_grib(paths[p], opt, &fields, &nf, warn, err)
-                  : zm_read_netcdf(paths[p], opt, &fields, &nf, warn, err);
+        rc = zm_read_guarded(kind, paths[p], opt, &fields, &nf, warn, err);
         zm_field *grown = rc == ZM_OK ? realloc(all, (size_t)(nall + nf) * sizeof *all) : NULL;
         if (rc == ZM_OK && nf > 0 && !grown)
             rc = zm_error_set(err, ZM_ENOMEM, "forecast: out of memory");

@@ -2,6 +2,8 @@
  * parameter and level into fields on the internal layout (weather_internal.h).
  * Parameters are fixed by the GRIB tables, so units need no guessing.
  * SPDX-License-Identifier: MIT */
+#include "file_check.h"
+#include "file_guard.h"
 #include "weather_internal.h"
 
 #include <eccodes.h>
@@ -698,6 +700,22 @@ static int build_field(FILE *fp, const char *path, const zm_forecast_options *op
     return ZM_OK;
 }
 
+/* ecCodes' failed assertions: without a handler ecCodes aborts the
+ * process. In the guarded child (file_guard.h) the message becomes the
+ * answer "FILE is damaged: the reader failed an internal check: ..." and the
+ * child ends; elsewhere it is kept, and the read fails with it (ecCodes
+ * carries on after calling the handler, at its own risk). */
+static char assert_msg[200];
+static volatile int asserted;
+
+static void on_codes_assertion(const char *msg)
+{
+    zm_guard_child_fail(msg); /* does not return in a guarded child */
+    if (!asserted)
+        snprintf(assert_msg, sizeof assert_msg, "%s", msg ? msg : "(no message)");
+    asserted = 1;
+}
+
 int zm_read_grib(const char *path, const zm_forecast_options *opt, zm_field **fields,
                  int *nfields, zm_warnings *warn, zm_error *err)
 {
@@ -705,6 +723,12 @@ int zm_read_grib(const char *path, const zm_forecast_options *opt, zm_field **fi
         return zm_error_set(err, ZM_EINVAL, "zm_read_grib: NULL argument");
     *fields = NULL;
     *nfields = 0;
+    /* lengths, sections and end markers before ecCodes trusts them */
+    int rc0 = zm_check_grib(path, err);
+    if (rc0 != ZM_OK)
+        return rc0;
+    codes_set_codes_assertion_failed_proc(on_codes_assertion);
+    asserted = 0;
     FILE *fp = fopen(path, "rb");
     if (!fp)
         return zm_error_set(err, ZM_EIO, "%s: cannot open", path);
@@ -744,6 +768,9 @@ int zm_read_grib(const char *path, const zm_forecast_options *opt, zm_field **fi
     codes_grib_multi_support_reset_file(NULL, fp);
     codes_grib_multi_support_off(NULL);
     fclose(fp);
+    if (asserted && rc == ZM_OK)
+        rc = zm_error_set(err, ZM_EDAMAGED, "%s is damaged: ecCodes failed an internal check: %s",
+                          path, assert_msg);
     if (rc != ZM_OK) {
         for (int k = 0; k < nout; k++)
             field_clear(&out[k]);

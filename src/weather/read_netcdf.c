@@ -3,6 +3,7 @@
  * window by hyperslabs, and writes them on the internal layout of forecast.h.
  * SPDX-License-Identifier: MIT */
 #include "cftime.h"
+#include "file_check.h"
 #include "../formats/nc4_direct.h"
 #include "units.h"
 #include "weather_internal.h"
@@ -249,158 +250,6 @@ static int read_coord(const ctx *c, int varid, const char *name, size_t n, doubl
     return ZM_OK;
 }
 
-/* ---- classic-format truncation (netCDF-C reads zeros past EOF) --------- */
-
-typedef struct hdr {
-    const unsigned char *b;
-    size_t n, pos;
-    int bad;
-} hdr;
-
-static uint64_t get_be(hdr *h, int bytes)
-{
-    uint64_t v = 0;
-    if (h->pos + (size_t)bytes > h->n) {
-        h->bad = 1;
-        return 0;
-    }
-    for (int i = 0; i < bytes; i++)
-        v = (v << 8) | h->b[h->pos++];
-    return v;
-}
-
-static void skip(hdr *h, uint64_t k)
-{
-    if (k > h->n - h->pos)
-        h->bad = 1;
-    else
-        h->pos += (size_t)k;
-}
-
-static uint64_t pad4(uint64_t k)
-{
-    return (k + 3) & ~(uint64_t)3;
-}
-
-static int type_size(uint64_t t)
-{
-    static const int sz[12] = {0, 1, 1, 2, 4, 4, 8, 1, 2, 4, 8, 8};
-    return t < 12 ? sz[t] : 0;
-}
-
-static void skip_atts(hdr *h, int nb)
-{
-    uint64_t tag = get_be(h, 4), na = get_be(h, nb);
-    if (tag == 0)
-        return;
-    for (uint64_t a = 0; a < na && !h->bad; a++) {
-        skip(h, pad4(get_be(h, nb)));
-        int ts = type_size(get_be(h, 4));
-        uint64_t ne = get_be(h, nb);
-        if (ts == 0 || ne > h->n) {
-            h->bad = 1;
-            return;
-        }
-        skip(h, pad4(ne * (uint64_t)ts));
-    }
-}
-
-/* Size the classic header promises (netCDF file-format spec: header, then
- * non-record variables at `begin`, then numrecs records); 0 if unknown. */
-static uint64_t classic_needed(const unsigned char *b, size_t n)
-{
-    if (n < 8 || memcmp(b, "CDF", 3) != 0)
-        return 0;
-    int ver = b[3];
-    if (ver != 1 && ver != 2 && ver != 5)
-        return 0;
-    int nb = ver == 5 ? 8 : 4, ob = ver == 1 ? 4 : 8;
-    hdr h = {b, n, 4, 0};
-    uint64_t numrecs = get_be(&h, nb);
-    if (numrecs == (nb == 4 ? 0xFFFFFFFFu : UINT64_MAX))
-        return 0; /* streaming */
-    uint64_t tag = get_be(&h, 4), nd = get_be(&h, nb);
-    if (nd > 65536)
-        return 0;
-    uint64_t *dl = calloc(nd + 1, sizeof *dl);
-    if (!dl)
-        return 0;
-    for (uint64_t d = 0; tag && d < nd && !h.bad; d++) {
-        skip(&h, pad4(get_be(&h, nb)));
-        dl[d] = get_be(&h, nb);
-    }
-    skip_atts(&h, nb);
-    tag = get_be(&h, 4);
-    uint64_t nv = get_be(&h, nb), need = 0, recsize = 0, nrecvars = 0;
-    uint64_t rec_begin_max = 0, rec_last_size = 0;
-    for (uint64_t v = 0; tag && v < nv && !h.bad; v++) {
-        skip(&h, pad4(get_be(&h, nb)));
-        uint64_t ndims = get_be(&h, nb), size = 1;
-        int rec = 0;
-        for (uint64_t k = 0; k < ndims && !h.bad; k++) {
-            uint64_t id = get_be(&h, nb);
-            if (id >= nd) {
-                h.bad = 1;
-                break;
-            }
-            if (k == 0 && dl[id] == 0)
-                rec = 1;
-            else
-                size *= dl[id];
-        }
-        skip_atts(&h, nb);
-        int ts = type_size(get_be(&h, 4));
-        get_be(&h, nb); /* vsize: may be clamped for big variables */
-        uint64_t begin = get_be(&h, ob);
-        size *= (uint64_t)ts;
-        if (rec) {
-            nrecvars++;
-            recsize += pad4(size);
-            if (begin >= rec_begin_max) {
-                rec_begin_max = begin;
-                rec_last_size = size;
-            }
-        } else if (begin + size > need)
-            need = begin + size;
-    }
-    free(dl);
-    if (h.bad)
-        return 0;
-    if (nrecvars == 1)
-        recsize = rec_last_size; /* a lone record variable is not padded */
-    if (numrecs > 0 && nrecvars > 0 &&
-        rec_begin_max + (numrecs - 1) * recsize + rec_last_size > need)
-        need = rec_begin_max + (numrecs - 1) * recsize + rec_last_size;
-    return need;
-}
-
-static int check_truncated(const char *path, zm_error *err)
-{
-    FILE *f = fopen(path, "rb");
-    if (!f)
-        return zm_error_set(err, ZM_EIO, "%s: cannot open", path);
-    struct stat sb;
-    if (fstat(fileno(f), &sb) != 0) {
-        fclose(f);
-        return zm_error_set(err, ZM_EIO, "%s: cannot stat", path);
-    }
-    size_t want = (size_t)sb.st_size < ((size_t)4 << 20) ? (size_t)sb.st_size : ((size_t)4 << 20);
-    unsigned char *b = malloc(want ? want : 1);
-    if (!b) {
-        fclose(f);
-        return zm_error_set(err, ZM_ENOMEM, "%s: out of memory", path);
-    }
-    size_t got = fread(b, 1, want, f);
-    fclose(f);
-    uint64_t need = classic_needed(b, got);
-    free(b);
-    if (need > (uint64_t)sb.st_size)
-        return zm_error_set(err, ZM_EIO,
-                            "%s: file is truncated: %lld bytes, the netCDF header needs %llu", path,
-                            (long long)sb.st_size, (unsigned long long)need);
-    return ZM_OK;
-}
-
 /* ---- variable lookup ------------------------------------------------ */
 
 static int find_role_var(int ncid, int nvars, zm_field_role r, const zm_forecast_options *opt,
@@ -511,19 +360,55 @@ static int is_regular(const double *a, size_t n, double *d)
     return 1;
 }
 
+/* y wrapped into [0, 2 pi) in constant time: a damaged file's 1e20 or
+ * Infinity must not loop (Infinity gives NaN). Values within 32 turns are
+ * wrapped by subtraction, as before, beyond that by fmod first. */
+static inline double wrap_2pi(double y)
+{
+    if (!(fabs(y) < 64.0 * PI))
+        y = fmod(y, 2.0 * PI); /* NaN for NaN and +-Infinity */
+    while (y >= 2.0 * PI)
+        y -= 2.0 * PI;
+    while (y < 0.0)
+        y += 2.0 * PI;
+    return y;
+}
+
 /* A value in SI, finished: a direction wrapped into [0, 2 pi) (turned by pi
  * first with to_dir), NaN where not finite (missing). */
 static inline double finish_value(double y, int direction, int to_dir)
 {
-    if (direction && !isnan(y)) {
-        if (to_dir)
-            y += PI;
-        while (y >= 2.0 * PI)
-            y -= 2.0 * PI;
-        while (y < 0.0)
-            y += 2.0 * PI;
-    }
+    if (direction && !isnan(y))
+        y = wrap_2pi(to_dir ? y + PI : y);
     return isnan(y) || isinf(y) ? (double)NAN : y;
+}
+
+/* Refuses a latitude or longitude coordinate value outside [lo, hi]
+ * (a damaged or mislabelled axis), naming the variable, axis and index. */
+static int check_coord_range(const ctx *c, const char *vname, const char *dname, const char *what,
+                             const double *v, size_t n, double lo, double hi)
+{
+    for (size_t i = 0; i < n; i++)
+        if (!(v[i] >= lo && v[i] <= hi))
+            return zm_error_set(c->err, ZM_EPARSE,
+                                "%s: variable '%s': %s coordinate '%s' has %g at index %zu, "
+                                "outside %g..%g",
+                                c->path, vname, what, dname, v[i], i, lo, hi);
+    return ZM_OK;
+}
+
+/* Longitudes unwrapped so that none falls more than 180 deg below the one
+ * before (358, 359, 0, 1 -> 358, 359, 360, 361), in constant time per value
+ * (whole turns added at once beyond a few). */
+static void unwrap_lon(double *lon, size_t n)
+{
+    for (size_t i = 1; i < n; i++) {
+        double gap = lon[i - 1] - 180.0 - lon[i];
+        if (gap > 4.0 * 360.0)
+            lon[i] += 360.0 * (floor(gap / 360.0) - 1.0);
+        while (lon[i] < lon[i - 1] - 180.0)
+            lon[i] += 360.0;
+    }
 }
 
 /* One row of a float variable without extra dimension into SI: n values
@@ -739,6 +624,9 @@ static int read_field(const ctx *c, int varid, zm_field_role role, const zm_fore
         goto out;
     if ((rc = read_coord(c, cvar[idim_lon], dname[idim_lon], nlon_f, &lon)) != ZM_OK)
         goto out;
+    if ((rc = check_coord_range(c, vname, dname[idim_lat], "latitude", lat, nlat_f, -90.001,
+                                90.001)) != ZM_OK)
+        goto out;
     int lat_flip = nlat_f > 1 && lat[nlat_f - 1] < lat[0];
     if (lat_flip)
         for (size_t i = 0; i < nlat_f / 2; i++) {
@@ -774,9 +662,10 @@ static int read_field(const ctx *c, int varid, zm_field_role role, const zm_fore
     size_t fj0 = lat_flip ? nlat_f - 1 - j1 : j0; /* first file row read */
 
     /* Longitude: unwrap 358..6 style jumps, ascending, regular. */
-    for (size_t i = 1; i < nlon_f; i++)
-        while (lon[i] < lon[i - 1] - 180.0)
-            lon[i] += 360.0;
+    if ((rc = check_coord_range(c, vname, dname[idim_lon], "longitude", lon, nlon_f, -720.0,
+                                720.0)) != ZM_OK)
+        goto out;
+    unwrap_lon(lon, nlon_f);
     if (nlon_f > 1 && lon[nlon_f - 1] < lon[0]) {
         rc = zm_error_set(c->err, ZM_EPARSE,
                           "%s: variable '%s': longitude coordinate '%s' decreases (not supported)",
@@ -1220,19 +1109,19 @@ int zm_read_netcdf(const char *path, const zm_forecast_options *opt, zm_field **
 {
     *fields = NULL;
     *nfields = 0;
+    /* a classic header's counts and sizes against the file's size, before
+     * netCDF-C trusts them (file_check.h) */
+    int rc = zm_check_netcdf_classic(path, err);
+    if (rc != ZM_OK)
+        return rc;
     int ncid, st = nc_open(path, NC_NOWRITE, &ncid);
     if (st != NC_NOERR)
         return zm_error_set(err, ZM_EIO,
                             "%s: cannot open as netCDF: %s (truncated, damaged or not a netCDF "
                             "file?)",
                             path, nc_strerror(st));
-    int fmt = 0, rc = ZM_OK;
+    int fmt = 0;
     nc_inq_format(ncid, &fmt);
-    if (fmt == NC_FORMAT_CLASSIC || fmt == NC_FORMAT_64BIT_OFFSET || fmt == NC_FORMAT_CDF5)
-        if ((rc = check_truncated(path, err)) != ZM_OK) {
-            nc_close(ncid);
-            return rc;
-        }
     int nvars = 0;
     nc_inq_nvars(ncid, &nvars);
     zm_field *out = calloc(ZM_ROLE_COUNT, sizeof *out);

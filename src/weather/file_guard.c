@@ -1,0 +1,495 @@
+/* Guarded reading of untrusted forecast files: the reader in a forked
+ * child with a time and a memory limit (file_guard.h).
+ * SPDX-License-Identifier: MIT */
+#include "file_guard.h"
+
+#include "weather_internal.h"
+
+#include <errno.h>
+#include <hdf5.h>
+#include <poll.h>
+#include <pthread.h>
+#include <signal.h>
+#include <stdint.h>
+#include <stdio.h>
+#include <stdlib.h>
+#include <fcntl.h>
+#include <string.h>
+#include <sys/mman.h>
+#include <sys/resource.h>
+#include <sys/stat.h>
+#include <sys/wait.h>
+#include <time.h>
+#include <unistd.h>
+
+#if defined(__SANITIZE_ADDRESS__) || defined(__SANITIZE_THREAD__)
+#define ZM_GUARD_NO_RLIMIT 1
+#elif defined(__has_feature)
+#if __has_feature(address_sanitizer) || __has_feature(thread_sanitizer) || \
+    __has_feature(memory_sanitizer)
+#define ZM_GUARD_NO_RLIMIT 1
+#endif
+#endif
+
+#define MAGIC_ANSWER 0x5a4d4731u /* "ZMG1" */
+#define MAGIC_FAIL 0x5a4d4746u   /* "ZMGF" */
+#define MAGIC_END 0x5a4d4745u    /* "ZMGE" */
+
+/* Settings of zm_read_guarded (zm_forecast_set_guard); set before any
+ * reading, not while another thread reads. */
+static int guard_on = 1;
+static zm_guard_limits guard_lim = {0.0, 0.0};
+
+void zm_forecast_set_guard(int enabled, double timeout_s, double memory_mb)
+{
+    guard_on = enabled != 0;
+    guard_lim.timeout_s = timeout_s;
+    guard_lim.memory_mb = memory_mb;
+}
+
+void zm_guard_get(int *enabled, zm_guard_limits *lim)
+{
+    if (enabled)
+        *enabled = guard_on;
+    if (lim)
+        *lim = guard_lim;
+}
+
+static double now_s(void)
+{
+    struct timespec ts;
+    clock_gettime(CLOCK_MONOTONIC, &ts);
+    return (double)ts.tv_sec + 1e-9 * (double)ts.tv_nsec;
+}
+
+/* ---- the child --------------------------------------------------------- */
+
+static int child_fd = -1; /* the answer pipe, in a guarded child only */
+
+static int write_all(int fd, const void *buf, size_t n)
+{
+    const char *p = buf;
+    while (n > 0) {
+        ssize_t w = write(fd, p, n);
+        if (w < 0 && errno == EINTR)
+            continue;
+        if (w <= 0)
+            return -1;
+        p += w;
+        n -= (size_t)w;
+    }
+    return 0;
+}
+
+/* The head of every answer. */
+typedef struct head {
+    uint32_t magic;
+    int32_t rc, nfields, pad;
+    zm_error err;
+    zm_warnings warn;
+} head;
+
+int zm_guard_child_fail(const char *msg)
+{
+    if (child_fd < 0)
+        return 0;
+    static head h; /* static: no stack or heap use in a failing library */
+    memset(&h, 0, sizeof h);
+    h.magic = MAGIC_FAIL;
+    h.rc = ZM_EDAMAGED;
+    zm_error_set(&h.err, ZM_EDAMAGED, "the reader failed an internal check: %s",
+                 msg ? msg : "(no message)");
+    write_all(child_fd, &h, sizeof h);
+    _exit(0);
+}
+
+typedef struct start_job {
+    const zm_guard_limits *lim;
+    int (*fn)(void *arg, int fd);
+    void *arg;
+    int fds[2];
+    pid_t pid;
+    int fork_errno;
+} start_job;
+
+static void child_main(start_job *j)
+{
+    close(j->fds[0]);
+    child_fd = j->fds[1];
+    signal(SIGPIPE, SIG_IGN); /* a parent gone: write fails, the child ends */
+    struct rlimit core = {0, 0}; /* a damaged file's crash leaves no core */
+    setrlimit(RLIMIT_CORE, &core);
+#ifndef ZM_GUARD_NO_RLIMIT
+    if (j->lim->memory_mb > 0) {
+        /* the address space already mapped (libraries, thread stacks) plus
+         * the allowance */
+        unsigned long long vm_pages = 0;
+        FILE *f = fopen("/proc/self/statm", "r");
+        if (f) {
+            if (fscanf(f, "%llu", &vm_pages) != 1)
+                vm_pages = 0;
+            fclose(f);
+        }
+        double lim = (double)vm_pages * (double)sysconf(_SC_PAGESIZE) +
+                     j->lim->memory_mb * 1048576.0;
+        struct rlimit as = {(rlim_t)lim, (rlim_t)lim};
+        setrlimit(RLIMIT_AS, &as);
+    }
+#endif
+    int rc = j->fn(j->arg, child_fd);
+    _exit(rc == 0 ? 0 : 1);
+}
+
+/* Forks from a thread of its own: the child's only thread then owns no
+ * OpenMP pool, so OpenMP starts afresh in the child (libgomp hangs in a
+ * child forked by a thread whose pool threads did not survive the fork). */
+static void *fork_thread(void *arg)
+{
+    start_job *j = arg;
+    pid_t pid = fork();
+    if (pid == 0)
+        child_main(j); /* does not return */
+    j->pid = pid;
+    j->fork_errno = pid < 0 ? errno : 0;
+    return NULL;
+}
+
+/* ---- the parent -------------------------------------------------------- */
+
+static double default_timeout_s(const char *path)
+{
+    struct stat sb;
+    double mb = path && stat(path, &sb) == 0 ? (double)sb.st_size / 1048576.0 : 0.0;
+    return 60.0 + 0.1 * mb;
+}
+
+static double default_memory_mb(void)
+{
+    long pages = sysconf(_SC_PHYS_PAGES), size = sysconf(_SC_PAGESIZE);
+    if (pages <= 0 || size <= 0)
+        return 0.0; /* unknown: no limit */
+    return 0.75 * (double)pages * (double)size / 1048576.0;
+}
+
+int zm_guard_start(zm_guard *g, const char *path, const zm_guard_limits *lim,
+                   int (*fn)(void *arg, int fd), void *arg, zm_error *err)
+{
+    memset(g, 0, sizeof *g);
+    g->pid = -1;
+    g->fd = -1;
+    g->path = path;
+    g->timeout_s = lim && lim->timeout_s > 0 ? lim->timeout_s : default_timeout_s(path);
+    g->memory_mb = lim && lim->memory_mb > 0 ? lim->memory_mb : default_memory_mb();
+    zm_guard_limits eff = {g->timeout_s, g->memory_mb};
+    start_job j = {&eff, fn, arg, {-1, -1}, -1, 0};
+    if (pipe(j.fds) != 0)
+        return zm_error_set(err, ZM_EIO, "%s: cannot start the guarded reader: pipe: %s", path,
+                            strerror(errno));
+    pthread_t th;
+    int e = pthread_create(&th, NULL, fork_thread, &j);
+    if (e == 0)
+        pthread_join(th, NULL);
+    if (e != 0 || j.pid < 0) {
+        close(j.fds[0]);
+        close(j.fds[1]);
+        return zm_error_set(err, ZM_EIO, "%s: cannot start the guarded reader: %s", path,
+                            strerror(e ? e : j.fork_errno));
+    }
+    close(j.fds[1]);
+#ifdef F_SETPIPE_SZ
+    fcntl(j.fds[0], F_SETPIPE_SZ, 1 << 20); /* fewer round trips; best effort */
+#endif
+    g->pid = j.pid;
+    g->fd = j.fds[0];
+    g->deadline = now_s() + g->timeout_s;
+    return ZM_OK;
+}
+
+/* Waits for the child (killing it first when kill_it) and describes how it
+ * ended: ZM_OK for exit status 0, else ZM_EDAMAGED with the message. */
+static int reap(zm_guard *g, int kill_it, int timed_out, zm_error *err)
+{
+    if (g->pid <= 0)
+        return ZM_OK;
+    if (kill_it)
+        kill(g->pid, SIGKILL);
+    int st = 0;
+    while (waitpid(g->pid, &st, 0) < 0 && errno == EINTR) {
+    }
+    g->pid = -1;
+    if (g->fd >= 0) {
+        close(g->fd);
+        g->fd = -1;
+    }
+    if (g->failed)
+        return ZM_EDAMAGED;
+    if (timed_out) {
+        g->failed = 1;
+        return zm_error_set(err, ZM_EDAMAGED,
+                            "%s is damaged: the reader hung (no answer within %.0f s)", g->path,
+                            g->timeout_s);
+    }
+    if (WIFSIGNALED(st)) {
+        g->failed = 1;
+        int sig = WTERMSIG(st);
+        return zm_error_set(err, ZM_EDAMAGED,
+                            "%s is damaged: the reader crashed (signal %d, %s)%s", g->path, sig,
+                            strsignal(sig),
+                            sig == SIGKILL ? " (killed: out of memory?)" : "");
+    }
+    if (WIFEXITED(st) && WEXITSTATUS(st) != 0) {
+        g->failed = 1;
+        return zm_error_set(err, ZM_EDAMAGED,
+                            "%s is damaged: the reader crashed (exit status %d)", g->path,
+                            WEXITSTATUS(st));
+    }
+    return ZM_OK;
+}
+
+int zm_guard_recv(zm_guard *g, void *buf, size_t n, zm_error *err)
+{
+    char *p = buf;
+    while (n > 0) {
+        if (g->fd < 0)
+            return g->failed ? ZM_EDAMAGED
+                             : zm_error_set(err, ZM_EDAMAGED, "%s is damaged: the reader "
+                                                              "stopped",
+                                            g->path);
+        double left = g->deadline - now_s();
+        if (left <= 0)
+            return reap(g, 1, 1, err);
+        struct pollfd pf = {g->fd, POLLIN, 0};
+        int ms = left > 1e6 ? 1000000000 : (int)(left * 1000.0) + 1;
+        int r = poll(&pf, 1, ms);
+        if (r < 0 && errno == EINTR)
+            continue;
+        if (r == 0)
+            continue; /* the deadline is checked above */
+        ssize_t got = read(g->fd, p, n);
+        if (got < 0 && errno == EINTR)
+            continue;
+        if (got <= 0) {
+            /* the child closed its end: it ended, or is ending */
+            int rc = reap(g, 0, 0, err);
+            if (rc != ZM_OK)
+                return rc;
+            g->failed = 1;
+            return zm_error_set(err, ZM_EDAMAGED,
+                                "%s is damaged: the reader stopped before its answer was complete",
+                                g->path);
+        }
+        p += got;
+        n -= (size_t)got;
+    }
+    return ZM_OK;
+}
+
+int zm_guard_end(zm_guard *g, zm_error *err)
+{
+    /* the answer is complete: the child is exiting; kill it if it lingers */
+    if (g->pid > 0) {
+        double until = now_s() + 5.0;
+        int st = 0;
+        pid_t w;
+        while ((w = waitpid(g->pid, &st, WNOHANG)) == 0 && now_s() < until) {
+            struct timespec ts = {0, 1000000};
+            nanosleep(&ts, NULL);
+        }
+        if (w == g->pid) {
+            g->pid = -1;
+            if (g->fd >= 0)
+                close(g->fd);
+            g->fd = -1;
+            if (WIFSIGNALED(st) || (WIFEXITED(st) && WEXITSTATUS(st) != 0)) {
+                g->failed = 1;
+                if (WIFSIGNALED(st))
+                    return zm_error_set(err, ZM_EDAMAGED,
+                                        "%s is damaged: the reader crashed (signal %d, %s)",
+                                        g->path, WTERMSIG(st), strsignal(WTERMSIG(st)));
+                return zm_error_set(err, ZM_EDAMAGED,
+                                    "%s is damaged: the reader crashed (exit status %d)", g->path,
+                                    WEXITSTATUS(st));
+            }
+            return ZM_OK;
+        }
+        return reap(g, 1, 0, err);
+    }
+    if (g->fd >= 0) {
+        close(g->fd);
+        g->fd = -1;
+    }
+    return g->failed ? ZM_EDAMAGED : ZM_OK;
+}
+
+/* ---- the forecast readers in the guard --------------------------------- */
+
+typedef struct read_job {
+    int kind;
+    const char *path;
+    const zm_forecast_options *opt;
+} read_job;
+
+static int read_child(void *arg, int fd)
+{
+    const read_job *j = arg;
+    static head h;
+    memset(&h, 0, sizeof h);
+    zm_field *f = NULL;
+    int n = 0;
+    /* HDF5's error stack is per thread in its thread-safe builds, and
+     * netCDF-C silenced it in the thread that first opened a file: silence
+     * it in this one too, or HDF5 prints its traces on stderr */
+    if (!j->kind)
+        H5Eset_auto2(H5E_DEFAULT, NULL, NULL);
+    int rc = j->kind ? zm_read_grib(j->path, j->opt, &f, &n, &h.warn, &h.err)
+                     : zm_read_netcdf(j->path, j->opt, &f, &n, &h.warn, &h.err);
+    h.magic = MAGIC_ANSWER;
+    h.rc = rc;
+    h.nfields = rc == ZM_OK ? n : 0;
+    if (write_all(fd, &h, sizeof h))
+        return 1;
+    for (int k = 0; k < h.nfields; k++) {
+        size_t plane = (size_t)f[k].nt * (size_t)f[k].nlat * (size_t)f[k].nlon;
+        if (write_all(fd, &f[k], sizeof f[k]) ||
+            write_all(fd, f[k].time_s, (size_t)f[k].nt * sizeof *f[k].time_s) ||
+            write_all(fd, f[k].data, plane * sizeof *f[k].data))
+            return 1;
+    }
+    uint32_t end = MAGIC_END;
+    return write_all(fd, &end, sizeof end) ? 1 : 0;
+}
+
+/* malloc, with transparent huge pages asked for a large block: filling
+ * fresh memory costs one fault per 4 kB page otherwise, as much as the copy
+ * through the pipe. */
+static void *big_alloc(size_t n)
+{
+    void *p = malloc(n);
+#ifdef MADV_HUGEPAGE
+    const size_t huge = (size_t)2 << 20;
+    if (p && n >= 4 * huge) {
+        uintptr_t a = ((uintptr_t)p + huge - 1) & ~(uintptr_t)(huge - 1);
+        uintptr_t z = ((uintptr_t)p + n) & ~(uintptr_t)(huge - 1);
+        if (z > a)
+            madvise((void *)a, z - a, MADV_HUGEPAGE);
+    }
+#endif
+    return p;
+}
+
+static void free_fields(zm_field *f, int n)
+{
+    for (int k = 0; k < n; k++)
+        zm_field_free(&f[k]);
+    free(f);
+}
+
+int zm_read_guarded(int kind, const char *path, const zm_forecast_options *opt,
+                    zm_field **fields, int *nfields, zm_warnings *warn, zm_error *err)
+{
+    *fields = NULL;
+    *nfields = 0;
+    if (!guard_on)
+        return kind ? zm_read_grib(path, opt, fields, nfields, warn, err)
+                    : zm_read_netcdf(path, opt, fields, nfields, warn, err);
+    read_job j = {kind, path, opt};
+    zm_guard g;
+    int rc = zm_guard_start(&g, path, &guard_lim, read_child, &j, err);
+    if (rc != ZM_OK)
+        return rc;
+    head *h = malloc(sizeof *h);
+    if (!h) {
+        reap(&g, 1, 0, NULL);
+        return zm_error_set(err, ZM_ENOMEM, "%s: out of memory", path);
+    }
+    zm_field *out = NULL;
+    int got = 0;
+    rc = zm_guard_recv(&g, h, sizeof *h, err);
+    if (rc == ZM_OK && h->magic != MAGIC_ANSWER && h->magic != MAGIC_FAIL) {
+        g.failed = 1;
+        rc = zm_error_set(err, ZM_EDAMAGED, "%s is damaged: the reader's answer is garbled",
+                          path);
+    }
+    if (rc == ZM_OK) {
+        /* the child's warnings, as if the reader had run here */
+        for (int k = 0; k < h->warn.count && k < ZM_MAX_WARNINGS; k++) {
+            h->warn.text[k][ZM_WARNING_LEN - 1] = '\0';
+            zm_warn(warn, "%s", h->warn.text[k]);
+        }
+        if (warn)
+            warn->dropped += h->warn.dropped;
+        h->err.msg[ZM_ERROR_MSG_LEN - 1] = '\0';
+        if (h->magic == MAGIC_FAIL)
+            rc = zm_error_set(err, ZM_EDAMAGED, "%s is damaged: %s", path, h->err.msg);
+        else if (h->rc == ZM_ENOMEM && g.memory_mb > 0)
+            rc = zm_error_set(err, ZM_EDAMAGED,
+                              "%s is damaged or too large for this machine: the reader ran out "
+                              "of memory (limit %.0f MB): %s",
+                              path, g.memory_mb, h->err.msg);
+        else if (h->rc != ZM_OK) {
+            rc = h->rc;
+            if (err) {
+                err->code = h->rc;
+                memcpy(err->msg, h->err.msg, sizeof err->msg);
+            }
+        }
+    }
+    if (rc == ZM_OK && h->nfields > 0) {
+        out = calloc((size_t)h->nfields, sizeof *out);
+        if (!out)
+            rc = zm_error_set(err, ZM_ENOMEM, "%s: out of memory", path);
+    }
+    for (int k = 0; rc == ZM_OK && k < h->nfields; k++) {
+        zm_field *f = &out[k];
+        rc = zm_guard_recv(&g, f, sizeof *f, err);
+        f->time_s = NULL;
+        f->data = NULL;
+        if (rc != ZM_OK)
+            break;
+        got = k + 1;
+        if (f->nt < 0 || f->nlat < 0 || f->nlon < 0) {
+            g.failed = 1;
+            rc = zm_error_set(err, ZM_EDAMAGED, "%s is damaged: the reader's answer is garbled",
+                              path);
+            break;
+        }
+        size_t plane = (size_t)f->nt * (size_t)f->nlat * (size_t)f->nlon;
+        f->time_s = malloc(((size_t)f->nt + 1) * sizeof *f->time_s);
+        f->data = big_alloc((plane + 1) * sizeof *f->data);
+        if (!f->time_s || !f->data) {
+            rc = zm_error_set(err, ZM_ENOMEM, "%s: out of memory", path);
+            break;
+        }
+        rc = zm_guard_recv(&g, f->time_s, (size_t)f->nt * sizeof *f->time_s, err);
+        if (rc == ZM_OK)
+            rc = zm_guard_recv(&g, f->data, plane * sizeof *f->data, err);
+    }
+    uint32_t end = 0;
+    if (rc == ZM_OK && h->magic == MAGIC_ANSWER && h->rc == ZM_OK) {
+        rc = zm_guard_recv(&g, &end, sizeof end, err);
+        if (rc == ZM_OK && end != MAGIC_END) {
+            g.failed = 1;
+            rc = zm_error_set(err, ZM_EDAMAGED, "%s is damaged: the reader's answer is garbled",
+                              path);
+        }
+    }
+    free(h);
+    if (rc != ZM_OK) {
+        /* the reader's own error (the child is ending), or ours: close our
+         * end first so that a child still writing stops */
+        if (g.fd >= 0) {
+            close(g.fd);
+            g.fd = -1;
+        }
+        zm_guard_end(&g, NULL);
+        free_fields(out, got);
+        return rc;
+    }
+    if ((rc = zm_guard_end(&g, err)) != ZM_OK) {
+        free_fields(out, got);
+        return rc;
+    }
+    *fields = out;
+    *nfields = got;
+    return ZM_OK;
+}

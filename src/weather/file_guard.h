@@ -1,0 +1,76 @@
+/* Guarded reading of untrusted forecast files (not installed; not API).
+ *
+ * The libraries underneath (ecCodes, netCDF-C, HDF5) can crash, loop or
+ * exhaust memory on a damaged file. zm_read_guarded therefore runs the
+ * reader (zm_read_netcdf or zm_read_grib) in a child process, forked from a
+ * fresh thread, with a time limit (the parent kills it past the limit) and
+ * a memory limit (RLIMIT_AS; not under AddressSanitizer, which reserves
+ * terabytes of address space), and receives the fields, warnings and error
+ * through a pipe. The parent never calls the libraries on the file. A child
+ * that dies by a signal, exits without sending a complete answer, passes
+ * its time or memory limit, or fails an ecCodes assertion gives ZM_EDAMAGED
+ * with "FILE is damaged: the reader crashed (signal 11, Segmentation
+ * fault)" / "hung (no answer within T s)" / "ran out of memory (limit M MB)".
+ *
+ * Contract:
+ * - POSIX only (fork, pipe, poll, waitpid, setrlimit); no printing.
+ * - The child is forked from a thread created for the purpose, so that an
+ *   OpenMP pool of the calling thread does not hang the child's OpenMP
+ *   (libgomp is not fork-safe in the thread that owns a pool). The child
+ *   ends with _exit: no atexit handlers, stdio flushes or leak checks run.
+ * - Do not call it while other threads of the process use netCDF, HDF5 or
+ *   ecCodes (a lock held at fork time would stay held in the child).
+ * - Cost: one fork and a copy of the fields through a pipe (about 1 ms plus
+ *   the fields' size at memory speed).
+ * SPDX-License-Identifier: MIT */
+#ifndef ZERMELO_FILE_GUARD_H
+#define ZERMELO_FILE_GUARD_H
+
+#include <stddef.h>
+
+#include "zermelo/forecast.h"
+
+/* Limits of a guarded run. timeout_s <= 0: 60 s plus 0.1 s per MB of the
+ * file; memory_mb <= 0: three quarters of the machine's memory (added to
+ * the address space the process already has). */
+typedef struct zm_guard_limits {
+    double timeout_s;
+    double memory_mb;
+} zm_guard_limits;
+
+/* The reader of kind (1: GRIB, 0: netCDF; zm_forecast_sniff) on path, as
+ * zm_read_grib / zm_read_netcdf, but in a guarded child (see above). With
+ * guarding off (zm_forecast_set_guard), the reader runs in this process. */
+int zm_read_guarded(int kind, const char *path, const zm_forecast_options *opt,
+                    zm_field **fields, int *nfields, zm_warnings *warn, zm_error *err);
+
+/* The guard itself, for any function: fn(arg, fd) runs in the child and
+ * writes its answer to fd; the parent reads it with zm_guard_recv and ends
+ * with zm_guard_end, which reports how the child ended. */
+typedef struct zm_guard {
+    int pid, fd;
+    double deadline; /* monotonic seconds */
+    double timeout_s, memory_mb;
+    const char *path;
+    int failed; /* ZM_EDAMAGED already reported */
+} zm_guard;
+
+int zm_guard_start(zm_guard *g, const char *path, const zm_guard_limits *lim,
+                   int (*fn)(void *arg, int fd), void *arg, zm_error *err);
+/* Exactly n bytes of the child's answer, ZM_OK; or, when the child dies,
+ * hangs or stops short, ZM_EDAMAGED with the message (the child is then
+ * killed and reaped). */
+int zm_guard_recv(zm_guard *g, void *buf, size_t n, zm_error *err);
+/* Reaps the child: ZM_OK if it exited with status 0 after its answer, else
+ * ZM_EDAMAGED with the message (unless already reported). */
+int zm_guard_end(zm_guard *g, zm_error *err);
+
+/* In a guarded child: sends "the reader failed an internal check: msg" as
+ * the answer and ends the child (ecCodes' assertion handler). Outside a
+ * child: returns 0 and does nothing. */
+int zm_guard_child_fail(const char *msg);
+
+/* The limits and the switch of zm_read_guarded (zm_forecast_set_guard). */
+void zm_guard_get(int *enabled, zm_guard_limits *lim);
+
+#endif
