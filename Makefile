@@ -142,3 +142,70 @@ clean:
 	rm -rf $(BUILD) $(BUILD)-san
 
 -include $(DEPS)
+
+# ---- fuzzing (fuzz/README.md) ----------------------------------------------
+# libFuzzer harnesses of every parser of outside input, built with clang
+# (ASan + UBSan) in $(FUZZ_BUILD); `make fuzz` runs each for FUZZ_SECONDS on
+# seeds from tests/fixtures, ecCodes' samples and, when present,
+# ../shared/data (linked at run time, never copied into the repository);
+# crashers land in $(FUZZ_BUILD)/crashes/. `make fuzz-smoke`: 5 s each (CI).
+FUZZ_CC      ?= clang
+FUZZ_SECONDS ?= 20
+FUZZ_BUILD   ?= build-fuzz
+FUZZ_TARGETS := grib netcdf ship track rao vars time
+FUZZ_SAN     := -fsanitize=address,undefined -fno-sanitize-recover=undefined -fno-omit-frame-pointer
+FUZZ_CFLAGS  := -std=c11 -D_DEFAULT_SOURCE -O1 -g -fopenmp -Iinclude $(PKG_CFLAGS) $(FUZZ_SAN) \
+                -fsanitize=fuzzer-no-link -DZM_PHYSICS_HASH='"fuzz"'
+FUZZ_LIB_OBJ := $(LIB_SRC:%.c=$(FUZZ_BUILD)/obj/%.o)
+FUZZ_CLI_OBJ := $(filter-out $(FUZZ_BUILD)/obj/src/cli/main.o,$(CLI_SRC:%.c=$(FUZZ_BUILD)/obj/%.o))
+FUZZ_BINS    := $(FUZZ_TARGETS:%=$(FUZZ_BUILD)/fuzz_%)
+SHARED_DATA  := $(wildcard ../shared/data)
+
+.PHONY: fuzz fuzz-build fuzz-smoke fuzz-seeds
+$(FUZZ_BUILD)/obj/%.o: %.c
+	@mkdir -p $(dir $@)
+	$(FUZZ_CC) $(FUZZ_CFLAGS) -MMD -MP -c $< -o $@
+
+$(FUZZ_BUILD)/libzermelo.a: $(FUZZ_LIB_OBJ)
+	rm -f $@
+	ar rcs $@ $^
+
+$(FUZZ_BUILD)/fuzz_%: fuzz/fuzz_%.c fuzz/fuzz_common.h $(FUZZ_BUILD)/libzermelo.a $(FUZZ_CLI_OBJ)
+	$(FUZZ_CC) $(FUZZ_CFLAGS) -fsanitize=fuzzer -o $@ $< $(if $(filter fuzz/fuzz_vars.c,$<),$(FUZZ_CLI_OBJ)) \
+	    $(FUZZ_BUILD)/libzermelo.a $(PKG_LIBS) -lm
+
+fuzz-build: $(FUZZ_BINS)
+
+# Seed directories of symbolic links (and netCDF files made from the CDL
+# fixtures); new inputs libFuzzer finds go to $(FUZZ_BUILD)/corpus/T.
+fuzz-seeds:
+	@rm -rf $(FUZZ_BUILD)/seeds && mkdir -p $(addprefix $(FUZZ_BUILD)/seeds/,$(FUZZ_TARGETS)) \
+	    $(addprefix $(FUZZ_BUILD)/corpus/,$(FUZZ_TARGETS)) $(FUZZ_BUILD)/crashes
+	@for f in /usr/share/eccodes/samples/regular_ll_*grib*.tmpl /usr/share/eccodes/samples/GRIB?.tmpl \
+	    $(wildcard tests/fixtures/damaged/*.grib*) $(if $(SHARED_DATA),$(wildcard ../shared/data/*.grib2 ../shared/data/*.grb)); do \
+	    case $$f in /*) ;; *) f=$(CURDIR)/$$f;; esac; test -f $$f && ln -sf $$f $(FUZZ_BUILD)/seeds/grib/; done; true
+	@for c in tests/fixtures/cdl/*.cdl; do b=$$(basename $$c .cdl); \
+	    ncgen -k classic -o $(FUZZ_BUILD)/seeds/netcdf/$$b.nc $$c 2>/dev/null; \
+	    ncgen -k nc4 -o $(FUZZ_BUILD)/seeds/netcdf/$$b.nc4 $$c 2>/dev/null; true; done
+	@for f in $(abspath $(wildcard tests/fixtures/damaged/*.nc) $(if $(SHARED_DATA),$(wildcard ../shared/data/*.nc))); do \
+	    ln -sf $$f $(FUZZ_BUILD)/seeds/netcdf/; done; true
+	@for f in ships/*.ship tests/fixtures/ships/*.ship; do ln -sf $(CURDIR)/$$f $(FUZZ_BUILD)/seeds/ship/$$(echo $$f | tr / _); done
+	@for f in tests/fixtures/tracks/*; do ln -sf $(CURDIR)/$$f $(FUZZ_BUILD)/seeds/track/; done
+	@for f in tests/fixtures/ships/*.csv $(wildcard ships/*.csv); do ln -sf $(CURDIR)/$$f $(FUZZ_BUILD)/seeds/rao/$$(echo $$f | tr / _); done
+	@printf 'hs=VHM0\nt1 = VTM01\n# comment\nwave_from=VMDR\n' > $(FUZZ_BUILD)/seeds/vars/a.vars
+	@printf '2026-01-10T12:00Z' > $(FUZZ_BUILD)/seeds/time/a
+	@printf 'hours since 1950-01-01 00:00:00\0standard' > $(FUZZ_BUILD)/seeds/time/b
+	@printf 'seconds since 2024-1-1T00:00:00Z\0proleptic_gregorian' > $(FUZZ_BUILD)/seeds/time/c
+
+# One fuzzer at a time (the machine is shared); each for FUZZ_SECONDS.
+fuzz: fuzz-build fuzz-seeds
+	@for t in $(FUZZ_TARGETS); do echo "== fuzz_$$t ($(FUZZ_SECONDS) s)"; \
+	    ASAN_OPTIONS=detect_leaks=0:allocator_may_return_null=1 UBSAN_OPTIONS=print_stacktrace=1 \
+	    ./$(FUZZ_BUILD)/fuzz_$$t -max_total_time=$(FUZZ_SECONDS) -max_len=65536 -timeout=10 \
+	    -rss_limit_mb=3072 -artifact_prefix=$(FUZZ_BUILD)/crashes/$$t- \
+	    $(FUZZ_BUILD)/corpus/$$t $(FUZZ_BUILD)/seeds/$$t > $(FUZZ_BUILD)/fuzz_$$t.log 2>&1; rc=$$?; \
+	    grep -E '^#[0-9]+ +DONE|^SUMMARY|Test unit written' $(FUZZ_BUILD)/fuzz_$$t.log; \
+	    test $$rc -eq 0 || { tail -40 $(FUZZ_BUILD)/fuzz_$$t.log; exit 1; }; done
+
+fuzz-smoke:
+	$(MAKE) --no-print-directory fuzz FUZZ_SECONDS=5

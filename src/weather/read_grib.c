@@ -305,6 +305,14 @@ static int describe(codes_handle *h, const char *path, long msgno, cand *c, zm_e
     if (g->ni < 2 || g->nj < 2)
         return zm_error_set(err, ZM_EPARSE, "%s: message %ld (%s): grid %ldx%ld is too small",
                             path, msgno, c->variable, g->ni, g->nj);
+    /* a damaged Ni or Nj (4 bytes each in GRIB2) must not overflow the
+     * field's int sizes: the counts must agree with the points coded */
+    long npoints = get_long_or(h, "numberOfDataPoints", -1);
+    if (g->ni > (1L << 24) || g->nj > (1L << 24) || (npoints >= 0 && g->ni * g->nj != npoints))
+        return zm_error_set(err, ZM_EPARSE,
+                            "%s: message %ld (%s): grid %ldx%ld disagrees with the message's %ld "
+                            "points (damaged?)",
+                            path, msgno, c->variable, g->ni, g->nj, npoints);
     if ((g->j_pos && g->lat_last <= g->lat_first) || (!g->j_pos && g->lat_last >= g->lat_first))
         return zm_error_set(err, ZM_EPARSE,
                             "%s: message %ld (%s): jScansPositively = %ld contradicts latitudes "
