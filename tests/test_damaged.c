@@ -548,6 +548,22 @@ Test(damaged, cli_exit_codes, .init = mkdir_tmp, .fini = rm_tmp, .timeout = 60)
     free(r);
 }
 
+/* A reader that does not answer in time: exit 7 and the message (the
+ * limit from ZERMELO_READER_TIMEOUT, far below what opening takes). */
+Test(damaged, cli_hung_reader_exit_7, .timeout = 60)
+{
+    char args[512];
+    snprintf(args, sizeof args, "forecast info --help >/dev/null && ZERMELO_READER_TIMEOUT=1e-9 '%s' "
+             "forecast info tests/fixtures/damaged/exit3-netcdf4-truncated.nc",
+             ZM_CLI_PATH);
+    run *r = zm(args);
+    cr_assert_eq(r->code, 7, "exit %d: %s", r->code, r->err);
+    cr_assert(strstr(r->err, "exit3-netcdf4-truncated.nc is damaged: the reader hung (no answer "
+                             "within 0 s)"),
+              "%s", r->err);
+    free(r);
+}
+
 /* Every file of tests/fixtures/damaged (crashers and hangs the fuzzers
  * found, README "Damaged files") gives a message naming it and exit 3 (a
  * check names the damage) or 7 (the reader crashed or hung), never a

@@ -20,7 +20,7 @@ Test(error, set_returns_code_and_formats)
 Test(error, strerror_knows_every_code)
 {
     const int codes[] = {ZM_OK, ZM_EINVAL, ZM_ERANGE, ZM_EIO, ZM_EPARSE, ZM_ENOMEM, ZM_ENOCONV,
-                         ZM_ENOTATTAINABLE};
+                         ZM_ENOTATTAINABLE, ZM_EDAMAGED};
     for (size_t i = 0; i < sizeof codes / sizeof codes[0]; i++)
         cr_assert_str_neq(zm_strerror(codes[i]), "unknown error");
     cr_assert_str_eq(zm_strerror(-999), "unknown error");

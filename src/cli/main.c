@@ -1,5 +1,6 @@
 /* zermelo: command-line entry point and subcommand dispatch.
  * SPDX-License-Identifier: MIT */
+#include <stdlib.h>
 #include <string.h>
 
 #include "cli.h"
@@ -30,9 +31,30 @@ static void usage(FILE *f)
             ZM_VERSION);
 }
 
+/* The guarded reader's limits from the environment (README "Damaged
+ * files"): ZERMELO_READER_TIMEOUT seconds, ZERMELO_READER_MEMORY_MB; unset,
+ * empty or not a positive number: the library's defaults. */
+static void reader_limits_from_env(void)
+{
+    double v[2] = {0, 0};
+    const char *names[2] = {"ZERMELO_READER_TIMEOUT", "ZERMELO_READER_MEMORY_MB"};
+    for (int k = 0; k < 2; k++) {
+        const char *s = getenv(names[k]);
+        char *end = NULL;
+        double x = s && *s ? strtod(s, &end) : 0.0;
+        if (s && *s && end && *end == '\0' && x > 0)
+            v[k] = x;
+        else if (s && *s)
+            fprintf(stderr, "zermelo: warning: %s='%s' is not a positive number; ignored\n",
+                    names[k], s);
+    }
+    zm_forecast_set_guard(1, v[0], v[1]);
+}
+
 int main(int argc, char **argv)
 {
     zm_init();
+    reader_limits_from_env();
     if (argc < 2) {
         usage(stderr);
         return EXIT_USAGE;
