@@ -197,15 +197,24 @@ fuzz-seeds:
 	@printf 'hours since 1950-01-01 00:00:00\0standard' > $(FUZZ_BUILD)/seeds/time/b
 	@printf 'seconds since 2024-1-1T00:00:00Z\0proleptic_gregorian' > $(FUZZ_BUILD)/seeds/time/c
 
-# One fuzzer at a time (the machine is shared); each for FUZZ_SECONDS.
+# One fuzzer at a time (the machine is shared); each for FUZZ_SECONDS, going
+# on past a crash (-fork=1 -ignore_crashes=1: the readers' libraries have
+# their own); every crasher is listed at the end and fails the target.
 fuzz: fuzz-build fuzz-seeds
+	@rm -f $(FUZZ_BUILD)/crashes/*
 	@for t in $(FUZZ_TARGETS); do echo "== fuzz_$$t ($(FUZZ_SECONDS) s)"; \
 	    ASAN_OPTIONS=detect_leaks=0:allocator_may_return_null=1 UBSAN_OPTIONS=print_stacktrace=1 \
-	    ./$(FUZZ_BUILD)/fuzz_$$t -max_total_time=$(FUZZ_SECONDS) -max_len=65536 -timeout=10 \
-	    -rss_limit_mb=3072 -artifact_prefix=$(FUZZ_BUILD)/crashes/$$t- \
-	    $(FUZZ_BUILD)/corpus/$$t $(FUZZ_BUILD)/seeds/$$t > $(FUZZ_BUILD)/fuzz_$$t.log 2>&1; rc=$$?; \
-	    grep -E '^#[0-9]+ +DONE|^SUMMARY|Test unit written' $(FUZZ_BUILD)/fuzz_$$t.log; \
-	    test $$rc -eq 0 || { tail -40 $(FUZZ_BUILD)/fuzz_$$t.log; exit 1; }; done
+	    ./$(FUZZ_BUILD)/fuzz_$$t -fork=1 -ignore_crashes=1 -ignore_timeouts=1 -ignore_ooms=1 \
+	    -max_total_time=$(FUZZ_SECONDS) -max_len=65536 -timeout=10 -rss_limit_mb=3072 \
+	    -artifact_prefix=$(FUZZ_BUILD)/crashes/$$t- \
+	    $(FUZZ_BUILD)/corpus/$$t $(FUZZ_BUILD)/seeds/$$t > $(FUZZ_BUILD)/fuzz_$$t.log 2>&1; \
+	    grep -E '^#[0-9]+: cov' $(FUZZ_BUILD)/fuzz_$$t.log | tail -1; \
+	    grep -E '^SUMMARY' $(FUZZ_BUILD)/fuzz_$$t.log | sort | uniq -c; done
+	@new=0; for c in $(FUZZ_BUILD)/crashes/*; do test -f "$$c" || continue; known=; \
+	    for k in tests/fixtures/damaged/*; do cmp -s "$$c" "$$k" && known=$$k; done; \
+	    if [ -n "$$known" ]; then echo "known (regression test $$known): $$c"; \
+	    else echo "NEW crasher: $$c (logs in $(FUZZ_BUILD)/fuzz_*.log)"; new=1; fi; done; \
+	    if [ $$new = 0 ]; then echo "no new crashers"; else exit 1; fi
 
 fuzz-smoke:
 	$(MAKE) --no-print-directory fuzz FUZZ_SECONDS=5

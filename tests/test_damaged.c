@@ -353,7 +353,7 @@ static int child_fails_check(void *arg, int fd)
     return 1; /* not reached in a guarded child */
 }
 
-static int child_allocates(void *arg, int fd)
+static __attribute__((unused)) int child_allocates(void *arg, int fd)
 {
     size_t mb = *(const size_t *)arg;
     char *p = malloc(mb << 20);
@@ -567,7 +567,9 @@ Test(damaged, cli_hung_reader_exit_7, .timeout = 60)
 /* Every file of tests/fixtures/damaged (crashers and hangs the fuzzers
  * found, README "Damaged files") gives a message naming it and exit 3 (a
  * check names the damage) or 7 (the reader crashed or hung), never a
- * crash: the name's prefix says which ("exit3-", "exit7-"). */
+ * crash: the name's prefix says which ("exit3-", "exit7-"; "exit37-": a
+ * library's invalid free that AddressSanitizer reports as a crash, 7, and
+ * a plain build may survive, 3). */
 Test(damaged, fixtures_from_fuzzing, .timeout = 120)
 {
     DIR *d = opendir(DAMAGED_DIR);
@@ -575,15 +577,20 @@ Test(damaged, fixtures_from_fuzzing, .timeout = 120)
     struct dirent *de;
     int n = 0;
     while ((de = readdir(d)) != NULL) {
-        int want = strncmp(de->d_name, "exit3-", 6) == 0   ? 3
-                   : strncmp(de->d_name, "exit7-", 6) == 0 ? 7
-                                                           : -1;
+        int want = strncmp(de->d_name, "exit3-", 6) == 0    ? 3
+                   : strncmp(de->d_name, "exit7-", 6) == 0  ? 7
+                   : strncmp(de->d_name, "exit37-", 7) == 0 ? 37
+                                                            : -1;
         if (want < 0)
             continue;
         char args[512];
         snprintf(args, sizeof args, "forecast info tests/fixtures/damaged/%s", de->d_name);
         run *r = zm(args);
-        cr_assert_eq(r->code, want, "%s: exit %d: %s", de->d_name, r->code, r->err);
+        if (want == 37) /* a library's memory error: 3 plain, 7 where it faults */
+            cr_assert(r->code == 3 || r->code == 7, "%s: exit %d: %s", de->d_name, r->code,
+                      r->err);
+        else
+            cr_assert_eq(r->code, want, "%s: exit %d: %s", de->d_name, r->code, r->err);
         cr_assert(strstr(r->err, de->d_name), "%s: %s", de->d_name, r->err);
         if (want == 7)
             cr_assert(strstr(r->err, "is damaged: the reader"), "%s: %s", de->d_name, r->err);
