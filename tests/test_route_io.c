@@ -313,25 +313,31 @@ Test(route_io, csv_rows_read_back)
     zm_error err;
     char *s = capture(zm_route_write_csv, &v, &rc, &err);
     cr_assert_eq(rc, ZM_OK, "%s", err.msg);
-    const char *header = "time,lat,lon,heading_deg,cog_deg,stw_kn,sog_kn,rpm,power_kw,fuel_kg,"
-                         "hs_m,t1_s,wave_from_deg,wind_mps,wind_from_deg,current_east_mps,"
-                         "current_north_mps,safety,safety_detail,reduced_because\n";
+    const char *header = "time,wait_h,lat,lon,heading_deg,cog_deg,stw_kn,sog_kn,rpm,power_kw,"
+                         "fuel_kg,wait_fuel_kg,hs_m,t1_s,wave_from_deg,wind_mps,wind_from_deg,"
+                         "current_east_mps,current_north_mps,safety,safety_detail,"
+                         "reduced_because\n";
     cr_assert(strncmp(s, header, strlen(header)) == 0, "header: %.300s", s);
     cr_assert_eq(count(s, "\n"), 6, "header + one row per leg + the arrival");
     const char *row = s + strlen(header);
+    /* the time is when the ship is at the leg's start: at waypoint 4 it
+     * arrives at 06:00 and waits 2 h (the gap after leg 3) */
     static const char *const times[4] = {"2026-01-14T00:00:00Z", "2026-01-14T10:00:00Z",
-                                         "2026-01-14T22:00:00Z", "2026-01-15T08:00:00Z"};
+                                         "2026-01-14T22:00:00Z", "2026-01-15T06:00:00Z"};
     for (int i = 0; i < 4; i++) {
         char t[32], safety[16];
-        double x[16];
+        double x[16], wait_h, wait_fuel;
         int used = 0;
         int got = sscanf(row,
                          "%31[^,],%lf,%lf,%lf,%lf,%lf,%lf,%lf,%lf,%lf,%lf,%lf,%lf,%lf,%lf,%lf,%lf,"
-                         "%15[^,],%n",
-                         t, &x[0], &x[1], &x[2], &x[3], &x[4], &x[5], &x[6], &x[7], &x[8], &x[9],
-                         &x[10], &x[11], &x[12], &x[13], &x[14], &x[15], safety, &used);
-        cr_assert_eq(got, 18, "row %d: %.200s", i + 1, row);
+                         "%lf,%lf,%15[^,],%n",
+                         t, &wait_h, &x[0], &x[1], &x[2], &x[3], &x[4], &x[5], &x[6], &x[7], &x[8],
+                         &wait_fuel, &x[9], &x[10], &x[11], &x[12], &x[13], &x[14], &x[15], safety,
+                         &used);
+        cr_assert_eq(got, 20, "row %d: %.200s", i + 1, row);
         cr_assert_str_eq(t, times[i]);
+        assert_printed(wait_h, i == 3 ? 2.0 : 0.0, 5e-5);
+        assert_printed(wait_fuel, 0.0, 5e-4);
         assert_printed(x[0], wp_lat[i], 5e-8);
         assert_printed(x[1], wp_lon[i], 5e-8); /* already in [-180, 180) */
         double hd = fmod(heading[i] * 180 / M_PI, 360);
@@ -367,7 +373,7 @@ Test(route_io, csv_rows_read_back)
     }
     /* the arrival: its time and position, the leg fields empty */
     char arr[160];
-    snprintf(arr, sizeof arr, "%s,%.7f,%.7f,,,,,,,,,,,,,,,arrival,,\n", "2026-01-15T17:30:00Z",
+    snprintf(arr, sizeof arr, "%s,,%.7f,%.7f,,,,,,,,,,,,,,,,arrival,,\n", "2026-01-15T17:30:00Z",
              wp_lat[4], zm_route_lon_deg(wp_lon[4], 7));
     cr_assert_str_eq(row, arr);
     free(s);
@@ -407,8 +413,9 @@ Test(route_io, geojson_split_at_antimeridian)
     p = find_coord(p, "]], [[-180.0000000, ", lat_w, sizeof lat_w);
     cr_assert_str_eq(lat_e, lat_w, "both parts end at the same latitude");
     cr_assert_str_eq(lat_e, "41.5000000");
+    /* waypoint 4 twice: arriving, and leaving after the 2 h wait */
     cr_assert(strstr(p, ", [-175.0000000, 42.0000000], [-170.0000000, 42.5000000], "
-                        "[-165.0000000, 43.0000000]]]}"),
+                        "[-170.0000000, 42.5000000], [-165.0000000, 43.0000000]]]}"),
               "second part: %.300s", p);
     /* coordTimes aligned with the two parts, the crossing interpolated. */
     cr_assert(strstr(s, "\"coordTimes\": [[\"2026-01-14T00:00:00Z\", \"2026-01-14T10:00:00Z\", "
@@ -426,7 +433,13 @@ Test(route_io, geojson_split_at_antimeridian)
     cr_assert(strstr(s, "\"waypoint\": 3, \"time\": \"2026-01-14T22:00:00Z\", \"eta\": "
                         "\"2026-01-14T22:00:00Z\", \"heading_deg\": 96.2"));
     cr_assert(strstr(s, "\"waypoint\": 4, \"time\": \"2026-01-15T08:00:00Z\", \"eta\": "
-                        "\"2026-01-15T06:00:00Z\""), "the 2 h wait shows");
+                        "\"2026-01-15T06:00:00Z\", \"wait_h\": 2.0000, \"wait_fuel_kg\": 0.000"),
+              "the 2 h wait shows");
+    cr_assert(strstr(s, "\"2026-01-15T06:00:00Z\", \"2026-01-15T08:00:00Z\", "
+                        "\"2026-01-15T17:30:00Z\"]]"),
+              "coordTimes: %.2000s", s);
+    cr_assert(strstr(s, "\"duration_h\": 41.5000, \"wait_h\": 2.0000, "
+                        "\"wait_at_departure_h\": 0.0000"));
     cr_assert(strstr(s, "[-165.0000000, 43.0000000]}, \"properties\": {\"waypoint\": 5, "
                         "\"time\": \"2026-01-15T17:30:00Z\", \"eta\": \"2026-01-15T17:30:00Z\"}}"));
     cr_assert(strstr(s, "\"safety_detail\": \"slamming 0.031/h, limit 0.03\""));
@@ -571,6 +584,86 @@ Test(route_io, rtz_valid_against_schema, .init = make_tmpdir, .fini = remove_tmp
     write_text(bad, s);
     free(s);
     cr_assert_neq(xmllint("--schema '" RTZ_XSD "'", bad), 0, "schema accepted lon = 180");
+    zm_voyage_free(&v);
+}
+
+/* ----------------------------------------------------------------- waits */
+
+/* The ship waits 1.5 h at the departure (weather), burning 600 kg idle of
+ * leg 1's 15234.5 kg: the voyage keeps the requested departure T0 - 1.5 h,
+ * its duration counts the wait (41.5 + 1.5 = 43 h), and every file says
+ * so: the CSV's first row at T0 - 1.5 h with wait_h 1.5 and the fuel split
+ * (14634.5 kg sailing, 600 kg waiting), GeoJSON's departure and its first
+ * position twice in coordTimes, GPX's first <time> and its etd, RTZ's first
+ * waypoint eta, etd and stay with the "stay" extension [CALC]. */
+Test(route_io, wait_at_departure_in_every_file, .init = make_tmpdir, .fini = remove_tmpdir)
+{
+    zm_voyage v = make_voyage();
+    v.legs[0].wait_s = 5400;
+    v.legs[0].wait_fuel_kg = 600;
+    zm_voyage_totals(&v, CF_HFO);
+    cr_assert_eq(v.t_depart_s, T0 - 5400);
+    cr_assert_eq(v.t_arrive_s - v.t_depart_s, 43 * 3600.0);
+    double dep, way, wfuel;
+    zm_voyage_waits(&v, &dep, &way, &wfuel);
+    cr_assert(dep == 5400 && way == 7200 && wfuel == 600, "%g %g %g", dep, way, wfuel);
+    int rc;
+    zm_error err;
+    char *s = capture(zm_route_write_csv, &v, &rc, &err);
+    cr_assert_eq(rc, ZM_OK, "%s", err.msg);
+    const char *row = strchr(s, '\n') + 1;
+    cr_assert(strncmp(row, "2026-01-13T22:30:00Z,1.5000,40.0000000,170.0000000,", 51) == 0,
+              "%.200s", row);
+    cr_assert(strstr(row, ",14634.500,600.000,2.35,"), "%.300s", row);
+    free(s);
+    s = capture(zm_route_write_geojson, &v, &rc, &err);
+    cr_assert_eq(rc, ZM_OK, "%s", err.msg);
+    cr_assert(strstr(s, "\"departure\": \"2026-01-13T22:30:00Z\""), "%.1500s", s);
+    cr_assert(strstr(s, "\"duration_h\": 43.0000, \"wait_h\": 3.5000, "
+                        "\"wait_at_departure_h\": 1.5000, \"fuel_t\": 59.5450, "
+                        "\"wait_fuel_t\": 0.6000"),
+              "%.1500s", s);
+    cr_assert(strstr(s, "[[[170.0000000, 40.0000000], [170.0000000, 40.0000000], [175.0000000"));
+    cr_assert(strstr(s, "\"coordTimes\": [[\"2026-01-13T22:30:00Z\", \"2026-01-14T00:00:00Z\", "
+                        "\"2026-01-14T10:00:00Z\""));
+    cr_assert(strstr(s, "\"waypoint\": 1, \"time\": \"2026-01-14T00:00:00Z\", \"wait_h\": "
+                        "1.5000, \"wait_fuel_kg\": 600.000, "));
+    cr_assert(strstr(s, "\"fuel_kg\": 14634.500"));
+    free(s);
+    s = capture(zm_route_write_gpx, &v, &rc, &err);
+    cr_assert_eq(rc, ZM_OK, "%s", err.msg);
+    cr_assert(strstr(s, "<opencpn:planned_departure>2026-01-13T22:30:00Z<"), "%s", s);
+    cr_assert(strstr(s, "<time>2026-01-13T22:30:00Z</time>\n      <name>Departure</name>\n"
+                        "      <extensions>\n        <opencpn:rte_properties "
+                        "etd=\"2026-01-14T00:00:00Z\"/>"),
+              "%s", s);
+    free(s);
+    char path[128];
+    snprintf(path, sizeof path, "%s/wait.rtz", tmpdir);
+    cr_assert_eq(zm_write_route(&v, path, ZM_ROUTE_RTZ, &err), ZM_OK, "%s", err.msg);
+    s = read_text(path);
+    cr_assert(strstr(s, "<scheduleElement waypointId=\"1\" eta=\"2026-01-13T22:30:00Z\" "
+                        "etd=\"2026-01-14T00:00:00Z\" stay=\"PT5400S\">\n          <extensions>\n"
+                        "            <extension manufacturer=\"Zermelo\" name=\"stay\" "
+                        "version=\"1\" wait_h=\"1.5000\" fuel_t=\"0.6000\"/>"),
+              "%s", s);
+    cr_assert(strstr(s, "duration_h=\"43.0000\""));
+    cr_assert(strstr(s, "waypointId=\"2\" eta=\"2026-01-14T10:00:00Z\""));
+    cr_assert(strstr(s, "fuel=\"14.63"), "leg 1's sailing fuel on waypoint 2");
+    free(s);
+    if (have_xmllint() && access(RTZ_XSD, R_OK) == 0)
+        cr_assert_eq(xmllint("--schema '" RTZ_XSD "'", path), 0,
+                     "%s does not validate against RTZ 1.2", path);
+    else
+        cr_log_warn("xmllint or " RTZ_XSD " absent: RTZ schema validation skipped");
+    /* the checks: a wait is not negative, its fuel not more than the leg's */
+    v.legs[0].wait_s = -1;
+    cr_assert_eq(zm_route_check(&v, &err), ZM_ERANGE);
+    cr_assert(strstr(err.msg, "leg 1 of 4: wait_s must not be negative"), "%s", err.msg);
+    v.legs[0].wait_s = 5400;
+    v.legs[0].wait_fuel_kg = 20000;
+    cr_assert_eq(zm_route_check(&v, &err), ZM_ERANGE);
+    cr_assert(strstr(err.msg, "leg 1 of 4: wait_fuel_kg 20000 is more than"), "%s", err.msg);
     zm_voyage_free(&v);
 }
 

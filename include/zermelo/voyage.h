@@ -22,7 +22,10 @@ typedef enum zm_leg_safety {
 typedef struct zm_leg {
     double t_start_s, t_end_s;            /* UTC seconds since 1970 */
     double wait_s;                        /* waited at the start before t_start_s (weather;
-                                             its idle fuel is in fuel_kg) */
+                                             its idle fuel is in fuel_kg); on the first leg
+                                             the wait at the departure, which the voyage's
+                                             t_depart_s keeps (zm_voyage_totals) */
+    double wait_fuel_kg;                  /* of fuel_kg, burnt waiting (idle) */
     double lat_start_deg, lon_start_deg;  /* waypoint at the start of the leg */
     double lat_end_deg, lon_end_deg;
     double distance_m;                    /* along the geodesic */
@@ -52,8 +55,23 @@ typedef struct zm_voyage {
 } zm_voyage;
 
 /* Recomputes the totals (distance, times, fuel, CO2 with co2_per_fuel,
- * maxima) from the legs. */
+ * maxima) from the legs. The departure is the requested one: the first
+ * leg's start less its wait (legs[0].wait_s), so that the duration
+ * t_arrive_s - t_depart_s counts every wait. */
 void zm_voyage_totals(zm_voyage *v, double co2_per_fuel);
+
+/* The wait before leg i (0-based) at its start: legs[0].wait_s for the
+ * first, the gap after the previous leg for the others (>= 0). */
+double zm_voyage_wait_s(const zm_voyage *v, int i);
+
+/* When the ship is at the start of leg i: the departure (i = 0) or the
+ * arrival there, before any wait (legs[i].t_start_s - zm_voyage_wait_s). */
+double zm_voyage_at_s(const zm_voyage *v, int i);
+
+/* All the waits of the voyage (h: hours at the departure and on the way,
+ * fuel: their idle fuel); either pointer may be NULL. */
+void zm_voyage_waits(const zm_voyage *v, double *at_departure_s, double *on_the_way_s,
+                     double *fuel_kg);
 
 /* Frees the legs (not the struct); v may be NULL. */
 void zm_voyage_free(zm_voyage *v);

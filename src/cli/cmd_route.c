@@ -38,6 +38,11 @@ static void json_voyage(json_w *j, const char *key, const zm_voyage *v, int with
     json_str(j, "name", v->name);
     json_num(j, "distance_nm", v->distance_m / NM_M, 2);
     json_num(j, "duration_h", (v->t_arrive_s - v->t_depart_s) / 3600, 3);
+    double wait_dep_s, wait_way_s, wait_fuel_kg;
+    zm_voyage_waits(v, &wait_dep_s, &wait_way_s, &wait_fuel_kg);
+    json_num(j, "wait_h", (wait_dep_s + wait_way_s) / 3600, 3);
+    json_num(j, "wait_at_departure_h", wait_dep_s / 3600, 3);
+    json_num(j, "wait_fuel_t", wait_fuel_kg / 1000, 3);
     json_str(j, "departure", a);
     json_str(j, "arrival", b);
     json_num(j, "fuel_t", v->fuel_kg / 1000, 3);
@@ -79,9 +84,17 @@ static void print_voyage(const zm_voyage *v)
     iso_time_format(v->t_depart_s, a, sizeof a);
     iso_time_format(v->t_arrive_s, b, sizeof b);
     printf("%-14s %8.1f nm %8.2f h  %s -> %s  fuel %7.2f t  CO2 %7.2f t  max Hs %5.2f m  "
-           "max wind %5.1f m/s\n",
+           "max wind %5.1f m/s",
            v->name, v->distance_m / NM_M, (v->t_arrive_s - v->t_depart_s) / 3600, a, b,
            v->fuel_kg / 1000, v->co2_kg / 1000, v->max_hs_m, v->max_wind_mps);
+    /* the duration counts the waits; say where they are */
+    double wait_dep_s, wait_way_s;
+    zm_voyage_waits(v, &wait_dep_s, &wait_way_s, NULL);
+    if (wait_dep_s > 0)
+        printf("  waits %.1f h at departure", wait_dep_s / 3600);
+    if (wait_way_s > 0)
+        printf("%s %.1f h on the way", wait_dep_s > 0 ? ", and" : "  waits", wait_way_s / 3600);
+    putchar('\n');
 }
 
 /* A baseline through the waypoints: at the setting (eta <= 0), or at the

@@ -68,15 +68,19 @@ static void cross(track *tr, double lon_edge, double lat, double t)
 static int build_track(const zm_voyage *v, track *tr, zm_error *err)
 {
     int n = v->nlegs;
-    tr->p = malloc(sizeof *tr->p * (size_t)(3 * (n + 1)));
+    /* per leg at most: a wait's second point, two at each crossing, the end */
+    tr->p = malloc(sizeof *tr->p * (size_t)(4 * (n + 1)));
     if (!tr->p)
         return zm_error_set(err, ZM_ENOMEM, "out of memory for the GeoJSON track");
     tr->n = tr->nparts = tr->part_start = 0;
     double u = zm_route_lon_deg(v->legs[0].lon_start_deg, LON_DEC); /* unrolled */
     int s = 0;                                                       /* sheet */
-    add(tr, u, v->legs[0].lat_start_deg, v->legs[0].t_start_s);
+    add(tr, u, v->legs[0].lat_start_deg, zm_voyage_at_s(v, 0));
     for (int i = 0; i < n; i++) {
         const zm_leg *l = &v->legs[i];
+        /* a wait: the same position again, when the ship leaves */
+        if (zm_voyage_wait_s(v, i) > 0)
+            add(tr, tr->p[tr->n - 1].lon, tr->p[tr->n - 1].lat, l->t_start_s);
         double a = u, lat_a = tr->p[tr->n - 1].lat;
         double d = zm_route_lon_deg(l->lon_end_deg, LON_DEC) - zm_route_lon_deg(a, LON_DEC);
         if (d >= 180)
@@ -159,7 +163,8 @@ static void put_leg(FILE *f, const zm_leg *l)
             "\"current_east_mps\": %.3f, \"current_north_mps\": %.3f, \"safety\": \"%s\", "
             "\"safety_detail\": ",
             zm_route_dir_deg(l->heading_rad, 1), zm_route_dir_deg(l->cog_rad, 1), l->stw_mps / KNOT,
-            l->sog_mps / KNOT, l->prop_rev_s * 60.0, l->power_w / 1e3, l->fuel_kg, l->hs_m, l->t1_s,
+            l->sog_mps / KNOT, l->prop_rev_s * 60.0, l->power_w / 1e3, l->fuel_kg - l->wait_fuel_kg,
+            l->hs_m, l->t1_s,
             zm_route_dir_deg(l->wave_from_rad, 1), l->wind_speed_mps,
             zm_route_dir_deg(l->wind_from_rad, 1), l->current_east_mps, l->current_north_mps,
             safety[l->safety]);
@@ -185,11 +190,15 @@ static int write_all(FILE *f, const zm_voyage *v, const track *tr, zm_error *err
     fputs(", \"arrival\": ", f);
     if ((rc = put_time(f, v->t_arrive_s, err)) != ZM_OK)
         return zm_error_prefix(err, "arrival: ");
+    double wait_dep_s, wait_way_s, wait_fuel_kg;
+    zm_voyage_waits(v, &wait_dep_s, &wait_way_s, &wait_fuel_kg);
     fprintf(f,
-            ", \"distance_nm\": %.3f, \"duration_h\": %.4f, \"fuel_t\": %.4f, \"co2_t\": %.4f, "
-            "\"max_hs_m\": %.2f, \"max_wind_mps\": %.2f, \"warnings\": [",
-            v->distance_m / NMILE, (v->t_arrive_s - v->t_depart_s) / 3600.0, v->fuel_kg / 1e3,
-            v->co2_kg / 1e3, v->max_hs_m, v->max_wind_mps);
+            ", \"distance_nm\": %.3f, \"duration_h\": %.4f, \"wait_h\": %.4f, "
+            "\"wait_at_departure_h\": %.4f, \"fuel_t\": %.4f, \"wait_fuel_t\": %.4f, "
+            "\"co2_t\": %.4f, \"max_hs_m\": %.2f, \"max_wind_mps\": %.2f, \"warnings\": [",
+            v->distance_m / NMILE, (v->t_arrive_s - v->t_depart_s) / 3600.0,
+            (wait_dep_s + wait_way_s) / 3600, wait_dep_s / 3600, v->fuel_kg / 1e3,
+            wait_fuel_kg / 1e3, v->co2_kg / 1e3, v->max_hs_m, v->max_wind_mps);
     int nw = v->warnings.count < ZM_MAX_WARNINGS ? v->warnings.count : ZM_MAX_WARNINGS;
     for (int w = 0; w < nw; w++) {
         if (w)
@@ -216,6 +225,10 @@ static int write_all(FILE *f, const zm_voyage *v, const track *tr, zm_error *err
             if ((rc = put_time(f, in->t_end_s, err)) != ZM_OK)
                 return zm_error_prefix(err, "waypoint %d: ", k + 1);
         }
+        double wait_s = out ? zm_voyage_wait_s(v, k) : 0;
+        if (wait_s > 0)
+            fprintf(f, ", \"wait_h\": %.4f, \"wait_fuel_kg\": %.3f", wait_s / 3600,
+                    out->wait_fuel_kg);
         if (out)
             put_leg(f, out);
         fputs("}}", f);

@@ -62,7 +62,10 @@ int zm_route_write_gpx(FILE *f, const zm_voyage *v, zm_error *err)
         const zm_leg *in = k > 1 ? &v->legs[k - 2] : NULL;
         double lat = out ? out->lat_start_deg : in->lat_end_deg;
         double lon = out ? out->lon_start_deg : in->lon_end_deg;
-        if ((rc = zm_route_time_utc(out ? out->t_start_s : in->t_end_s, t, err)) != ZM_OK)
+        /* <time>: when the ship is at the point (the requested departure,
+         * an arrival); etd when it leaves, later where it waits */
+        if ((rc = zm_route_time_utc(out ? zm_voyage_at_s(v, k - 1) : in->t_end_s, t, err)) !=
+            ZM_OK)
             return zm_error_prefix(err, "waypoint %d: ", k);
         waypoint_name(name, sizeof name, k, n + 1);
         fprintf(f, "    <rtept lat=\"%.7f\" lon=\"%.7f\">\n      <time>%s</time>\n", lat,

@@ -32,16 +32,23 @@ static void waypoint_name(char *buf, size_t n, int k, int last)
         snprintf(buf, n, "WP %d", k);
 }
 
-/* The schedule element of waypoint k: times, and the leg arriving there
- * (as the leg on waypoint N describes the leg to N in RTZ). */
-static int put_schedule_element(FILE *f, int k, const zm_leg *in, const zm_leg *out,
-                                zm_error *err)
+/* The schedule element of waypoint k: times (eta the arrival, or at the
+ * first waypoint the requested departure when the ship waits there; etd
+ * the departure; stay the wait between them), and the leg arriving there
+ * (as the leg on waypoint N describes the leg to N in RTZ), its fuel that
+ * of the sailing (a wait's idle fuel is in the "stay" extension of the
+ * waypoint waited at). */
+static int put_schedule_element(FILE *f, const zm_voyage *v, int k, zm_error *err)
 {
+    int n = v->nlegs;
+    const zm_leg *out = k <= n ? &v->legs[k - 1] : NULL;
+    const zm_leg *in = k > 1 ? &v->legs[k - 2] : NULL;
     char t[ZM_ROUTE_TIME_LEN];
     int rc;
+    double wait_s = out ? zm_voyage_wait_s(v, k - 1) : 0;
     fprintf(f, "        <scheduleElement waypointId=\"%d\"", k);
-    if (in) {
-        if ((rc = zm_route_time_utc(in->t_end_s, t, err)) != ZM_OK)
+    if (in || wait_s > 0) {
+        if ((rc = zm_route_time_utc(in ? in->t_end_s : v->t_depart_s, t, err)) != ZM_OK)
             return rc;
         fprintf(f, " eta=\"%s\"", t);
     }
@@ -51,28 +58,26 @@ static int put_schedule_element(FILE *f, int k, const zm_leg *in, const zm_leg *
         fprintf(f, " etd=\"%s\"", t);
         /* Waiting at a waypoint (a storm waited out): stay, whole seconds as
          * eta/etd are written. */
-        if (in) {
-            long long stay = (long long)(floor(out->t_start_s + 0.5) - floor(in->t_end_s + 0.5));
-            if (stay > 0)
-                fprintf(f, " stay=\"PT%lldS\"", stay);
-        }
+        double at = zm_voyage_at_s(v, k - 1);
+        long long stay = (long long)(floor(out->t_start_s + 0.5) - floor(at + 0.5));
+        if (stay > 0)
+            fprintf(f, " stay=\"PT%lldS\"", stay);
     }
-    if (!in) {
-        fputs("/>\n", f);
-        return ZM_OK;
+    const char *sd = in ? in->safety_detail : "", *rb = in ? in->reduced_because : "";
+    if (in) {
+        double cur_mps = hypot(in->current_east_mps, in->current_north_mps);
+        /* Current direction is where it sets towards (oceanographic); wind
+         * direction where it blows from (meteorological), as RTZ's "true
+         * wind direction". */
+        double cur_to_rad = atan2(in->current_east_mps, in->current_north_mps);
+        fprintf(f,
+                " speed=\"%.2f\" windSpeed=\"%.1f\" windDirection=\"%.1f\" currentSpeed=\"%.2f\" "
+                "currentDirection=\"%.1f\" rpm=\"%.0f\" fuel=\"%.3f\"",
+                in->sog_mps / KNOT, in->wind_speed_mps / KNOT,
+                zm_route_dir_deg(in->wind_from_rad, 1), cur_mps / KNOT,
+                zm_route_dir_deg(cur_to_rad, 1), floor(in->prop_rev_s * 60.0 + 0.5),
+                (in->fuel_kg - in->wait_fuel_kg) / 1e3);
     }
-    double cur_mps = hypot(in->current_east_mps, in->current_north_mps);
-    /* Current direction is where it sets towards (oceanographic); wind
-     * direction where it blows from (meteorological), as RTZ's "true wind
-     * direction". */
-    double cur_to_rad = atan2(in->current_east_mps, in->current_north_mps);
-    fprintf(f,
-            " speed=\"%.2f\" windSpeed=\"%.1f\" windDirection=\"%.1f\" currentSpeed=\"%.2f\" "
-            "currentDirection=\"%.1f\" rpm=\"%.0f\" fuel=\"%.3f\"",
-            in->sog_mps / KNOT, in->wind_speed_mps / KNOT, zm_route_dir_deg(in->wind_from_rad, 1),
-            cur_mps / KNOT, zm_route_dir_deg(cur_to_rad, 1), floor(in->prop_rev_s * 60.0 + 0.5),
-            in->fuel_kg / 1e3);
-    const char *sd = in->safety_detail, *rb = in->reduced_because;
     if (sd[0] || rb[0]) {
         char note[256];
         if (sd[0] && rb[0])
@@ -84,17 +89,31 @@ static int put_schedule_element(FILE *f, int k, const zm_leg *in, const zm_leg *
             snprintf(note, sizeof note, "speed reduced: %s", rb);
         put_attr(f, "Note", note);
     }
-    fprintf(f,
-            ">\n          <extensions>\n            <extension manufacturer=\"Zermelo\" "
-            "name=\"legWeather\" version=\"1\" hs_m=\"%.2f\" t1_s=\"%.2f\" wave_from_deg=\"%.1f\" "
-            "heading_deg=\"%.1f\" cog_deg=\"%.1f\" stw_kn=\"%.2f\" power_kw=\"%.1f\" "
-            "distance_nm=\"%.3f\" safety=\"%s\"",
-            in->hs_m, in->t1_s, zm_route_dir_deg(in->wave_from_rad, 1),
-            zm_route_dir_deg(in->heading_rad, 1), zm_route_dir_deg(in->cog_rad, 1),
-            in->stw_mps / KNOT, in->power_w / 1e3, in->distance_m / NMILE, safety_name[in->safety]);
-    put_attr(f, "safety_detail", in->safety_detail);
-    put_attr(f, "reduced_because", in->reduced_because);
-    fputs("/>\n          </extensions>\n        </scheduleElement>\n", f);
+    if (!in && !(wait_s > 0)) {
+        fputs("/>\n", f);
+        return ZM_OK;
+    }
+    fputs(">\n          <extensions>\n", f);
+    if (in) {
+        fprintf(f,
+                "            <extension manufacturer=\"Zermelo\" name=\"legWeather\" version=\"1\" "
+                "hs_m=\"%.2f\" t1_s=\"%.2f\" wave_from_deg=\"%.1f\" heading_deg=\"%.1f\" "
+                "cog_deg=\"%.1f\" stw_kn=\"%.2f\" power_kw=\"%.1f\" distance_nm=\"%.3f\" "
+                "safety=\"%s\"",
+                in->hs_m, in->t1_s, zm_route_dir_deg(in->wave_from_rad, 1),
+                zm_route_dir_deg(in->heading_rad, 1), zm_route_dir_deg(in->cog_rad, 1),
+                in->stw_mps / KNOT, in->power_w / 1e3, in->distance_m / NMILE,
+                safety_name[in->safety]);
+        put_attr(f, "safety_detail", in->safety_detail);
+        put_attr(f, "reduced_because", in->reduced_because);
+        fputs("/>\n", f);
+    }
+    if (wait_s > 0)
+        fprintf(f,
+                "            <extension manufacturer=\"Zermelo\" name=\"stay\" version=\"1\" "
+                "wait_h=\"%.4f\" fuel_t=\"%.4f\"/>\n",
+                wait_s / 3600, out->wait_fuel_kg / 1e3);
+    fputs("          </extensions>\n        </scheduleElement>\n", f);
     return ZM_OK;
 }
 
@@ -145,9 +164,7 @@ int zm_route_write_rtz(FILE *f, const zm_voyage *v, zm_error *err)
     put_attr(f, "name", name);
     fputs(">\n      <calculated>\n", f);
     for (int k = 1; k <= n + 1; k++) {
-        const zm_leg *out = k <= n ? &v->legs[k - 1] : NULL;
-        const zm_leg *in = k > 1 ? &v->legs[k - 2] : NULL;
-        if ((rc = put_schedule_element(f, k, in, out, err)) != ZM_OK)
+        if ((rc = put_schedule_element(f, v, k, err)) != ZM_OK)
             return zm_error_prefix(err, "waypoint %d: ", k);
     }
     fputs("      </calculated>\n    </schedule>\n  </schedules>\n</route>\n", f);

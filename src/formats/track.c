@@ -152,7 +152,8 @@ int tb_add(track_builder *b, const zm_track_point *p0)
             return tb_problem(b, ZM_TRACK_UNORDERED_TIME, line,
                               "time %.0f s before that of line %d (times must increase)",
                               q->t_s - p.t_s, q->line);
-        if (p.t_s - q->t_s > b->max_gap_s) {
+        int stay = b->stay && p.lat_deg == q->lat_deg && p.lon_deg == q->lon_deg;
+        if (p.t_s - q->t_s > b->max_gap_s && !stay) {
             int rc = tb_problem(b, ZM_TRACK_GAP, line,
                                 "%.1f h after line %d, more than the %.1f h allowed; the leg "
                                 "between them is not audited",
@@ -186,6 +187,14 @@ int tb_add(track_builder *b, const zm_track_point *p0)
     }
     t->points[t->npoints++] = p;
     return ZM_OK;
+}
+
+int tb_add_stay(track_builder *b, const zm_track_point *p)
+{
+    b->stay = 1;
+    int rc = tb_add(b, p);
+    b->stay = 0;
+    return rc;
 }
 
 zm_track_format zm_track_format_from_path(const char *path)

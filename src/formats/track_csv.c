@@ -18,7 +18,7 @@
 
 typedef enum col_kind {
     C_IGNORE = 0, C_TIME, C_LAT, C_LON, C_STW, C_SOG, C_HEADING, C_RPM, C_POWER, C_FUEL,
-    C_FUEL_TOTAL
+    C_FUEL_TOTAL, C_WAIT, C_WAIT_FUEL
 } col_kind;
 
 /* Accepted names, the quantity, and the factor to SI. */
@@ -45,6 +45,16 @@ static const char *const route_only[] = {"cog_deg",       "hs_m",          "t1_s
                                          "current_east_mps", "current_north_mps", "safety",
                                          "safety_detail", "reduced_because"};
 #define N_ROUTE_ONLY (int)(sizeof route_only / sizeof route_only[0])
+
+/* A route file's waits (since they were written): wait_h, the time the ship
+ * stays at the row's point before the leg leaves, and wait_fuel_kg, the
+ * idle fuel of that wait; read as a stay, a second point at the same
+ * position (as the RTZ reader reads eta and etd). */
+static const struct {
+    const char *name;
+    col_kind kind;
+    double to_si;
+} route_waits[] = {{"wait_h", C_WAIT, 3600}, {"wait_fuel_kg", C_WAIT_FUEL, 1}};
 
 typedef struct column {
     col_kind kind;
@@ -119,7 +129,7 @@ static int set_header(track_builder *b, char *text, int line, column *cols, int 
                 break;
             }
     *route_layout = nroute == N_ROUTE_ONLY;
-    int seen[C_FUEL_TOTAL + 1] = {0};
+    int seen[C_WAIT_FUEL + 1] = {0};
     for (int k = 0; k < n; k++) {
         column *c = &cols[k];
         snprintf(c->name, sizeof c->name, "%s", f[k]);
@@ -134,6 +144,14 @@ static int set_header(track_builder *b, char *text, int line, column *cols, int 
                     break;
             if (r < N_ROUTE_ONLY)
                 continue;
+            for (r = 0; r < 2; r++)
+                if (strcasecmp(f[k], route_waits[r].name) == 0)
+                    break;
+            if (r < 2) {
+                c->kind = route_waits[r].kind;
+                c->to_si = route_waits[r].to_si;
+                continue;
+            }
         }
         size_t j;
         for (j = 0; j < sizeof names / sizeof names[0]; j++)
@@ -196,6 +214,7 @@ static int parse_row(track_builder *b, char *text, int line, const column *cols,
         return tb_problem(b, ZM_TRACK_SYNTAX, line, "%d fields, the header has %d", n, ncols);
     zm_track_point p;
     tb_point_init(&p, line);
+    double wait_s = 0, wait_fuel_kg = NAN;
     for (int k = 0; k < n; k++) {
         const column *c = &cols[k];
         if (c->kind == C_IGNORE)
@@ -232,9 +251,14 @@ static int parse_row(track_builder *b, char *text, int line, const column *cols,
         case C_POWER: p.power_w = v; break;
         case C_FUEL:
         case C_FUEL_TOTAL: p.fuel_kg = v; break;
+        case C_WAIT: wait_s = v; break;
+        case C_WAIT_FUEL: wait_fuel_kg = v; break;
         case C_IGNORE: break;
         }
     }
+    if (!(wait_s >= 0 && wait_s <= 1e4 * 3600))
+        return tb_problem(b, ZM_TRACK_OUT_OF_RANGE, line, "wait of %g h outside 0..10000 h",
+                          wait_s / 3600);
     if (held) {
         zm_track_point leaving = p;
         p.stw_mps = held->stw_mps;
@@ -244,6 +268,21 @@ static int parse_row(track_builder *b, char *text, int line, const column *cols,
         p.power_w = held->power_w;
         p.fuel_kg = held->fuel_kg;
         *held = leaving;
+        if (wait_s > 0) {
+            /* arrived (or the requested departure) at the row's time, left
+             * wait_s later: the stay is a leg at rest with the wait's fuel */
+            int np = b->t->npoints, rc = tb_add(b, &p);
+            if (rc || b->t->npoints == np)
+                return rc;
+            zm_track_point q;
+            tb_point_init(&q, line);
+            q.lat_deg = p.lat_deg;
+            q.lon_deg = p.lon_deg;
+            q.t_s = p.t_s + wait_s;
+            q.stw_mps = q.sog_mps = 0;
+            q.fuel_kg = wait_fuel_kg;
+            return tb_add_stay(b, &q);
+        }
     }
     return tb_add(b, &p);
 }

@@ -15,6 +15,7 @@ typedef struct track_builder {
     double last_counter_kg;  /* counter at the last accepted point (NaN: none) */
     double pending_fuel_kg;  /* per-leg fuel of dropped points, for the next point */
     int cap;
+    int stay;                /* tb_add_stay: the point is a stay, not a gap */
     zm_track_problem *problem;
     zm_error *err;
 } track_builder;
@@ -33,6 +34,10 @@ int tb_fatal(track_builder *b, zm_track_problem p, int line, const char *fmt, ..
  * counter when fuel_cumulative). ZM_OK also when the point was dropped
  * with a note. */
 int tb_add(track_builder *b, const zm_track_point *p);
+
+/* The same for the end of a stay (a route file's wait: the ship leaves the
+ * previous point's position at p's time): no gap limit applies to it. */
+int tb_add_stay(track_builder *b, const zm_track_point *p);
 
 /* A point with every measurement NaN. */
 void tb_point_init(zm_track_point *p, int line);

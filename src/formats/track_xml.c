@@ -257,15 +257,23 @@ typedef struct gpx_ctx {
     const char *point_elem; /* "trkpt" or "rtept" */
     int in_point, point_bad;
     zm_track_point p;
+    double etd; /* <rtept>: OpenCPN's rte_properties etd (NaN: none) */
 } gpx_ctx;
 
 static int gpx_start(void *ctx, const char *name, const xml_attrs *a, int line)
 {
     gpx_ctx *c = ctx;
+    if (c->in_point && !c->point_bad && strcmp(name, "rte_properties") == 0 && attr(a, "etd")) {
+        int r = timeval(c->b, line, "rte_properties etd", attr(a, "etd"), &c->etd);
+        if (r <= 0)
+            c->point_bad = 1;
+        return r < 0 ? r : ZM_OK;
+    }
     if (strcmp(name, c->point_elem) != 0)
         return ZM_OK;
     c->in_point = 1;
     c->point_bad = 0;
+    c->etd = NAN;
     tb_point_init(&c->p, line);
     const char *la = attr(a, "lat"), *lo = attr(a, "lon");
     if (!la || !lo) {
@@ -300,7 +308,18 @@ static int gpx_end(void *ctx, const char *name, const char *text, int line)
             return ZM_OK;
         if (!isfinite(c->p.t_s))
             return tb_problem(c->b, ZM_TRACK_SYNTAX, c->p.line, "<%s> without <time>", name);
-        return tb_add(c->b, &c->p);
+        int np = c->b->t->npoints, rc = tb_add(c->b, &c->p);
+        /* a route point left later than the ship was there (zermelo's
+         * route GPX: a wait): the stay, a leg at rest */
+        if (rc || !(c->etd > c->p.t_s) || c->b->t->npoints == np)
+            return rc;
+        zm_track_point q;
+        tb_point_init(&q, c->p.line);
+        q.lat_deg = c->p.lat_deg;
+        q.lon_deg = c->p.lon_deg;
+        q.t_s = c->etd;
+        q.sog_mps = q.stw_mps = 0;
+        return tb_add_stay(c->b, &q);
     }
     return ZM_OK;
 }
@@ -328,6 +347,7 @@ typedef struct rtz_wp {
 typedef struct rtz_sched {
     char id[32];
     double eta, etd, speed_kn, rpm, fuel_t, stw_kn, power_kw;
+    double stay_fuel_t; /* Zermelo's "stay" extension: the idle fuel of the wait */
     int line;
 } rtz_sched;
 
@@ -391,6 +411,7 @@ static int rtz_start(void *ctx, const char *name, const xml_attrs *a, int line)
         }
         rtz_sched *s = &c->se[c->nse];
         s->eta = s->etd = s->speed_kn = s->rpm = s->fuel_t = s->stw_kn = s->power_kw = NAN;
+        s->stay_fuel_t = NAN;
         s->line = line;
         const char *id = attr(a, "waypointId");
         if (!id)
@@ -422,6 +443,10 @@ static int rtz_start(void *ctx, const char *name, const xml_attrs *a, int line)
                 (r = number(b, line, name, "power_kw", v, &s->power_kw)) <= 0)
                 return r;
         }
+        if (m && n && strcmp(m, "Zermelo") == 0 && strcmp(n, "stay") == 0 &&
+            (v = attr(a, "fuel_t")) &&
+            (r = number(b, line, name, "fuel_t", v, &c->se[c->nse - 1].stay_fuel_t)) <= 0)
+            return r;
     }
     return ZM_OK;
 }
@@ -490,7 +515,8 @@ static int rtz_emit(rtz_ctx *c)
             q.lon_deg = w->lon;
             q.t_s = s->etd;
             q.sog_mps = q.stw_mps = 0;
-            if ((rc = tb_add(b, &q)))
+            q.fuel_kg = s->stay_fuel_t * 1e3;
+            if ((rc = tb_add_stay(b, &q)))
                 return rc;
         }
     }

@@ -37,13 +37,45 @@ void zm_voyage_totals(zm_voyage *v, double co2_per_fuel)
         if (isnan(l->wind_speed_mps) || l->wind_speed_mps > wind)
             wind = l->wind_speed_mps;
     }
-    v->t_depart_s = v->legs[0].t_start_s;
+    v->t_depart_s = v->legs[0].t_start_s - v->legs[0].wait_s;
     v->t_arrive_s = v->legs[v->nlegs - 1].t_end_s;
     v->distance_m = dist;
     v->fuel_kg = fuel;
     v->co2_kg = fuel * co2_per_fuel;
     v->max_hs_m = hs;
     v->max_wind_mps = wind;
+}
+
+double zm_voyage_wait_s(const zm_voyage *v, int i)
+{
+    if (i <= 0)
+        return v->legs[0].wait_s;
+    double d = v->legs[i].t_start_s - v->legs[i - 1].t_end_s;
+    return d > 0 ? d : 0;
+}
+
+double zm_voyage_at_s(const zm_voyage *v, int i)
+{
+    return v->legs[i].t_start_s - zm_voyage_wait_s(v, i);
+}
+
+void zm_voyage_waits(const zm_voyage *v, double *at_departure_s, double *on_the_way_s,
+                     double *fuel_kg)
+{
+    double a = 0, w = 0, f = 0;
+    for (int i = 0; v && i < v->nlegs; i++) {
+        if (i == 0)
+            a = zm_voyage_wait_s(v, 0);
+        else
+            w += zm_voyage_wait_s(v, i);
+        f += v->legs[i].wait_fuel_kg;
+    }
+    if (at_departure_s)
+        *at_departure_s = a;
+    if (on_the_way_s)
+        *on_the_way_s = w;
+    if (fuel_kg)
+        *fuel_kg = f;
 }
 
 void zm_voyage_free(zm_voyage *v)
@@ -73,6 +105,8 @@ void zm_voyage_free(zm_voyage *v)
     X(prop_rev_s, 1)                                                                               \
     X(power_w, 1)                                                                                  \
     X(fuel_kg, 1)                                                                                  \
+    X(wait_s, 1)                                                                                   \
+    X(wait_fuel_kg, 1)                                                                             \
     X(hs_m, 1)                                                                                     \
     X(t1_s, 1)                                                                                     \
     X(wave_from_rad, 0)                                                                            \
@@ -158,6 +192,10 @@ int zm_route_check(const zm_voyage *v, zm_error *err)
             return zm_error_set(err, ZM_ERANGE,
                                 "leg %d of %d: t_end_s %.3f is before t_start_s %.3f", k, n,
                                 l->t_end_s, l->t_start_s);
+        if (l->wait_fuel_kg > l->fuel_kg)
+            return zm_error_set(err, ZM_ERANGE,
+                                "leg %d of %d: wait_fuel_kg %g is more than the leg's fuel_kg %g",
+                                k, n, l->wait_fuel_kg, l->fuel_kg);
         if (l->safety != ZM_LEG_SAFE && l->safety != ZM_LEG_WARNING && l->safety != ZM_LEG_DANGER)
             return zm_error_set(err, ZM_EINVAL, "leg %d of %d: safety %d is not a zm_leg_safety",
                                 k, n, (int)l->safety);

@@ -220,7 +220,8 @@ static int build_voyage(iso_ctx *c, const iso_node *nodes, int last, int last_se
         *leg = r.leg;
         if (wait > 0) {
             leg->wait_s = wait;
-            leg->fuel_kg += wait * zm_leg_evaluator_idle_fuel_rate(c->ev);
+            leg->wait_fuel_kg = wait * zm_leg_evaluator_idle_fuel_rate(c->ev);
+            leg->fuel_kg += leg->wait_fuel_kg;
             snprintf(leg->reduced_because, sizeof leg->reduced_because, "waited %.0f h: %.60s",
                      wait / 3600, zm_block_name(wait_why));
             wait = 0;

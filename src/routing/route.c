@@ -97,8 +97,10 @@ static int judge_leg(const zm_leg_evaluator *ev, const wait_policy *w, int flags
             if (r->block == ZM_BLOCK_NONE) {
                 *setting = s;
                 *wait_s = d;
-                if (d > 0)
-                    r->leg.fuel_kg += d * zm_leg_evaluator_idle_fuel_rate(ev);
+                if (d > 0) {
+                    r->leg.wait_fuel_kg = d * zm_leg_evaluator_idle_fuel_rate(ev);
+                    r->leg.fuel_kg += r->leg.wait_fuel_kg;
+                }
                 return ZM_OK;
             }
             weather &= zm_block_is_weather(r->block);
