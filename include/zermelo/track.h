@@ -53,7 +53,8 @@ typedef enum zm_track_format {
     ZM_TRACK_UNKNOWN = -1,
     ZM_TRACK_CSV = 0,
     ZM_TRACK_GPX,
-    ZM_TRACK_RTZ
+    ZM_TRACK_RTZ,
+    ZM_TRACK_GEOJSON
 } zm_track_format;
 
 typedef struct zm_track_options {
@@ -97,7 +98,14 @@ typedef struct zm_track {
  * no track. RTZ 1.2: the waypoints' positions and the first schedule's
  * <scheduleElement waypointId eta etd speed rpm fuel>, the time of a
  * waypoint being its eta (etd for the first); the Zermelo legWeather
- * extension's stw_kn and power_kw when present.
+ * extension's stw_kn and power_kw when present, and a stay (etd after eta)
+ * as a second point at the waypoint. GeoJSON (RFC 7946): zermelo's route
+ * file (its waypoint Points with their times, waits and the leg leaving
+ * each), else a LineString or MultiLineString Feature with the times of its
+ * positions in properties "coordTimes" (togeojson's convention) or
+ * "times", else Point Features with a "time" property. zermelo's route CSV
+ * (its own columns) is read as a track too: the leg on a row arrives at
+ * the next row's point, and wait_h / wait_fuel_kg are a stay.
  * Errors (strict mode): the first problem, with its zm_track_problem in
  * *problem (may be NULL), as ZM_EIO / ZM_EPARSE / ZM_ERANGE / ZM_EINVAL and
  * a message "FILE:LINE: column 'x': ...". In skip_bad mode the bad lines are
@@ -106,7 +114,8 @@ typedef struct zm_track {
 int zm_track_read(const char *path, const zm_track_options *opts, zm_track *t,
                   zm_track_problem *problem, zm_error *err);
 
-/* The format named by path's extension (.csv, .gpx, .rtz, case-insensitive). */
+/* The format named by path's extension (.csv, .gpx, .rtz, .geojson or
+ * .json, case-insensitive). */
 zm_track_format zm_track_format_from_path(const char *path);
 
 /* Records a problem of point i (its line) found after reading (the audit's

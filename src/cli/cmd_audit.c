@@ -450,6 +450,12 @@ int cmd_audit(int argc, char **argv)
                     out->values[i]);
             return EXIT_USAGE;
         }
+    /* the directories too, before the audit's work */
+    for (int i = 0; i < out->count; i++) {
+        zm_error pe = {0};
+        if ((rc = zm_atomic_check_path(out->values[i], &pe)))
+            return cli_fail(cmd, rc, &pe);
+    }
     double max_gap_h = 0, res_deg = 0.5, coast_nm = 2;
     if ((cli_get(o, n, "max-gap")->value &&
          (rc = cli_number(cmd, "max-gap", cli_get(o, n, "max-gap")->value, &max_gap_h))) ||

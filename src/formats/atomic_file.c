@@ -188,3 +188,27 @@ void zm_fput_xml(FILE *f, const char *s)
         }
     }
 }
+
+int zm_atomic_check_path(const char *path, zm_error *err)
+{
+    size_t n = strlen(path);
+    if (n && path[n - 1] == '/')
+        return zm_error_set(err, ZM_EINVAL, "%s: output path names a directory", path);
+    struct stat st;
+    if (stat(path, &st) == 0 && S_ISDIR(st.st_mode))
+        return zm_error_set(err, ZM_EINVAL, "%s: output path names a directory", path);
+    const char *slash = strrchr(path, '/');
+    char dir[4096];
+    if (!slash)
+        snprintf(dir, sizeof dir, ".");
+    else
+        snprintf(dir, sizeof dir, "%.*s", slash == path ? 1 : (int)(slash - path), path);
+    if (stat(dir, &st) != 0)
+        return zm_error_set(err, ZM_EIO, "%s: directory '%s': %s", path, dir, strerror(errno));
+    if (!S_ISDIR(st.st_mode))
+        return zm_error_set(err, ZM_EIO, "%s: '%s' is not a directory", path, dir);
+    if (access(dir, W_OK | X_OK) != 0)
+        return zm_error_set(err, ZM_EIO, "%s: cannot create a file in directory '%s': %s", path,
+                            dir, strerror(errno));
+    return ZM_OK;
+}

@@ -22,6 +22,12 @@ typedef struct zm_atomic_file {
  * nothing is left and af needs no abort. */
 int zm_atomic_open(zm_atomic_file *af, const char *path, zm_error *err);
 
+/* Whether a file can be created at path, before any work is done: not a
+ * directory, in a directory that exists and that this process may create
+ * files in. ZM_EINVAL (path names a directory) or ZM_EIO naming path, the
+ * directory and the system's reason. */
+int zm_atomic_check_path(const char *path, zm_error *err);
+
 /* Flushes, checks the stream for earlier write errors, fsyncs, closes and
  * renames the temporary over path, then fsyncs the directory. On any
  * failure the temporary is removed, path is untouched, and ZM_EIO names

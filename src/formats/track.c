@@ -208,6 +208,8 @@ zm_track_format zm_track_format_from_path(const char *path)
         return ZM_TRACK_GPX;
     if (strcasecmp(dot, ".rtz") == 0)
         return ZM_TRACK_RTZ;
+    if (strcasecmp(dot, ".geojson") == 0 || strcasecmp(dot, ".json") == 0)
+        return ZM_TRACK_GEOJSON;
     return ZM_TRACK_UNKNOWN;
 }
 
@@ -263,7 +265,7 @@ int zm_track_read(const char *path, const zm_track_options *opts, zm_track *t,
                                                         : o->format;
     if (fmt == ZM_TRACK_UNKNOWN)
         return zm_error_set(err, ZM_EINVAL,
-                            "%s: unknown track format (use .csv, .gpx or .rtz)", t->path);
+                            "%s: unknown track format (use .csv, .gpx, .rtz or .geojson)", t->path);
     if (o->columns && fmt != ZM_TRACK_CSV)
         return zm_error_set(err, ZM_EINVAL, "%s: column names apply to CSV tracks only",
                             t->path);
@@ -287,7 +289,9 @@ int zm_track_read(const char *path, const zm_track_options *opts, zm_track *t,
         char *text = NULL;
         rc = slurp(f, &text, t->path, err);
         if (!rc)
-            rc = fmt == ZM_TRACK_GPX ? zm_track_read_gpx(text, &b) : zm_track_read_rtz(text, &b);
+            rc = fmt == ZM_TRACK_GPX   ? zm_track_read_gpx(text, &b)
+                 : fmt == ZM_TRACK_RTZ ? zm_track_read_rtz(text, &b)
+                                       : zm_track_read_geojson(text, &b);
         free(text);
     }
     fclose(f);

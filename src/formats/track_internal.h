@@ -45,5 +45,6 @@ void tb_point_init(zm_track_point *p, int line);
 int zm_track_read_csv(FILE *f, track_builder *b);
 int zm_track_read_gpx(const char *text, track_builder *b);
 int zm_track_read_rtz(const char *text, track_builder *b);
+int zm_track_read_geojson(const char *text, track_builder *b);
 
 #endif
