@@ -249,15 +249,16 @@ Test(cli_places, rtz_rhumb_legs_are_loxodromes)
     }
 }
 
-/* Plan, sail, audit: the route's own CSV, RTZ and GPX audited as tracks give
- * the planned distance and duration, and the CSV and RTZ its fuel. */
+/* Plan, sail, audit: the route's own CSV, RTZ, GPX and GeoJSON audited as
+ * tracks give the planned distance and duration, and all but GPX its fuel. */
 Test(cli_places, route_files_audit_as_tracks, .init = setup, .fini = teardown, .timeout = 240)
 {
     synth("calm.nc", "38,46,-32,-18");
     char more[512];
     snprintf(more, sizeof more,
-             "--from 42,-28 --to 42,-22 --no-land --out %s/r.csv --out %s/r.rtz --out %s/r.gpx",
-             dir, dir, dir);
+             "--from 42,-28 --to 42,-22 --no-land --out %s/r.csv --out %s/r.rtz --out %s/r.gpx "
+             "--out %s/r.geojson",
+             dir, dir, dir, dir);
     run *r = route("calm.nc", more);
     cr_assert_eq(r->code, 0, "%s", r->err);
     double nm, h, t;
@@ -266,8 +267,8 @@ Test(cli_places, route_files_audit_as_tracks, .init = setup, .fini = teardown, .
     p = strstr(p, "fuel");
     cr_assert(p && sscanf(p, "fuel %lf t", &t) == 1, "%s", r->out);
     free(r);
-    const char *ext[] = {"csv", "rtz", "gpx"};
-    for (int k = 0; k < 3; k++) {
+    const char *ext[] = {"csv", "rtz", "gpx", "geojson"};
+    for (int k = 0; k < 4; k++) {
         char a[512];
         snprintf(a, sizeof a,
                  "audit --ship ships/bulker-185.ship --forecast %s/calm.nc --track %s/r.%s", dir,
@@ -283,11 +284,108 @@ Test(cli_places, route_files_audit_as_tracks, .init = setup, .fini = teardown, .
         p = strstr(r->out, "fuel predicted ");
         cr_assert(p && sscanf(p, "fuel predicted %lf t", &pred) == 1, "%s", r->out);
         cr_assert(fabs(pred - t) < 0.02, "%s: predicted %.3f t, planned %.2f t", ext[k], pred, t);
-        if (k < 2) {
+        if (k != 2) { /* GPX carries no fuel */
             p = strstr(p, "reported ");
             cr_assert(p && sscanf(p, "reported %lf t", &rep) == 1, "%s", r->out);
             cr_assert(fabs(rep - t) < 0.02, "%s: reported %.3f t, planned %.2f t", ext[k], rep, t);
         }
         free(r);
     }
+}
+
+/* Minimum fuel that waits at the start: on a small storm forecast the seas
+ * at 42 N 55 W stay above --max-hs 5.5 m until about 21:00, so the route
+ * waits 9 h. The summary keeps the requested departure, counts the wait in
+ * the duration and says so; every route file read as a track (audit) gives
+ * the same departure, distance and duration, the wait a stationary leg and
+ * not sailing, and the fuel of the sailing (the route's less the wait's
+ * idle fuel, CSV column wait_fuel_kg). Also: audit --out into a missing
+ * directory fails before the audit. */
+Test(cli_places, wait_at_departure_kept_in_summary_and_files, .init = setup, .fini = teardown,
+     .timeout = 300)
+{
+    char a[1024];
+    snprintf(a, sizeof a,
+             "synth --scenario north-atlantic-storm --region 34,50,-66,-40 --res 0.5 --hours 120 "
+             "--out %s/storm.nc",
+             dir);
+    run *r = zm(a);
+    cr_assert_eq(r->code, 0, "%s", r->err);
+    free(r);
+    char more[600];
+    snprintf(more, sizeof more,
+             "--depart 2026-01-13T12:00Z --from 42,-55 --to 41,-50 --max-hs 5.5 --resolution 0.5 "
+             "--no-land --objective fuel --eta 2026-01-14T23:00Z --out %s/w.csv --out %s/w.rtz "
+             "--out %s/w.gpx --out %s/w.geojson",
+             dir, dir, dir, dir);
+    r = route("storm.nc", more);
+    cr_assert_eq(r->code, 0, "%s", r->err);
+    const char *p = strstr(r->out, "minimum fuel");
+    double nm, h, fuel, wait;
+    char dep[32], arr[32];
+    cr_assert(p && sscanf(p, "minimum fuel %lf nm %lf h %31s -> %31s fuel %lf t", &nm, &h, dep,
+                          arr, &fuel) == 5,
+              "%s", r->out);
+    cr_assert_str_eq(dep, "2026-01-13T12:00:00Z", "the requested departure: %s", r->out);
+    const char *w = strstr(p, "waits ");
+    cr_assert(w && w < strchr(p, '\n') && sscanf(w, "waits %lf h at departure", &wait) == 1,
+              "no wait on the summary line: %s", r->out);
+    cr_assert(wait >= 3 && wait <= 24, "%s", r->out);
+    int dd, hh, mi, ss;
+    cr_assert_eq(sscanf(arr, "2026-01-%2dT%2d:%2d:%2dZ", &dd, &hh, &mi, &ss), 4, "%s", arr);
+    double arr_h = (dd - 13) * 24.0 + (hh - 12) + mi / 60.0 + ss / 3600.0; /* from the departure */
+    cr_assert(fabs(arr_h - h) < 0.01, "duration %.2f h, arrival %.2f h after the departure", h,
+              arr_h);
+    free(r);
+    /* the wait's idle fuel, from the CSV's first row (column 12) */
+    char path[256];
+    snprintf(path, sizeof path, "%s/w.csv", dir);
+    FILE *f = fopen(path, "r");
+    cr_assert(f);
+    char line[2048];
+    cr_assert(fgets(line, sizeof line, f) && strstr(line, "time,wait_h,"));
+    cr_assert(fgets(line, sizeof line, f));
+    fclose(f);
+    cr_assert(strncmp(line, "2026-01-13T12:00:00Z,", 21) == 0, "%s", line);
+    double csv_wait_h, wait_fuel_kg;
+    char *q = line;
+    for (int k = 0; k < 11; k++)
+        q = strchr(q, ',') + 1;
+    cr_assert_eq(sscanf(line + 21, "%lf", &csv_wait_h), 1);
+    cr_assert_eq(sscanf(q, "%lf", &wait_fuel_kg), 1, "%s", line);
+    cr_assert(fabs(csv_wait_h - wait) < 0.051, "%s", line);
+    cr_assert(wait_fuel_kg > 0, "%s", line);
+    const char *ext[] = {"csv", "rtz", "gpx", "geojson"};
+    for (int k = 0; k < 4; k++) {
+        snprintf(a, sizeof a,
+                 "audit --ship ships/bulker-185.ship --forecast %s/storm.nc --track %s/w.%s", dir,
+                 dir, ext[k]);
+        r = zm(a);
+        cr_assert_eq(r->code, 0, "%s: %s", ext[k], r->err);
+        char tdep[32];
+        p = strstr(r->out, "points, ");
+        cr_assert(p && sscanf(p, "points, %31s", tdep) == 1, "%s", r->out);
+        cr_assert_str_eq(tdep, "2026-01-13T12:00:00Z", "%s", ext[k]);
+        double anm, ah, pred;
+        p = strstr(r->out, "legs ");
+        cr_assert(p && (p = strstr(p, "), ")) && sscanf(p, "), %lf nm in %lf h", &anm, &ah) == 2,
+                  "%s: %s", ext[k], r->out);
+        cr_assert(fabs(anm - nm) < 0.15 && fabs(ah - h) < 0.015,
+                  "%s: %.1f nm %.2f h, planned %.1f %.2f", ext[k], anm, ah, nm, h);
+        cr_assert(strstr(r->out, "stationary (0 m in "), "%s: the wait: %s", ext[k], r->out);
+        p = strstr(r->out, "fuel predicted ");
+        cr_assert(p && sscanf(p, "fuel predicted %lf t", &pred) == 1, "%s", r->out);
+        cr_assert(fabs(pred - (fuel - wait_fuel_kg / 1000)) < 0.02,
+                  "%s: predicted %.3f t, planned %.2f t less the wait's %.3f t", ext[k], pred,
+                  fuel, wait_fuel_kg / 1000);
+        free(r);
+    }
+    snprintf(a, sizeof a,
+             "audit --ship ships/bulker-185.ship --forecast %s/storm.nc --track %s/w.csv --out "
+             "%s/nodir/a.csv",
+             dir, dir, dir);
+    r = zm(a);
+    cr_assert_eq(r->code, 3, "%s", r->err);
+    cr_assert(strstr(r->err, "nodir") && !strstr(r->out, "legs "), "%s%s", r->out, r->err);
+    free(r);
 }

@@ -191,6 +191,67 @@ Test(track, reject_joins_legs)
     zm_track_free(&t);
 }
 
+/* GeoJSON: zermelo's route file (the wait a stay at the departure, the
+ * leg leaving each waypoint moved to the next), a MultiLineString with
+ * coordTimes (the antimeridian split joined, a held position a stay
+ * beyond the 6 h gap limit), and what is refused, naming the line. */
+Test(track, geojson_route_and_line)
+{
+    zm_track t;
+    zm_error err = {0};
+    zm_track_problem p;
+    cr_assert_eq(read_track(FIX "route.geojson", 0, &t, &p, &err), ZM_OK, "%s", err.msg);
+    cr_assert_eq(t.npoints, 4);
+    /* at the departure at 00:00 (its time 03:00 less the 3 h wait: the
+     * requested departure), leaving at 03:00, then 07:00 and 12:00 */
+    const double t0 = 1768176000; /* 2026-01-12T00:00:00Z */
+    cr_assert_eq(t.points[0].t_s, t0);
+    cr_assert_eq(t.points[1].t_s, t0 + 3 * 3600);
+    cr_assert(t.points[1].lat_deg == 53 && t.points[1].lon_deg == -20);
+    cr_assert_eq(t.points[1].sog_mps, 0);
+    cr_assert_float_eq(t.points[1].fuel_kg, 1140, 1e-9);
+    cr_assert_float_eq(t.points[2].stw_mps, 10 * KNOT, 1e-9);
+    cr_assert_float_eq(t.points[2].power_w, 5e6, 1e-6);
+    cr_assert_float_eq(t.points[2].fuel_kg, 4000, 1e-9);
+    cr_assert_float_eq(t.points[2].prop_rev_s, 80.0 / 60, 1e-12);
+    cr_assert_float_eq(t.points[3].fuel_kg, 5500.5, 1e-9);
+    cr_assert(t.has_power && t.has_fuel && t.has_stw);
+    zm_track_free(&t);
+    cr_assert_eq(read_track(FIX "line.geojson", 0, &t, &p, &err), ZM_OK, "%s", err.msg);
+    cr_assert_eq(t.npoints, 4, "the crossing once: %d points", t.npoints);
+    cr_assert_eq(t.points[1].t_s - t.points[0].t_s, 8 * 3600.0);
+    cr_assert(!t.points[1].gap_before);
+    cr_assert_eq(t.points[2].lon_deg, 180.0);
+    cr_assert_eq(t.points[3].lon_deg, -179.0);
+    zm_track_free(&t);
+    const struct {
+        const char *text, *want;
+    } bad[] = {
+        {"{\"type\": \"Feature\", \"geometry\": {\"type\": \"LineString\",\n"
+         "\"coordinates\": [[1, 2], [1, 3]]}, \"properties\": {}}",
+         "without times"},
+        {"{\"type\": \"Feature\", \"geometry\": {\"type\": \"LineString\",\n"
+         "\"coordinates\": [[1, 2], [1, 3]]}, \"properties\": {\"coordTimes\": "
+         "[\"2026-01-12T00:00Z\"]}}",
+         "2 positions but 1 times"},
+        {"{\"type\": \"FeatureCollection\",\n\"features\": [1, }", ":2: JSON: "},
+        {"{\"type\": \"FeatureCollection\", \"features\": []}", "no track"},
+        {"[[[[[[[[[[[[[[[[[[[[[[[[[[[[[[[[[[[[[[[[[[[[[[[[[[[[[[[[[[[[[[[[[[[[[[[[[", "nested"},
+        {"{\"type\": \"Topology\"}", "not a GeoJSON"},
+    };
+    const char *path = "/tmp/zm-track-bad.geojson";
+    for (size_t k = 0; k < sizeof bad / sizeof bad[0]; k++) {
+        FILE *f = fopen(path, "w");
+        cr_assert(f);
+        fputs(bad[k].text, f);
+        fclose(f);
+        cr_assert_lt(read_track(path, 0, &t, &p, &err), 0, "case %zu", k);
+        cr_assert(strstr(err.msg, bad[k].want) && strstr(err.msg, "zm-track-bad.geojson"),
+                  "case %zu: %s", k, err.msg);
+    }
+    remove(path);
+}
+
 Test(track, file_errors)
 {
     zm_track t;
@@ -250,7 +311,8 @@ Test(track, file_errors)
  * in increasing order. */
 Test(track, mutated_files_never_crash, .timeout = 60)
 {
-    const char *files[] = {"good.csv", "cumulative.csv", "track.gpx", "route.rtz"};
+    const char *files[] = {"good.csv",  "cumulative.csv", "track.gpx",
+                           "route.rtz", "route.geojson",  "line.geojson"};
     const char alphabet[] = "0123456789.,-:TZ<>/=\"' \n#_etaxlon";
     unsigned long long s = 2385;
     for (size_t fi = 0; fi < sizeof files / sizeof files[0]; fi++) {
