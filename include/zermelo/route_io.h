@@ -62,26 +62,32 @@ int zm_route_format_parse(const char *path, zm_route_format *fmt, zm_error *err)
 /* Stream writers behind zm_write_route (no atomicity: the caller owns f).
  * Each checks v first and writes nothing if the check fails; ZM_EIO if the
  * stream reports an error.
- * - CSV columns: time (ISO 8601 UTC, start of the leg), lat, lon (start of
+ * - CSV columns: time (ISO 8601 UTC, when the ship is at the start of the
+ *   leg: the requested departure, or the arrival at a waypoint), wait_h
+ *   (how long it waits there before the leg leaves), lat, lon (start of
  *   the leg, lon in [-180, 180)), heading_deg, cog_deg, stw_kn, sog_kn, rpm,
- *   power_kw, fuel_kg, hs_m, t1_s, wave_from_deg, wind_mps, wind_from_deg,
+ *   power_kw, fuel_kg (the leg's sailing), wait_fuel_kg (the wait's idle
+ *   fuel), hs_m, t1_s, wave_from_deg, wind_mps, wind_from_deg,
  *   current_east_mps, current_north_mps, safety, safety_detail,
  *   reduced_because (RFC 4180 quoting).
  * - GeoJSON: Feature 0 is the track, a LineString, or a MultiLineString
  *   split at +-180 (RFC 7946 3.1.9) at the crossing interpolated linearly in
  *   longitude and latitude, with the voyage totals as properties and
  *   "coordTimes" (ISO times aligned with the coordinates, as togeojson
- *   emits). Then one Point per waypoint: "waypoint" (1-based), "time"
- *   (departure from it, arrival for the last), "eta" (not on the first),
- *   and the properties of the leg leaving it (the CSV columns).
+ *   emits; a wait repeats its position). Then one Point per waypoint:
+ *   "waypoint" (1-based), "time" (departure from it, arrival for the last),
+ *   "eta" (not on the first), "wait_h" and "wait_fuel_kg" where the ship
+ *   waits, and the properties of the leg leaving it (the CSV columns).
  * - GPX: one <rte>; route extensions opencpn:planned_speed (mean speed over
  *   ground, kn) and opencpn:planned_departure; each <rtept> has <time>
- *   (departure from it, arrival for the last), <name>, and
+ *   (when the ship is there: the departure, an arrival), <name>, and
  *   opencpn:rte_properties with planned_speed (SOG of the leg arriving at
  *   it, kn, as OpenCPN's Route::UpdateSegmentDistance reads it) and etd.
  * - RTZ 1.2: waypoints 1..nlegs+1 (revision 0), legs Orthodrome (Loxodrome
  *   for a voyage along rhumb lines, zm_voyage.rhumb); one
- *   calculated schedule with etd/eta (and stay when the ship waits), speed
+ *   calculated schedule with etd/eta (and stay when the ship waits, also at
+ *   the first waypoint, whose eta is then the requested departure, with the
+ *   idle fuel in a "stay" extension), speed
  *   (SOG, kn), windSpeed (kn), windDirection (from, deg), currentSpeed (kn),
  *   currentDirection (towards, deg), rpm and fuel (t) of the leg arriving
  *   at the waypoint; Hs, T1, wave direction, seakeeping status and the
