@@ -152,7 +152,8 @@ int tb_add(track_builder *b, const zm_track_point *p0)
             return tb_problem(b, ZM_TRACK_UNORDERED_TIME, line,
                               "time %.0f s before that of line %d (times must increase)",
                               q->t_s - p.t_s, q->line);
-        if (p.t_s - q->t_s > b->max_gap_s) {
+        int stay = b->stay && p.lat_deg == q->lat_deg && p.lon_deg == q->lon_deg;
+        if (p.t_s - q->t_s > b->max_gap_s && !stay) {
             int rc = tb_problem(b, ZM_TRACK_GAP, line,
                                 "%.1f h after line %d, more than the %.1f h allowed; the leg "
                                 "between them is not audited",
@@ -188,6 +189,14 @@ int tb_add(track_builder *b, const zm_track_point *p0)
     return ZM_OK;
 }
 
+int tb_add_stay(track_builder *b, const zm_track_point *p)
+{
+    b->stay = 1;
+    int rc = tb_add(b, p);
+    b->stay = 0;
+    return rc;
+}
+
 zm_track_format zm_track_format_from_path(const char *path)
 {
     const char *dot = path ? strrchr(path, '.') : NULL;
@@ -199,6 +208,8 @@ zm_track_format zm_track_format_from_path(const char *path)
         return ZM_TRACK_GPX;
     if (strcasecmp(dot, ".rtz") == 0)
         return ZM_TRACK_RTZ;
+    if (strcasecmp(dot, ".geojson") == 0 || strcasecmp(dot, ".json") == 0)
+        return ZM_TRACK_GEOJSON;
     return ZM_TRACK_UNKNOWN;
 }
 
@@ -254,7 +265,7 @@ int zm_track_read(const char *path, const zm_track_options *opts, zm_track *t,
                                                         : o->format;
     if (fmt == ZM_TRACK_UNKNOWN)
         return zm_error_set(err, ZM_EINVAL,
-                            "%s: unknown track format (use .csv, .gpx or .rtz)", t->path);
+                            "%s: unknown track format (use .csv, .gpx, .rtz or .geojson)", t->path);
     if (o->columns && fmt != ZM_TRACK_CSV)
         return zm_error_set(err, ZM_EINVAL, "%s: column names apply to CSV tracks only",
                             t->path);
@@ -278,7 +289,9 @@ int zm_track_read(const char *path, const zm_track_options *opts, zm_track *t,
         char *text = NULL;
         rc = slurp(f, &text, t->path, err);
         if (!rc)
-            rc = fmt == ZM_TRACK_GPX ? zm_track_read_gpx(text, &b) : zm_track_read_rtz(text, &b);
+            rc = fmt == ZM_TRACK_GPX   ? zm_track_read_gpx(text, &b)
+                 : fmt == ZM_TRACK_RTZ ? zm_track_read_rtz(text, &b)
+                                       : zm_track_read_geojson(text, &b);
         free(text);
     }
     fclose(f);
