@@ -3,6 +3,7 @@
 #
 #   make            library + command-line program in $(BUILD)/
 #   make check      install deps, build, run every test, then again under ASan+UBSan
+#                   (CHECK_SANITIZE=0: the plain run only)
 #   make demo       install deps, build, run the bundled example
 #   make bench      report solver throughput (not a test)
 #   make SANITIZE=address,undefined BUILD=build-san test
@@ -13,8 +14,13 @@ CC       ?= cc
 OPT      ?= -O2
 SANITIZE ?=
 WERROR   ?=
+CHECK_SANITIZE ?= 1
 
+# These are read when make starts, so a make that installs the packages
+# (deps) cannot use them: check and demo run deps, then a new make for the
+# build.  PKG_OK records whether they were there when this make started.
 PKGS     := gsl inih netcdf hdf5 libdeflate udunits proj nlopt
+PKG_OK   := $(shell pkg-config --exists $(PKGS) 2>/dev/null && echo yes)
 PKG_CFLAGS := $(shell pkg-config --cflags $(PKGS) 2>/dev/null)
 # ecCodes: Debian's eccodes.pc is broken (formats.md 5), link it directly.
 PKG_LIBS   := $(shell pkg-config --libs $(PKGS) 2>/dev/null) -leccodes
@@ -50,11 +56,18 @@ LIB   := $(BUILD)/libzermelo.a
 CLI   := $(BUILD)/zermelo
 TESTS := $(BUILD)/zermelo-tests
 
-.PHONY: all deps check test demo bench clean format format-check tsan
+.PHONY: all deps check test demo bench clean format format-check tsan pkg-present
 all: $(LIB) $(CLI)
 
 deps:
 	@sh scripts/install-deps
+
+# A build without the packages (or in the make that installed them) says
+# so, instead of failing on the first missing header.
+pkg-present:
+	@test -n "$(PKG_OK)" || { echo "make: the packages Zermelo builds with ($(PKGS)) were not installed when make started:" >&2; \
+	    echo "make: run 'make deps' first (make demo and make check do it themselves)" >&2; exit 1; }
+$(LIB_OBJ) $(CLI_OBJ) $(TEST_OBJ): | pkg-present
 
 $(BUILD)/obj/%.o: %.c
 	@mkdir -p $(dir $@)
@@ -90,12 +103,19 @@ test: $(TESTS) $(CLI)
 	@echo "== tests ($(if $(SANITIZE),sanitize=$(SANITIZE),plain)) in $(BUILD)"
 	ZERMELO_CACHE_DIR=$(CURDIR)/$(BUILD)/test-cache OMP_NUM_THREADS=1 ASAN_OPTIONS=detect_leaks=1 LSAN_OPTIONS=suppressions=$(CURDIR)/tests/lsan.supp UBSAN_OPTIONS=print_stacktrace=1 ./$(TESTS) --jobs=2
 
-# What CI and the README call: plain build and tests, then the sanitizer build.
+# What CI and the README call: plain build and tests, then the sanitizer
+# build (skipped with CHECK_SANITIZE=0, as scripts/fresh-machine-check does).
+# Each run is a new make, which reads pkg-config after deps.
 check: deps
 	$(MAKE) --no-print-directory test
+ifneq ($(CHECK_SANITIZE),0)
 	$(MAKE) --no-print-directory test BUILD=$(BUILD)-san SANITIZE=address,undefined OPT=-O1
+else
+	@echo "== sanitizer build skipped (CHECK_SANITIZE=0)"
+endif
 
-demo: deps all
+demo: deps
+	$(MAKE) --no-print-directory all
 	./$(CLI) table --ship ships/bulker-185.ship --condition loaded --vary hs=0:8:1 --vary wave-rel=0:180:30 --t1-from-hs
 	@test -f forecasts/north-atlantic-storm.nc || ./$(CLI) synth --scenario north-atlantic-storm --out forecasts/north-atlantic-storm.nc
 	./$(CLI) route --ship ships/bulker-185.ship --forecast forecasts/north-atlantic-storm.nc \
@@ -125,7 +145,7 @@ bench: all
 
 # ThreadSanitizer on the route search's helper threads (not part of check:
 # Criterion's runner cannot start under ThreadSanitizer).
-tsan:
+tsan: | pkg-present
 	@mkdir -p build-tsan
 	$(CC) -std=c11 -D_DEFAULT_SOURCE -O1 -g -fsanitize=thread -Iinclude $(PKG_CFLAGS) \
 	    tests/tsan_route_search.c src/routing/route_search.c src/geography/geodesic.c \
