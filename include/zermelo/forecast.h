@@ -77,6 +77,12 @@ typedef struct zm_forecast_options {
     zm_region region;
     const zm_var_override *overrides;
     int noverrides;
+    /* 1: where the files give Hs but no wave period at all (no T1, Tm-1,0,
+     * Tm02 or Tp: GFS-Wave's HTSGW, a met.no WAM file), derive T1 from Hs
+     * by T1 = 3.86 sqrt(Hs) (zm_forecast_derive_t1_from_hs). An explicit,
+     * stated fallback, never a default; where the files have a period it is
+     * used and this changes nothing. */
+    int t1_from_hs;
 } zm_forecast_options;
 
 typedef struct zm_forecast zm_forecast;
@@ -105,6 +111,25 @@ int zm_forecast_add_field(zm_forecast *fc, zm_field *f, zm_error *err);
  * zm_forecast_open calls it; after zm_forecast_add_field call it yourself.
  * Nothing to derive is not an error. */
 int zm_forecast_derive_t1(zm_forecast *fc, zm_warnings *warn, zm_error *err);
+
+/* The relation of zm_forecast_derive_t1_from_hs as text, for messages. */
+#define ZM_T1_FROM_HS_RELATION "T1 = 3.86 sqrt(Hs), IMO MEPC.1/Circ.796"
+
+/* Derives a T1 field from Hs when the forecast has neither T1 nor a period
+ * to derive it from (call zm_forecast_derive_t1 first): T1 = 3.86 sqrt(Hs)
+ * [s, m], the mean period of fully developed wind waves of that height
+ * (IMO MEPC.1/Circ.796, Part 1, 2.3.3; its Beaufort 6 sea state, Hs 3.0 m,
+ * has T 6.7 s), at each grid point of the Hs field, whose file, variable
+ * and grid it keeps; the conversion is recorded and a warning says so.
+ * Swell and young seas are not fully developed: their periods differ, so
+ * this is a stated fallback for files without a period, never a default.
+ * Nothing to derive (T1 present, or no Hs) is not an error.
+ * zm_forecast_open calls it when opt->t1_from_hs is set. */
+int zm_forecast_derive_t1_from_hs(zm_forecast *fc, zm_warnings *warn, zm_error *err);
+
+/* 1 if the forecast's T1 was derived from Hs (zm_forecast_derive_t1_from_hs),
+ * 0 if it came from the files (or there is none). */
+int zm_forecast_t1_from_hs(const zm_forecast *fc);
 
 /* An empty forecast to which fields are added. */
 int zm_forecast_create(zm_forecast **out, zm_error *err);

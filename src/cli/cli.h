@@ -54,6 +54,25 @@ void cli_install_signal_cleanup(void);
  * field with no value at all), else EXIT_OK. Before sampling or a search. */
 int cli_check_forecast(const char *cmd, const zm_forecast *fc);
 
+/* --t1-from-hs: T1 derived from Hs where the files have no wave period
+ * (zm_forecast_options.t1_from_hs); route, compare, audit, forecast info
+ * and forecast sample take it. */
+#define CLI_T1_FROM_HS_OPT {"t1-from-hs", 0, 0, 0, {0}, 0}
+#define CLI_T1_FROM_HS_HELP                                                                        \
+    "--t1-from-hs: where the files have Hs but no wave period (GFS-Wave's HTSGW, a met.no\n"       \
+    "WAM file), derive T1 = 3.86 sqrt(Hs) (IMO MEPC.1/Circ.796: fully developed wind waves,\n"    \
+    "not swell), stated in the output; a period in the files is used instead.\n"
+/* Routing needs a wave period: a forecast with Hs but no T1 (nor a period
+ * to derive it from) is refused before the search with a message naming
+ * the file and --t1-from-hs; returns EXIT_INPUT, else EXIT_OK. */
+int cli_need_wave_period(const char *cmd, const zm_forecast *fc);
+/* After opening with --t1-from-hs (asked): a note on stderr where it was
+ * not needed (the files have a period, which is used). */
+void cli_t1_from_hs_note(const char *cmd, const zm_forecast *fc, int asked);
+/* Where T1 was derived from Hs, says so in w (a voyage's or an audit's
+ * warnings, which the text and JSON outputs list). */
+void cli_warn_t1_from_hs(const zm_forecast *fc, zm_warnings *w);
+
 /* Loads the ship file and the condition (NULL = default). */
 int cli_load_ship(const char *cmd, const char *path, const char *condition, zm_ship **ship,
                   int *cond_index);

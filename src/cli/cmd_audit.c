@@ -408,7 +408,8 @@ int cmd_audit(int argc, char **argv)
                    {"no-seakeeping", 0, 0, 0, {0}, 0}, {"no-hindsight", 0, 0, 0, {0}, 0},
                    {"resolution", 1, 0, 0, {0}, 0},    {"coast-distance", 1, 0, 0, {0}, 0},
                    {"var", 1, 1, 0, {0}, 0},           {"vars", 1, 0, 0, {0}, 0},
-                   {"no-cache", 0, 0, 0, {0}, 0}};
+                   {"no-cache", 0, 0, 0, {0}, 0},
+                   CLI_T1_FROM_HS_OPT};
     int n = (int)(sizeof o / sizeof o[0]), help;
     int rc = cli_parse(cmd, argc, argv, o, n, &help);
     if (rc)
@@ -420,7 +421,7 @@ int cmd_audit(int argc, char **argv)
             "         [--calibrate [--calibrated-ship FILE]] [--out report.csv|report.json ...]\n"
             "         [--json] [--no-land] [--no-seakeeping] [--no-hindsight]\n"
             "         [--resolution DEG] [--coast-distance NM] [--var ROLE=NAME ...] [--vars FILE]\n"
-            "         [--no-cache]\n"
+            "         [--no-cache] [--t1-from-hs]\n"
             "Replays a sailed track on hindcast weather through the router's leg evaluator:\n"
             "each leg between consecutive points at the reported engine setting (power, else\n"
             "rpm), or at the power the reported speed needs (STW, else the SOG made good);\n"
@@ -442,7 +443,7 @@ int cmd_audit(int argc, char **argv)
             "the ship file with a [corrections] section (default: NAME-calibrated.ship beside\n"
             "the original, which is never overwritten).\n"
             "--no-cache: build the response models rather than read them from the cache\n"
-            "(zermelo route --help).\n");
+            "(zermelo route --help).\n" CLI_T1_FROM_HS_HELP);
         return EXIT_OK;
     }
     const char *track_path = cli_get(o, n, "track")->value;
@@ -534,6 +535,7 @@ int cmd_audit(int argc, char **argv)
         goto done;
     fo.overrides = ov;
     fo.noverrides = nov;
+    fo.t1_from_hs = cli_get(o, n, "t1-from-hs")->count > 0;
     double m = fmax(2.0, 0.15 * fmax(la1 - la0, lo1 - lo0)) + 1;
     fo.region.lat_min_deg = fmax(la0 - m, -89);
     fo.region.lat_max_deg = fmin(la1 + m, 89);
@@ -547,7 +549,8 @@ int cmd_audit(int argc, char **argv)
         code = cli_fail(cmd, rc, &err);
         goto done;
     }
-    if ((code = cli_check_forecast(cmd, fc)))
+    cli_t1_from_hs_note(cmd, fc, fo.t1_from_hs);
+    if ((code = cli_check_forecast(cmd, fc)) || (code = cli_need_wave_period(cmd, fc)))
         goto done;
     if (!cli_get(o, n, "no-land")->count) {
         zm_landmask_opts lm;
@@ -590,6 +593,7 @@ int cmd_audit(int argc, char **argv)
         code = cli_fail(cmd, rc, &err);
         goto done;
     }
+    cli_warn_t1_from_hs(fc, &rep.warnings);
     if (models.notes[0]) /* in the report, as before the builder moved here */
         zm_warn(&rep.warnings, "response-model cache: %.170s", models.notes);
     for (int i = 0; i < t.nnotes; i++)

@@ -56,9 +56,9 @@ static int split_args(const char *cmd, int argc, char **argv, cli_opt *o, int n,
     return EXIT_OK;
 }
 
-/* Opens the files with the --var ROLE=NAME overrides. */
+/* Opens the files with the --var ROLE=NAME overrides and --t1-from-hs. */
 static int open_files(const char *cmd, const char **files, int nfiles, const cli_opt *var,
-                      const cli_opt *vars_file, zm_forecast **fc)
+                      const cli_opt *vars_file, int t1_from_hs, zm_forecast **fc)
 {
     if (nfiles == 0) {
         fprintf(stderr, "zermelo %s: give at least one forecast FILE\n", cmd);
@@ -72,12 +72,14 @@ static int open_files(const char *cmd, const char **files, int nfiles, const cli
     memset(&opt, 0, sizeof opt);
     opt.overrides = ov;
     opt.noverrides = nov;
+    opt.t1_from_hs = t1_from_hs;
     zm_warnings warn = {0};
     zm_error err = {0};
     int rc = zm_forecast_open(files, nfiles, &opt, fc, &warn, &err);
     cli_print_warnings(cmd, &warn);
     if (rc)
         return cli_fail(cmd, rc, &err);
+    cli_t1_from_hs_note(cmd, *fc, t1_from_hs);
     return EXIT_OK;
 }
 
@@ -216,7 +218,11 @@ static int missing_for_routing(const zm_forecast *fc, const char **need, const c
     };
     for (int k = 0; k < 3; k++)
         if (!has_values(fc, waves[k].r))
-            need[n++] = zm_forecast_field(fc, waves[k].r) ? waves[k].empty : waves[k].absent;
+            need[n++] = zm_forecast_field(fc, waves[k].r) ? waves[k].empty
+                        : waves[k].r == ZM_ROLE_T1 && zm_forecast_field(fc, ZM_ROLE_HS)
+                            ? "t1 (mean wave period; or tm10, tm02, tp to derive it; or "
+                              "--t1-from-hs to derive it from Hs, " ZM_T1_FROM_HS_RELATION ")"
+                            : waves[k].absent;
     static const struct {
         zm_field_role r;
         const char *empty;
@@ -317,6 +323,7 @@ static void info_json(const zm_forecast *fc, const char **files, int nfiles)
     int nopt, nneed = missing_for_routing(fc, need, opt, &nopt);
     json_bool(&j, "routing_possible", nneed == 0 && isfinite(a) && isfinite(r.lat_min) &&
                                           implausible_fields(fc) == 0);
+    json_bool(&j, "t1_derived_from_hs", zm_forecast_t1_from_hs(fc));
     json_arr(&j, "missing_for_routing");
     for (int k = 0; k < nneed; k++)
         json_str(&j, NULL, need[k]);
@@ -378,7 +385,11 @@ static void info_human(const zm_forecast *fc)
     const char *need[12], *opt[4];
     int nopt, nneed = missing_for_routing(fc, need, opt, &nopt);
     int nbad = implausible_fields(fc);
-    if (nneed == 0 && nbad == 0)
+    if (nneed == 0 && nbad == 0 && zm_forecast_t1_from_hs(fc))
+        printf("routing: all needed fields present, T1 derived from Hs by %s (--t1-from-hs; "
+               "the files have no wave period)\n",
+               ZM_T1_FROM_HS_RELATION);
+    else if (nneed == 0 && nbad == 0)
         printf("routing: all needed fields present\n");
     else if (nbad > 0)
         printf("routing: not possible: %d field%s with values that cannot be true\n", nbad,
@@ -408,14 +419,18 @@ static int parse_args(const char *cmd, int argc, char **argv, cli_opt *o, int n,
 static int cmd_info(int argc, char **argv)
 {
     const char *cmd = "forecast info";
-    cli_opt o[] = {{"var", 1, 1, 0, {0}, 0}, {"vars", 1, 0, 0, {0}, 0}, {"json", 0, 0, 0, {0}, 0}};
+    cli_opt o[] = {{"var", 1, 1, 0, {0}, 0},
+                   {"vars", 1, 0, 0, {0}, 0},
+                   {"json", 0, 0, 0, {0}, 0},
+                   CLI_T1_FROM_HS_OPT};
     int n = (int)(sizeof o / sizeof o[0]), help, nfiles;
     const char *files[MAX_FILES];
     int rc = parse_args(cmd, argc, argv, o, n, files, &nfiles, &help);
     if (rc)
         return rc;
     if (help) {
-        printf("usage: zermelo forecast info FILE... [--var ROLE=NAME ...] [--vars FILE] [--json]\n"
+        printf("usage: zermelo forecast info FILE... [--var ROLE=NAME ...] [--vars FILE]\n"
+               "         [--t1-from-hs] [--json]\n"
                "What the forecast files hold for routing: each field's role, file, variable,\n"
                "units and conversion (T1 derived from Tm-1,0, Tm02 or Tp), grid, resolution,\n"
                "region, time range and steps, share of missing values; the window common to\n"
@@ -428,11 +443,12 @@ static int cmd_info(int argc, char **argv)
                "Values that cannot physically be true (Hs outside 0-30 m, periods 0-40 s, wind\n"
                "beyond 100 m/s, current beyond 12 m/s: a wrong unit or variable) mark their\n"
                "field NOT PLAUSIBLE and exit 4; a field with every value missing counts as\n"
-               "missing for routing.\n");
+               "missing for routing.\n" CLI_T1_FROM_HS_HELP);
         return EXIT_OK;
     }
     zm_forecast *fc = NULL;
-    if ((rc = open_files(cmd, files, nfiles, cli_get(o, n, "var"), cli_get(o, n, "vars"), &fc)))
+    if ((rc = open_files(cmd, files, nfiles, cli_get(o, n, "var"), cli_get(o, n, "vars"),
+                         cli_get(o, n, "t1-from-hs")->count > 0, &fc)))
         return rc;
     if (cli_get(o, n, "json")->count)
         info_json(fc, files, nfiles);
@@ -471,7 +487,19 @@ static int hs_without_period(const zm_forecast *fc, double t, double lat, double
 
 #define NO_PERIOD_NOTE                                                                             \
     "the files have Hs but no wave period (T1, Tm-10, Tm02 or Tp); routing needs one and "       \
-    "none is assumed"
+    "none is assumed (--t1-from-hs derives T1 = 3.86 sqrt(Hs), IMO MEPC.1/Circ.796)"
+
+/* Where T1 comes from: derived from Hs (--t1-from-hs), the conversion from
+ * another period, "file", or NULL without T1. */
+static const char *t1_source(const zm_forecast *fc)
+{
+    const zm_field *f = zm_forecast_field(fc, ZM_ROLE_T1);
+    if (!f)
+        return NULL;
+    if (zm_forecast_t1_from_hs(fc))
+        return "derived from Hs (" ZM_T1_FROM_HS_RELATION ")";
+    return f->conversion[0] ? f->conversion : "file";
+}
 
 static void sample_json(const zm_forecast *fc, double t, double lat, double lon,
                         const zm_sample *s)
@@ -496,6 +524,10 @@ static void sample_json(const zm_forecast *fc, double t, double lat, double lon,
     json_str(&j, "current_status", zm_sample_status_name(s->current));
     json_num(&j, "hs_m", wv ? e->hs_m : no_period ? hs_only : NA, 4);
     json_num(&j, "t1_s", wv ? e->t1_s : NA, 4);
+    if (t1_source(fc))
+        json_str(&j, "t1_source", t1_source(fc));
+    else
+        json_num(&j, "t1_source", NA, 0); /* null */
     json_num(&j, "wave_from_deg", wv ? deg360(e->wave_from_rad) : NA, 3);
     json_num(&j, "wind_speed_mps", wi ? e->wind_speed_mps : NA, 4);
     json_num(&j, "wind_from_deg", wi ? deg360(e->wind_from_rad) : NA, 3);
@@ -547,6 +579,10 @@ static void sample_human(const zm_forecast *fc, double t, double lat, double lon
            no_period ? "no period" : zm_sample_status_name((zm_sample_status)overall(s)));
     if (no_period)
         printf("  waves    Hs %.2f m, no period: %s\n", hs_only, NO_PERIOD_NOTE);
+    else if (s->waves == ZM_SAMPLE_OK && zm_forecast_t1_from_hs(fc))
+        printf("  waves    Hs %.2f m, T1 %.2f s (derived from Hs by %s; the files have no "
+               "period), from %.0f deg\n",
+               e->hs_m, e->t1_s, ZM_T1_FROM_HS_RELATION, deg360(e->wave_from_rad));
     else if (s->waves == ZM_SAMPLE_OK)
         printf("  waves    Hs %.2f m, T1 %.2f s, from %.0f deg\n", e->hs_m, e->t1_s,
                deg360(e->wave_from_rad));
@@ -577,7 +613,8 @@ static int cmd_sample(int argc, char **argv)
                    {"pos", 1, 0, 0, {0}, 0},
                    {"var", 1, 1, 0, {0}, 0},
                    {"vars", 1, 0, 0, {0}, 0},
-                   {"json", 0, 0, 0, {0}, 0}};
+                   {"json", 0, 0, 0, {0}, 0},
+                   CLI_T1_FROM_HS_OPT};
     int n = (int)(sizeof o / sizeof o[0]), help, nfiles;
     const char *files[MAX_FILES];
     int rc = parse_args(cmd, argc, argv, o, n, files, &nfiles, &help);
@@ -585,12 +622,13 @@ static int cmd_sample(int argc, char **argv)
         return rc;
     if (help) {
         printf("usage: zermelo forecast sample FILE... --at ISO-TIME --pos LAT,LON\n"
-               "         [--var ROLE=NAME ...] [--vars FILE] [--json]\n"
+               "         [--var ROLE=NAME ...] [--vars FILE] [--t1-from-hs] [--json]\n"
                "The sea state the forecast gives at a time (UTC, e.g. 2023-07-20T10:00:00Z,\n"
                "2023-07-20T10Z, '2023-07-20 10:00') and position (degrees, north and east\n"
                "positive): Hs, T1 and wave direction (from), wind speed and direction (from),\n"
                "current (to), each with its status (ok, no data, outside, absent) and the\n"
-               "file and variable it came from. Bilinear in space, linear in time.\n");
+               "file and variable it came from (JSON: t1_source). Bilinear in space, linear in\n"
+               "time. Hs without a period shows status 'no period'.\n" CLI_T1_FROM_HS_HELP);
         return EXIT_OK;
     }
     cli_opt *at = cli_get(o, n, "at"), *pos = cli_get(o, n, "pos");
@@ -607,7 +645,8 @@ static int cmd_sample(int argc, char **argv)
         return EXIT_USAGE;
     }
     zm_forecast *fc = NULL;
-    if ((rc = open_files(cmd, files, nfiles, cli_get(o, n, "var"), cli_get(o, n, "vars"), &fc)))
+    if ((rc = open_files(cmd, files, nfiles, cli_get(o, n, "var"), cli_get(o, n, "vars"),
+                         cli_get(o, n, "t1-from-hs")->count > 0, &fc)))
         return rc;
     if ((rc = cli_check_forecast(cmd, fc))) {
         zm_forecast_destroy(fc);

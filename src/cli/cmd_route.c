@@ -149,6 +149,9 @@ static int compare_routes(const char *cmd, const zm_route_request *q, const zm_s
     snprintf(v[3].name, sizeof v[3].name, "great circle, same arrival");
     const char *names[NR] = {"great circle", "minimum time", "minimum fuel",
                              "great circle, same arrival", "rhumb line"};
+    for (int k = 0; k < NR; k++)
+        if (have[k])
+            cli_warn_t1_from_hs(zm_leg_evaluator_config(q->ev)->forecast, &v[k].warnings);
     if (json) {
         json_w j;
         json_begin(&j, stdout);
@@ -248,6 +251,8 @@ static int pareto_front(const char *cmd, const zm_route_request *q, int npoints,
     int rc = zm_route_pareto(q, npoints, &v, &nv, &st, &err);
     if (rc)
         return cli_fail(cmd, rc, &err);
+    for (int k = 0; k < nv; k++)
+        cli_warn_t1_from_hs(zm_leg_evaluator_config(q->ev)->forecast, &v[k].warnings);
     if (stats)
         printf("search: %.2f deg grid %d x %d, %d searches, %ld nodes expanded, %ld edges "
                "evaluated, %.2f s wall\n",
@@ -342,7 +347,8 @@ static int route_main(int argc, char **argv, int compare)
                    {"threads", 1, 0, 0, {0}, 0},      {"via", 1, 1, 0, {0}, 0},
                    {"pareto-points", 1, 0, 0, {0}, 0}, {"max-wait", 1, 0, 0, {0}, 0},
                    {"method", 1, 0, 0, {0}, 0},       {"refine", 0, 0, 0, {0}, 0},
-                   {"no-cache", 0, 0, 0, {0}, 0},     {"snap-limit", 1, 0, 0, {0}, 0}};
+                   {"no-cache", 0, 0, 0, {0}, 0},     {"snap-limit", 1, 0, 0, {0}, 0},
+                   CLI_T1_FROM_HS_OPT};
     int n = (int)(sizeof o / sizeof o[0]), help;
     int rc = cli_parse(cmd, argc, argv, o, n, &help);
     if (rc)
@@ -355,7 +361,7 @@ static int route_main(int argc, char **argv, int compare)
                "minimum-fuel route arriving by the same time as the great circle (or --eta),\n"
                "with the great circle at the constant setting that arrives by then as the\n"
                "fuel baseline, side by side with the savings. JSON key 'routes': a list of\n"
-               "summaries, each with 'name'.\n");
+               "summaries, each with 'name'.\n" CLI_T1_FROM_HS_HELP);
         return EXIT_OK;
     }
     if (help) {
@@ -369,7 +375,7 @@ static int route_main(int argc, char **argv, int compare)
                "         [--vars FILE] [--stats]\n"
                "         [--bathymetry FILE.nc [--ukc M]] [--method graph|isochrone] [--refine]\n"
                "         [--max-wait H] [--out FILE.csv|.geojson|.gpx|.rtz ...] [--json] [--quiet]\n"
-               "         [--threads N] [--no-cache] [--snap-limit NM]\n"
+               "         [--threads N] [--no-cache] [--snap-limit NM] [--t1-from-hs]\n"
                "--objective time (default): the earliest arrival at the engine setting (default:\n"
                "the ship's service rating). --objective fuel: the least fuel arriving by --eta,\n"
                "the setting chosen leg by leg among 100, 80, 60, 45 and 30 %% of it (Lagrangian\n"
@@ -405,7 +411,7 @@ static int route_main(int argc, char **argv, int compare)
                "--refine: continuous refinement of the grid route (NLopt Subplex): turning points\n"
                "moved across the track and, for --objective fuel, a continuous setting per leg;\n"
                "kept only if every leg stays feasible and the objective improves (JSON key\n"
-               "'refinement').\n");
+               "'refinement').\n" CLI_T1_FROM_HS_HELP);
         return EXIT_OK;
     }
     cli_opt *obj = cli_get(o, n, "objective");
@@ -673,6 +679,7 @@ static int route_main(int argc, char **argv, int compare)
         goto done;
     fo.overrides = ov;
     fo.noverrides = nov;
+    fo.t1_from_hs = cli_get(o, n, "t1-from-hs")->count > 0;
     {
         double a = box[0], b = box[1], c = box[2], d = box[3];
         double m = fmax(2.0, 0.15 * fmax(b - a, d - c)) + 1;
@@ -688,7 +695,8 @@ static int route_main(int argc, char **argv, int compare)
         code = cli_fail(cmd, rc, &err);
         goto done;
     }
-    if ((code = cli_check_forecast(cmd, fc)))
+    cli_t1_from_hs_note(cmd, fc, fo.t1_from_hs);
+    if ((code = cli_check_forecast(cmd, fc)) || (code = cli_need_wave_period(cmd, fc)))
         goto done;
     double ts, te;
     if (zm_forecast_time_range(fc, &ts, &te) == ZM_OK &&
@@ -961,6 +969,11 @@ static int route_main(int argc, char **argv, int compare)
     int have_rl = baseline_for(&q, ship, ZM_BASELINE_RHUMB, fuel_objective ? eta : 0, &rl,
                                rl_why, sizeof rl_why);
     snprintf(best.ship, sizeof best.ship, "%s", ship->name);
+    cli_warn_t1_from_hs(fc, &best.warnings);
+    if (have_gc)
+        cli_warn_t1_from_hs(fc, &gc.warnings);
+    if (have_rl)
+        cli_warn_t1_from_hs(fc, &rl.warnings);
     /* all the route files or none */
     if (out->count &&
         (rc = zm_write_routes(&best, (const char *const *)out->values, out->count, &err))) {

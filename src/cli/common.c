@@ -126,6 +126,43 @@ int cli_check_forecast(const char *cmd, const zm_forecast *fc)
     return rc ? cli_fail(cmd, rc, &err) : EXIT_OK;
 }
 
+int cli_need_wave_period(const char *cmd, const zm_forecast *fc)
+{
+    const zm_field *hs = zm_forecast_field(fc, ZM_ROLE_HS);
+    if (!hs || zm_forecast_field(fc, ZM_ROLE_T1))
+        return EXIT_OK;
+    fprintf(stderr,
+            "zermelo %s: %s: the forecast has Hs ('%s') but no wave period (t1, tm10, tm02 or "
+            "tp), which routing needs and none is assumed: add a file with a period, name it "
+            "with --var, or give --t1-from-hs to derive T1 = 3.86 sqrt(Hs) (IMO MEPC.1/Circ.796, "
+            "true of fully developed wind waves, not of swell)\n",
+            cmd, hs->file, hs->variable);
+    return EXIT_INPUT;
+}
+
+void cli_t1_from_hs_note(const char *cmd, const zm_forecast *fc, int asked)
+{
+    const zm_field *t1 = zm_forecast_field(fc, ZM_ROLE_T1);
+    if (!asked || zm_forecast_t1_from_hs(fc))
+        return;
+    if (t1)
+        fprintf(stderr,
+                "zermelo %s: note: --t1-from-hs was not needed: the files have a wave period "
+                "(%s: '%s'%s%s), which is used; T1 is not derived from Hs\n",
+                cmd, t1->file, t1->variable, t1->conversion[0] ? ", " : "", t1->conversion);
+    else
+        fprintf(stderr, "zermelo %s: note: --t1-from-hs derived nothing: the files have no Hs\n",
+                cmd);
+}
+
+void cli_warn_t1_from_hs(const zm_forecast *fc, zm_warnings *w)
+{
+    const zm_field *hs = zm_forecast_field(fc, ZM_ROLE_HS);
+    if (zm_forecast_t1_from_hs(fc) && hs)
+        zm_warn(w, "wave period derived from Hs by %s (--t1-from-hs): %.100s has none",
+                ZM_T1_FROM_HS_RELATION, hs->file);
+}
+
 int cli_fail(const char *cmd, int rc, const zm_error *err)
 {
     fprintf(stderr, "zermelo %s: %s\n", cmd, err && err->msg[0] ? err->msg : zm_strerror(rc));

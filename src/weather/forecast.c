@@ -64,6 +64,7 @@ typedef struct pack {
 
 struct zm_forecast {
     entry e[ZM_ROLE_COUNT];
+    int t1_from_hs; /* T1 derived from Hs (zm_forecast_derive_t1_from_hs) */
     grid grid[ZM_ROLE_COUNT];
     int ngrid;
     pack pack[NQ];
@@ -434,6 +435,55 @@ int zm_forecast_derive_t1(zm_forecast *fc, zm_warnings *warn, zm_error *err)
         return zm_forecast_add_field(fc, &t, err);
     }
     return ZM_OK;
+}
+
+/* T1 from Hs where the files have no period: T = 3.86 sqrt(H), H the
+ * significant wave height [m] and T the mean wave period [s] of the
+ * frequency spectrum for fully developed wind waves (IMO MEPC.1/Circ.796,
+ * Interim guidelines for the calculation of the coefficient f_w, 2012,
+ * Part 1, paragraph 2.3.3; its Table 2.1, Beaufort 6: H 3.0 m, T 6.7 s).
+ * Its spectrum (2.3.4), 172.8 H^2 T^-4 w^-5 exp(-691 T^-4 w^-4), is the
+ * ITTC (1978) two-parameter spectrum written in the mean period T1, so T is
+ * T1. 3.86 sqrt(3.0) = 6.69 s. */
+#define T1_PER_SQRT_HS 3.86 /* s m^-1/2 */
+
+int zm_forecast_derive_t1_from_hs(zm_forecast *fc, zm_warnings *warn, zm_error *err)
+{
+    if (!fc)
+        return zm_error_set(err, ZM_EINVAL, "forecast: no forecast to derive T1 in");
+    if (fc->e[ZM_ROLE_T1].present || !fc->e[ZM_ROLE_HS].present)
+        return ZM_OK;
+    const zm_field *s = &fc->e[ZM_ROLE_HS].f;
+    zm_field t = *s;
+    t.role = ZM_ROLE_T1;
+    size_t n = (size_t)s->nt * (size_t)s->nlat * (size_t)s->nlon;
+    t.time_s = malloc((size_t)s->nt * sizeof *t.time_s);
+    t.data = malloc(n * sizeof *t.data);
+    if (!t.time_s || !t.data) {
+        zm_field_free(&t);
+        return zm_error_set(err, ZM_ENOMEM, "forecast: out of memory deriving T1 from Hs");
+    }
+    memcpy(t.time_s, s->time_s, (size_t)s->nt * sizeof *t.time_s);
+    /* NaN (no data) stays NaN; a negative Hs gives NaN here and is refused
+     * as Hs by zm_forecast_check_values */
+    for (size_t i = 0; i < n; i++)
+        t.data[i] = (float)(T1_PER_SQRT_HS * sqrt((double)s->data[i]));
+    snprintf(t.conversion, sizeof t.conversion, "%.90s%sHs -> T1 (%s)", s->conversion,
+             s->conversion[0] ? "; " : "", ZM_T1_FROM_HS_RELATION);
+    int rc = zm_forecast_add_field(fc, &t, err);
+    if (rc)
+        return rc;
+    fc->t1_from_hs = 1;
+    zm_warn(warn,
+            "%s: no wave period in the files; T1 derived from Hs '%s' by %s, as asked (true of "
+            "fully developed wind waves, not of swell)",
+            s->file, s->variable, ZM_T1_FROM_HS_RELATION);
+    return ZM_OK;
+}
+
+int zm_forecast_t1_from_hs(const zm_forecast *fc)
+{
+    return fc && fc->t1_from_hs;
 }
 
 int zm_forecast_time_range(const zm_forecast *fc, double *t_start_s, double *t_end_s)
@@ -990,7 +1040,8 @@ int zm_forecast_open(const char *const *paths, int npaths, const zm_forecast_opt
                                 role_names[o->role]);
         }
     }
-    if ((rc = zm_forecast_derive_t1(fc, warn, err))) {
+    if ((rc = zm_forecast_derive_t1(fc, warn, err)) ||
+        (opt->t1_from_hs && (rc = zm_forecast_derive_t1_from_hs(fc, warn, err)))) {
         zm_forecast_destroy(fc);
         return rc;
     }
