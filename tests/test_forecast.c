@@ -645,6 +645,82 @@ Test(forecast, t1_priority_given_then_tm10_tm02_tp)
     zm_forecast_destroy(fc);
 }
 
+/* Hs 0.25, 1, 2.25, 4 m at the corners (T1 1.93, 3.86, 5.79, 7.72 s). */
+static double hs_squares(int k, int j, int i)
+{
+    (void)k;
+    double r = 0.5 * (1 + i + 2 * j);
+    return r * r;
+}
+
+/* --t1-from-hs: T1 = 3.86 sqrt(Hs) at every grid point (IMO MEPC.1/Circ.796,
+ * Part 1, 2.3.3), stated in the field, a warning and zm_forecast_t1_from_hs. */
+Test(forecast, t1_from_hs_where_the_files_have_no_period)
+{
+    zm_warnings w = {0};
+    zm_error err = {0};
+    zm_forecast *fc = new_fc();
+    add_ok(fc, make(ZM_ROLE_HS, 1, 0, 2, 0, 1, 2, 0, 1, hs_squares));
+    /* no period: zm_forecast_derive_t1 derives nothing */
+    cr_assert_eq(zm_forecast_derive_t1(fc, &w, &err), ZM_OK);
+    cr_assert_null(zm_forecast_field(fc, ZM_ROLE_T1));
+    cr_assert_eq(zm_forecast_t1_from_hs(fc), 0);
+    cr_assert_eq(zm_forecast_derive_t1_from_hs(fc, &w, &err), ZM_OK, "%s", err.msg);
+    const zm_field *t1 = zm_forecast_field(fc, ZM_ROLE_T1);
+    cr_assert_not_null(t1);
+    cr_assert_eq(zm_forecast_t1_from_hs(fc), 1);
+    cr_assert(strstr(t1->conversion, "Hs -> T1") && strstr(t1->conversion, "3.86 sqrt(Hs)") &&
+                  strstr(t1->conversion, "MEPC.1/Circ.796"),
+              "conversion '%s'", t1->conversion);
+    cr_assert_str_eq(t1->variable, "hs", "keeps the source's variable");
+    cr_assert(w.count == 1 && strstr(w.text[0], "derived from Hs") &&
+                  strstr(w.text[0], "MEPC.1/Circ.796"),
+              "warning: %s", w.count ? w.text[0] : "(none)");
+    for (int j = 0; j < 2; j++)
+        for (int i = 0; i < 2; i++) {
+            double hs = hs_squares(0, j, i);
+            cr_assert_float_eq(sample(fc, ZM_ROLE_T1, T0, j, i, ZM_SAMPLE_OK), 3.86 * sqrt(hs),
+                               STOL, "at Hs %g", hs);
+        }
+    /* IMO's Beaufort 6 sea state: Hs 3.0 m, T 6.7 s (Table 2.1) */
+    cr_assert(fabs(3.86 * sqrt(3.0) - 6.7) < 0.05);
+    /* the sea state is complete: routing can sample it */
+    g_period = 1.0;
+    add_ok(fc, make(ZM_ROLE_WAVE_FROM, 1, 0, 2, 0, 1, 2, 0, 1, period));
+    zm_sample s;
+    zm_forecast_sample(fc, T0, 0, 1, &s);
+    cr_assert_eq(s.waves, ZM_SAMPLE_OK);
+    cr_assert_float_eq(s.sea.t1_s, 3.86 * sqrt(1.0), STOL);
+    /* once there, nothing more is derived */
+    zm_warnings_clear(&w);
+    cr_assert_eq(zm_forecast_derive_t1_from_hs(fc, &w, &err), ZM_OK);
+    cr_assert_eq(w.count, 0);
+    zm_forecast_destroy(fc);
+
+    /* a period in the files wins: T1 from Tp, not from Hs */
+    fc = new_fc();
+    add_ok(fc, make(ZM_ROLE_HS, 1, 0, 2, 0, 1, 2, 0, 1, hs_squares));
+    g_period = 10.368;
+    add_ok(fc, make(ZM_ROLE_TP, 1, 0, 2, 0, 1, 2, 0, 1, period));
+    cr_assert_eq(zm_forecast_derive_t1(fc, &w, &err), ZM_OK);
+    zm_warnings_clear(&w);
+    cr_assert_eq(zm_forecast_derive_t1_from_hs(fc, &w, &err), ZM_OK);
+    cr_assert_eq(w.count, 0);
+    cr_assert_eq(zm_forecast_t1_from_hs(fc), 0);
+    cr_assert(strstr(zm_forecast_field(fc, ZM_ROLE_T1)->conversion, "Tp -> T1"));
+    cr_assert_float_eq(sample(fc, ZM_ROLE_T1, T0, 0, 0, ZM_SAMPLE_OK), 8.0, STOL);
+    zm_forecast_destroy(fc);
+
+    /* no Hs: nothing to derive, not an error */
+    fc = new_fc();
+    add_ok(fc, make(ZM_ROLE_WAVE_FROM, 1, 0, 2, 0, 1, 2, 0, 1, period));
+    cr_assert_eq(zm_forecast_derive_t1_from_hs(fc, &w, &err), ZM_OK);
+    cr_assert_null(zm_forecast_field(fc, ZM_ROLE_T1));
+    zm_forecast_destroy(fc);
+    cr_assert_eq(zm_forecast_derive_t1_from_hs(NULL, &w, &err), ZM_EINVAL);
+    cr_assert_eq(zm_forecast_t1_from_hs(NULL), 0);
+}
+
 /* ---- files: sniffing, opening and merging ------------------------------ */
 
 static void write_bytes(const char *path, const void *b, size_t n)
