@@ -147,17 +147,18 @@ static void route_forecast(void)
     FILE *f = fopen(path, "w");
     cr_assert(f);
     const int nt = 9, nlat = 5, nlon = 11;
-    fprintf(f, "netcdf r {\ndimensions: time = %d ; latitude = %d ; longitude = %d ;\n"
-               "variables:\n"
-               " double time(time) ; time:units = \"hours since 2026-01-10 00:00:00\" ;\n"
-               "  time:standard_name = \"time\" ;\n"
-               " double latitude(latitude) ; latitude:units = \"degrees_north\" ;\n"
-               " double longitude(longitude) ; longitude:units = \"degrees_east\" ;\n"
-               " float VHM0(time, latitude, longitude) ; VHM0:units = \"m\" ;\n"
-               "  VHM0:standard_name = \"sea_surface_wave_significant_height\" ;\n"
-               " float VMDR(time, latitude, longitude) ; VMDR:units = \"degree\" ;\n"
-               "  VMDR:standard_name = \"sea_surface_wave_from_direction\" ;\n"
-               "data:\n time = ",
+    fprintf(f,
+            "netcdf r {\ndimensions: time = %d ; latitude = %d ; longitude = %d ;\n"
+            "variables:\n"
+            " double time(time) ; time:units = \"hours since 2026-01-10 00:00:00\" ;\n"
+            "  time:standard_name = \"time\" ;\n"
+            " double latitude(latitude) ; latitude:units = \"degrees_north\" ;\n"
+            " double longitude(longitude) ; longitude:units = \"degrees_east\" ;\n"
+            " float VHM0(time, latitude, longitude) ; VHM0:units = \"m\" ;\n"
+            "  VHM0:standard_name = \"sea_surface_wave_significant_height\" ;\n"
+            " float VMDR(time, latitude, longitude) ; VMDR:units = \"degree\" ;\n"
+            "  VMDR:standard_name = \"sea_surface_wave_from_direction\" ;\n"
+            "data:\n time = ",
             nt, nlat, nlon);
     for (int k = 0; k < nt; k++)
         fprintf(f, "%s%d", k ? ", " : "", 6 * k);
@@ -181,7 +182,7 @@ static void route_forecast(void)
 }
 
 #define ROUTE                                                                                      \
-    "route --ship ships/bulker-185.ship --forecast %s/r.nc --from 42,-28 --to 42,-22 "          \
+    "route --ship ships/bulker-185.ship --forecast %s/r.nc --from 42,-28 --to 42,-22 "             \
     "--depart 2026-01-10T06:00Z --resolution 0.5 --no-land --quiet"
 
 Test(cli_t1_from_hs, route_compare_audit_refused_without_planned_with, .timeout = 240)

@@ -60,7 +60,7 @@ int cli_check_forecast(const char *cmd, const zm_forecast *fc);
 #define CLI_T1_FROM_HS_OPT {"t1-from-hs", 0, 0, 0, {0}, 0}
 #define CLI_T1_FROM_HS_HELP                                                                        \
     "--t1-from-hs: where the files have Hs but no wave period (GFS-Wave's HTSGW, a met.no\n"       \
-    "WAM file), derive T1 = 3.86 sqrt(Hs) (IMO MEPC.1/Circ.796: fully developed wind waves,\n"    \
+    "WAM file), derive T1 = 3.86 sqrt(Hs) (IMO MEPC.1/Circ.796: fully developed wind waves,\n"     \
     "not swell), stated in the output; a period in the files is used instead.\n"
 /* Routing needs a wave period: a forecast with Hs but no T1 (nor a period
  * to derive it from) is refused before the search with a message naming
