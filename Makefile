@@ -108,6 +108,8 @@ test: $(TESTS) $(CLI)
 # Each run is a new make, which reads pkg-config after deps.
 check: deps
 	$(MAKE) --no-print-directory test
+	@echo "== the READMEs' examples (scripts/readme-examples $(BUILD))"
+	scripts/readme-examples $(BUILD)
 ifneq ($(CHECK_SANITIZE),0)
 	$(MAKE) --no-print-directory test BUILD=$(BUILD)-san SANITIZE=address,undefined OPT=-O1
 else

@@ -299,6 +299,16 @@ static void write_csv(FILE *f, const zm_audit_report *r)
     }
 }
 
+/* Pearson's r as text: "n/a (no spread)" where it is undefined (fewer
+ * than three legs, or model or reported values all the same), never "nan". */
+static const char *corr_text(double r, char buf[40])
+{
+    if (isnan(r))
+        return "n/a (no spread)";
+    snprintf(buf, 40, "%.3f", cli_nz(r, 3));
+    return buf;
+}
+
 static void print_text(const zm_ship *ship, const zm_track *t, const zm_audit_report *r,
                        const zm_audit_calibration *cal, const char *cal_path,
                        const char *cal_why)
@@ -340,16 +350,17 @@ static void print_text(const zm_ship *ship, const zm_track *t, const zm_audit_re
     if (r->speed[0].n || r->fuel[0].n) {
         printf("model - reported (calm: wind < 8.0 m/s and Hs < 2 m):\n");
         const char *cls[3] = {"all", "calm", "heavy"};
+        char rbuf[2][40];
         for (int k = 0; k < 3; k++) {
             if (r->speed[k].n)
-                printf("  %-5s %s: n %d, bias %+.3f kn, RMS %.3f kn, r %.3f\n", cls[k],
+                printf("  %-5s %s: n %d, bias %+.3f kn, RMS %.3f kn, r %s\n", cls[k],
                        r->speed_is_stw ? "STW" : "SOG", r->speed[k].n,
-                       r->speed[k].bias * KN_PER_MPS, r->speed[k].rms * KN_PER_MPS,
-                       r->speed[k].corr);
+                       cli_nz(r->speed[k].bias * KN_PER_MPS, 3), r->speed[k].rms * KN_PER_MPS,
+                       corr_text(r->speed[k].corr, rbuf[0]));
             if (r->fuel[k].n)
-                printf("  %-5s fuel per leg: n %d, bias %+.4f t, RMS %.4f t, r %.3f\n", cls[k],
-                       r->fuel[k].n, r->fuel[k].bias / 1000, r->fuel[k].rms / 1000,
-                       r->fuel[k].corr);
+                printf("  %-5s fuel per leg: n %d, bias %+.4f t, RMS %.4f t, r %s\n", cls[k],
+                       r->fuel[k].n, cli_nz(r->fuel[k].bias / 1000, 4), r->fuel[k].rms / 1000,
+                       corr_text(r->fuel[k].corr, rbuf[1]));
         }
     }
     if (r->have_hindsight) {
