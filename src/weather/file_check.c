@@ -251,17 +251,30 @@ int zm_check_netcdf_classic_bytes(const char *path, const unsigned char *b, size
     return ZM_OK;
 }
 
-int zm_check_netcdf_classic(const char *path, zm_error *err)
+/* path opened for reading, with its size: ZM_OK, or ZM_EIO with the reason */
+static int open_sized(const char *path, FILE **f, uint64_t *size, zm_error *err)
 {
-    FILE *f = fopen(path, "rb");
-    if (!f)
+    *f = fopen(path, "rb");
+    if (!*f)
         return zm_error_set(err, ZM_EIO, "%s: cannot open: %s", path, strerror(errno));
     struct stat sb;
-    if (fstat(fileno(f), &sb) != 0) {
-        fclose(f);
-        return zm_error_set(err, ZM_EIO, "%s: cannot stat", path);
+    if (fstat(fileno(*f), &sb) != 0) {
+        int e = errno;
+        fclose(*f);
+        *f = NULL;
+        return zm_error_set(err, ZM_EIO, "%s: cannot stat: %s", path, strerror(e));
     }
-    uint64_t fsize = (uint64_t)sb.st_size;
+    *size = (uint64_t)sb.st_size;
+    return ZM_OK;
+}
+
+int zm_check_netcdf_classic(const char *path, zm_error *err)
+{
+    FILE *f;
+    uint64_t fsize;
+    int rc0 = open_sized(path, &f, &fsize, err);
+    if (rc0 != ZM_OK)
+        return rc0;
     size_t want = fsize < CLASSIC_HEAD_MAX ? (size_t)fsize : CLASSIC_HEAD_MAX;
     unsigned char *b = malloc(want ? want : 1);
     if (!b) {
@@ -465,15 +478,12 @@ int zm_check_grib_bytes(const char *path, const unsigned char *b, size_t n, zm_e
 
 int zm_check_grib(const char *path, zm_error *err)
 {
-    FILE *f = fopen(path, "rb");
-    if (!f)
-        return zm_error_set(err, ZM_EIO, "%s: cannot open: %s", path, strerror(errno));
-    struct stat sb;
-    if (fstat(fileno(f), &sb) != 0) {
-        fclose(f);
-        return zm_error_set(err, ZM_EIO, "%s: cannot stat", path);
-    }
-    src s = {f, NULL, (uint64_t)sb.st_size};
+    FILE *f;
+    uint64_t fsize;
+    int rc0 = open_sized(path, &f, &fsize, err);
+    if (rc0 != ZM_OK)
+        return rc0;
+    src s = {f, NULL, fsize};
     int rc = check_grib_src(path, &s, err);
     fclose(f);
     return rc;
