@@ -215,10 +215,14 @@ Test(cli_t1_from_hs, route_compare_audit_refused_without_planned_with, .timeout 
     snprintf(path, sizeof path, "%s/r.csv", dir);
     FILE *csv = fopen(path, "r");
     cr_assert(csv && fgets(line, sizeof line, csv) && strstr(line, ",hs_m,t1_s,"), "%s", line);
+    int col = 0; /* t1_s's column, counted from 0, found by its name in the header */
+    for (const char *h = line; h < strstr(line, ",t1_s,"); h++)
+        col += *h == ',';
+    col++;
     int rows = 0;
     while (fgets(line, sizeof line, csv)) {
         const char *p = line;
-        for (int c = 0; c < 11 && p; c++) /* t1_s is the 12th column */
+        for (int c = 0; c < col && p; c++)
             p = (p = strchr(p, ',')) ? p + 1 : NULL;
         cr_assert(p, "%s", line);
         if (*p == ',') /* the arrival row has no weather */

@@ -398,9 +398,9 @@ static const struct {
     const char *text;
 } t1_from[] = {
     {ZM_ROLE_TM10, 2.0 * M_SQRT2 / M_PI,
-     "Tm-1,0 -> T1 (ITTC spectrum: T1 = Tm-1,0/1.1107, physics.md 3.1)"},
-    {ZM_ROLE_TM02, 1.0 / 0.921, "Tm02 -> T1 (ITTC: T1 = Tz/0.921 = 1.086 Tz, physics.md 3.1)"},
-    {ZM_ROLE_TP, 1.0 / 1.296, "Tp -> T1 (ITTC: T1 = Tp/1.296, physics.md 3.1)"},
+     "Tm-1,0 -> T1 (ITTC 1978 spectrum: T1 = Tm-1,0/1.1107)"},
+    {ZM_ROLE_TM02, 1.0 / 0.921, "Tm02 -> T1 (ITTC 1978 spectrum: T1 = Tz/0.921 = 1.086 Tz)"},
+    {ZM_ROLE_TP, 1.0 / 1.296, "Tp -> T1 (ITTC 1978 spectrum: T1 = Tp/1.296)"},
 };
 
 int zm_forecast_derive_t1(zm_forecast *fc, zm_warnings *warn, zm_error *err)

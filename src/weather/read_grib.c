@@ -123,7 +123,7 @@ static int auto_role(long pid, long edition, long centre, long table2, long iop,
     case 3100:   /* GRIB1 WMO table 2 param 100 */
         return ZM_ROLE_HS;
     case 140232: /* mwp, GRIB2 10/0/15: WAM mean period from the -1 moment */
-        *note = "mwp = Tm-1,0 (formats.md 1.4)";
+        *note = "mwp = Tm-1,0 (ECMWF parameter 140232: from the spectrum's -1 moment)";
         return ZM_ROLE_TM10;
     case 140220: return ZM_ROLE_T1;   /* mp1, first moment */
     case 140221: return ZM_ROLE_TM02; /* mp2, 10/0/28 */
