@@ -1,6 +1,8 @@
 /* Guarded reading of untrusted forecast files: the reader in a forked
  * child with a time and a memory limit (file_guard.h).
  * SPDX-License-Identifier: MIT */
+/* process_vm_readv (Linux): the fields' values copied out of the child */
+#define _GNU_SOURCE 1
 #include "file_guard.h"
 
 #include "weather_internal.h"
@@ -17,7 +19,9 @@
 #include <string.h>
 #include <sys/mman.h>
 #include <sys/resource.h>
+#include <sys/socket.h>
 #include <sys/stat.h>
+#include <sys/uio.h>
 #include <sys/wait.h>
 #include <time.h>
 #include <unistd.h>
@@ -323,15 +327,28 @@ int zm_guard_end(zm_guard *g, zm_error *err)
 
 /* ---- the forecast readers in the guard --------------------------------- */
 
+/* The answer of the reader's child: the head; for each field its struct,
+ * its times and the address of its values in the child; MAGIC_END. The
+ * child then waits for one command byte on its own channel: CMD_PIPE,
+ * send the values through the pipe (field after field), or anything else
+ * (CMD_DONE, or the channel closed): end. The parent copies the values
+ * straight out of the waiting child's memory with process_vm_readv (one
+ * copy, no pipe); where the system refuses that (a seccomp filter, Yama's
+ * ptrace_scope 2 or 3, a kernel without it), it asks for CMD_PIPE. */
+#define CMD_DONE 'D'
+#define CMD_PIPE 'P'
+
 typedef struct read_job {
     int kind;
     const char *path;
     const zm_forecast_options *opt;
+    int cmd[2]; /* socketpair: [0] the parent's end, [1] the child's */
 } read_job;
 
 static int read_child(void *arg, int fd)
 {
     const read_job *j = arg;
+    close(j->cmd[0]);
     static head h;
     memset(&h, 0, sizeof h);
     zm_field *f = NULL;
@@ -349,32 +366,73 @@ static int read_child(void *arg, int fd)
     if (write_all(fd, &h, sizeof h))
         return 1;
     for (int k = 0; k < h.nfields; k++) {
-        size_t plane = (size_t)f[k].nt * (size_t)f[k].nlat * (size_t)f[k].nlon;
+        uint64_t at = (uint64_t)(uintptr_t)f[k].data;
         if (write_all(fd, &f[k], sizeof f[k]) ||
             write_all(fd, f[k].time_s, (size_t)f[k].nt * sizeof *f[k].time_s) ||
-            write_all(fd, f[k].data, plane * sizeof *f[k].data))
+            write_all(fd, &at, sizeof at))
             return 1;
     }
     uint32_t end = MAGIC_END;
-    return write_all(fd, &end, sizeof end) ? 1 : 0;
+    if (write_all(fd, &end, sizeof end))
+        return 1;
+    if (h.nfields == 0)
+        return 0;
+    char cmd = 0;
+    ssize_t r;
+    while ((r = read(j->cmd[1], &cmd, 1)) < 0 && errno == EINTR) {
+    }
+    if (r != 1 || cmd != CMD_PIPE)
+        return 0; /* the parent has the values (or gave up) */
+    for (int k = 0; k < h.nfields; k++) {
+        size_t plane = (size_t)f[k].nt * (size_t)f[k].nlat * (size_t)f[k].nlon;
+        if (write_all(fd, f[k].data, plane * sizeof *f[k].data))
+            return 1;
+    }
+    return 0;
 }
 
-/* malloc, with transparent huge pages asked for a large block: filling
- * fresh memory costs one fault per 4 kB page otherwise, as much as the copy
- * through the pipe. */
-static void *big_alloc(size_t n)
+/* The switch of zm_guard_set_remote_copy. */
+static int remote_copy = 1;
+
+void zm_guard_set_remote_copy(int enabled)
 {
-    void *p = malloc(n);
-#ifdef MADV_HUGEPAGE
-    const size_t huge = (size_t)2 << 20;
-    if (p && n >= 4 * huge) {
-        uintptr_t a = ((uintptr_t)p + huge - 1) & ~(uintptr_t)(huge - 1);
-        uintptr_t z = ((uintptr_t)p + n) & ~(uintptr_t)(huge - 1);
-        if (z > a)
-            madvise((void *)a, z - a, MADV_HUGEPAGE);
+    remote_copy = enabled != 0;
+}
+
+/* Copies n bytes at address at in the child into buf: ZM_OK; 1 if the
+ * system does not let this process read the child's memory (then the pipe
+ * must do); else ZM_EDAMAGED (the child gave an address it does not have,
+ * or died). */
+static int copy_from_child(zm_guard *g, uint64_t at, void *buf, size_t n, zm_error *err)
+{
+    char *p = buf;
+    while (n > 0) {
+        struct iovec mine = {p, n};
+        struct iovec theirs = {(void *)(uintptr_t)at, n};
+        ssize_t got = process_vm_readv(g->pid, &mine, 1, &theirs, 1, 0);
+        if (got < 0 && errno == EINTR)
+            continue;
+        if (got < 0 && (errno == EPERM || errno == EACCES || errno == ENOSYS))
+            return 1;
+        if (got < 0 && errno == ESRCH) {
+            int rc = reap(g, 0, 0, err);
+            if (rc != ZM_OK)
+                return rc;
+            g->failed = 1;
+            return zm_error_set(err, ZM_EDAMAGED,
+                                "%s is damaged: the reader stopped before its answer was complete",
+                                g->path);
+        }
+        if (got <= 0) {
+            g->failed = 1;
+            return zm_error_set(err, ZM_EDAMAGED, "%s is damaged: the reader's answer is garbled",
+                                g->path);
+        }
+        p += got;
+        at += (uint64_t)got;
+        n -= (size_t)got;
     }
-#endif
-    return p;
+    return ZM_OK;
 }
 
 static void free_fields(zm_field *f, int n)
@@ -392,14 +450,22 @@ int zm_read_guarded(int kind, const char *path, const zm_forecast_options *opt,
     if (!guard_on)
         return kind ? zm_read_grib(path, opt, fields, nfields, warn, err)
                     : zm_read_netcdf(path, opt, fields, nfields, warn, err);
-    read_job j = {kind, path, opt};
+    read_job j = {kind, path, opt, {-1, -1}};
+    if (socketpair(AF_UNIX, SOCK_STREAM | SOCK_CLOEXEC, 0, j.cmd) != 0)
+        return zm_error_set(err, ZM_EIO, "%s: cannot start the guarded reader: socketpair: %s",
+                            path, strerror(errno));
     zm_guard g;
     int rc = zm_guard_start(&g, path, &guard_lim, read_child, &j, err);
-    if (rc != ZM_OK)
+    close(j.cmd[1]);
+    if (rc != ZM_OK) {
+        close(j.cmd[0]);
         return rc;
+    }
     head *h = malloc(sizeof *h);
+    uint64_t *at = NULL;
     if (!h) {
         reap(&g, 1, 0, NULL);
+        close(j.cmd[0]);
         return zm_error_set(err, ZM_ENOMEM, "%s: out of memory", path);
     }
     zm_field *out = NULL;
@@ -436,9 +502,11 @@ int zm_read_guarded(int kind, const char *path, const zm_forecast_options *opt,
     }
     if (rc == ZM_OK && h->nfields > 0) {
         out = calloc((size_t)h->nfields, sizeof *out);
-        if (!out)
+        at = calloc((size_t)h->nfields, sizeof *at);
+        if (!out || !at)
             rc = zm_error_set(err, ZM_ENOMEM, "%s: out of memory", path);
     }
+    /* the fields' descriptions and times, and where their values are */
     for (int k = 0; rc == ZM_OK && k < h->nfields; k++) {
         zm_field *f = &out[k];
         rc = zm_guard_recv(&g, f, sizeof *f, err);
@@ -455,14 +523,14 @@ int zm_read_guarded(int kind, const char *path, const zm_forecast_options *opt,
         }
         size_t plane = (size_t)f->nt * (size_t)f->nlat * (size_t)f->nlon;
         f->time_s = malloc(((size_t)f->nt + 1) * sizeof *f->time_s);
-        f->data = big_alloc((plane + 1) * sizeof *f->data);
+        f->data = zm_field_data_alloc((plane + 1) * sizeof *f->data);
         if (!f->time_s || !f->data) {
             rc = zm_error_set(err, ZM_ENOMEM, "%s: out of memory", path);
             break;
         }
         rc = zm_guard_recv(&g, f->time_s, (size_t)f->nt * sizeof *f->time_s, err);
         if (rc == ZM_OK)
-            rc = zm_guard_recv(&g, f->data, plane * sizeof *f->data, err);
+            rc = zm_guard_recv(&g, &at[k], sizeof at[k], err);
     }
     uint32_t end = 0;
     if (rc == ZM_OK && h->magic == MAGIC_ANSWER && h->rc == ZM_OK) {
@@ -473,7 +541,35 @@ int zm_read_guarded(int kind, const char *path, const zm_forecast_options *opt,
                               path);
         }
     }
+    /* the values: out of the waiting child's memory, or through the pipe */
+    int by_pipe = !remote_copy;
+    for (int k = 0; rc == ZM_OK && !by_pipe && k < got; k++) {
+        size_t plane = (size_t)out[k].nt * (size_t)out[k].nlat * (size_t)out[k].nlon;
+        int r = copy_from_child(&g, at[k], out[k].data, plane * sizeof *out[k].data, err);
+        if (r == 1)
+            by_pipe = 1;
+        else
+            rc = r;
+    }
+    if (rc == ZM_OK && got > 0) {
+        char cmd = by_pipe ? CMD_PIPE : CMD_DONE;
+        if (send(j.cmd[0], &cmd, 1, MSG_NOSIGNAL) != 1 && by_pipe) {
+            /* the child is gone: say how */
+            rc = zm_guard_recv(&g, &end, 1, err);
+            if (rc == ZM_OK) {
+                g.failed = 1;
+                rc = zm_error_set(err, ZM_EDAMAGED,
+                                  "%s is damaged: the reader's answer is garbled", path);
+            }
+        }
+    }
+    for (int k = 0; rc == ZM_OK && by_pipe && k < got; k++) {
+        size_t plane = (size_t)out[k].nt * (size_t)out[k].nlat * (size_t)out[k].nlon;
+        rc = zm_guard_recv(&g, out[k].data, plane * sizeof *out[k].data, err);
+    }
+    close(j.cmd[0]); /* a child still waiting for its command ends */
     free(h);
+    free(at);
     if (rc != ZM_OK) {
         /* the reader's own error (the child is ending), or ours: close our
          * end first so that a child still writing stops */

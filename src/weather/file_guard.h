@@ -70,6 +70,11 @@ int zm_guard_end(zm_guard *g, zm_error *err);
  * child: returns 0 and does nothing. */
 int zm_guard_child_fail(const char *msg);
 
+/* How zm_read_guarded's parent gets the fields' values: 1 (the default)
+ * copied out of the child's memory (process_vm_readv) where the system
+ * allows it, else through the pipe; 0 always through the pipe (for tests). */
+void zm_guard_set_remote_copy(int enabled);
+
 /* The limits and the switch of zm_read_guarded (zm_forecast_set_guard). */
 void zm_guard_get(int *enabled, zm_guard_limits *lim);
 

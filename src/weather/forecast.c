@@ -9,6 +9,7 @@
 #include <stdio.h>
 #include <stdlib.h>
 #include <string.h>
+#include <sys/mman.h>
 #include <time.h>
 
 #include "file_guard.h"
@@ -101,6 +102,21 @@ const char *zm_sample_status_name(zm_sample_status s)
     case ZM_SAMPLE_ABSENT: return "absent";
     default: return "unknown";
     }
+}
+
+void *zm_field_data_alloc(size_t bytes)
+{
+    void *p = malloc(bytes);
+#ifdef MADV_HUGEPAGE
+    const size_t huge = (size_t)2 << 20;
+    if (p && bytes >= 4 * huge) {
+        uintptr_t a = ((uintptr_t)p + huge - 1) & ~(uintptr_t)(huge - 1);
+        uintptr_t z = ((uintptr_t)p + bytes) & ~(uintptr_t)(huge - 1);
+        if (z > a)
+            madvise((void *)a, z - a, MADV_HUGEPAGE);
+    }
+#endif
+    return p;
 }
 
 void zm_field_free(zm_field *f)

@@ -622,7 +622,7 @@ static int build_field(FILE *fp, const char *path, const zm_forecast_options *op
     f->periodic = b.periodic;
     size_t plane = (size_t)f->nlat * (size_t)f->nlon;
     f->time_s = malloc((size_t)f->nt * sizeof *f->time_s);
-    f->data = malloc((size_t)f->nt * plane * sizeof *f->data);
+    f->data = zm_field_data_alloc((size_t)f->nt * plane * sizeof *f->data);
     size_t npts = (size_t)m[0].grid.ni * (size_t)m[0].grid.nj;
     double *vals = malloc(npts * sizeof *vals);
     if (!f->time_s || !f->data || !vals) {

@@ -915,7 +915,7 @@ static int read_field(const ctx *c, int varid, zm_field_role role, const zm_fore
         rc = zm_error_set(c->err, ZM_ENOMEM, "%s: variable '%s': region too large", c->path, vname);
         goto out;
     }
-    data = malloc(nt * cells * sizeof *data);
+    data = zm_field_data_alloc(nt * cells * sizeof *data);
     time_s = malloc(nt * sizeof *time_s);
     /* Time steps are read in blocks of up to READ_BLOCK values: few calls
      * (and few re-reads of time-chunked HDF5 data), bounded scratch. */
@@ -1042,7 +1042,7 @@ static int read_field(const ctx *c, int varid, zm_field_role role, const zm_fore
                               c->path, vname, dname[idim_lat], smin, smax);
             goto out;
         }
-        float *nd = malloc(nt * nlat_out * ni * sizeof *nd);
+        float *nd = zm_field_data_alloc(nt * nlat_out * ni * sizeof *nd);
         if (!nd) {
             rc = zm_error_set(c->err, ZM_ENOMEM, "%s: out of memory", c->path);
             goto out;
