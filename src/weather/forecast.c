@@ -104,9 +104,10 @@ const char *zm_sample_status_name(zm_sample_status s)
     }
 }
 
-void *zm_field_data_alloc(size_t bytes)
+/* Asks for transparent huge pages in the 2 MB-aligned interior of a block
+ * of 8 MB or more (weather_internal.h, zm_field_data_alloc). */
+static void advise_huge(void *p, size_t bytes)
 {
-    void *p = malloc(bytes);
 #ifdef MADV_HUGEPAGE
     const size_t huge = (size_t)2 << 20;
     if (p && bytes >= 4 * huge) {
@@ -115,7 +116,15 @@ void *zm_field_data_alloc(size_t bytes)
         if (z > a)
             madvise((void *)a, z - a, MADV_HUGEPAGE);
     }
+#else
+    (void)p, (void)bytes;
 #endif
+}
+
+void *zm_field_data_alloc(size_t bytes)
+{
+    void *p = malloc(bytes);
+    advise_huge(p, bytes);
     return p;
 }
 
@@ -281,6 +290,7 @@ static int lane_for(zm_forecast *fc, int q, int g, size_t n)
         pk->data = aligned_alloc(sizeof(v4f), bytes);
         if (!pk->data)
             return -1;
+        advise_huge(pk->data, bytes);
         const v4f zero = {0, 0, 0, 0};
         v4f *pd = pk->data;
 #pragma omp parallel for schedule(static)
@@ -432,7 +442,7 @@ int zm_forecast_derive_t1(zm_forecast *fc, zm_warnings *warn, zm_error *err)
         t.role = ZM_ROLE_T1;
         size_t n = (size_t)s->nt * (size_t)s->nlat * (size_t)s->nlon;
         t.time_s = malloc((size_t)s->nt * sizeof *t.time_s);
-        t.data = malloc(n * sizeof *t.data);
+        t.data = zm_field_data_alloc(n * sizeof *t.data);
         if (!t.time_s || !t.data) {
             zm_field_free(&t);
             return zm_error_set(err, ZM_ENOMEM, "forecast: out of memory deriving T1");
@@ -873,7 +883,7 @@ static int join_in_time(zm_field *a, zm_field *b, zm_warnings *warn, zm_error *e
     size_t plane = (size_t)a->nlat * (size_t)a->nlon;
     int n = a->nt + b->nt, m = 0, ia = 0, ib = 0, dup = 0;
     double *t = malloc((size_t)n * sizeof *t);
-    float *d = malloc((size_t)n * plane * sizeof *d);
+    float *d = zm_field_data_alloc((size_t)n * plane * sizeof *d);
     if (!t || !d) {
         free(t);
         free(d);

@@ -925,7 +925,7 @@ static int read_field(const ctx *c, int varid, zm_field_role role, const zm_fore
         tb = 1;
     if (tb > nt)
         tb = nt;
-    tmp = malloc(tb * per_step * sizeof *tmp);
+    tmp = zm_field_data_alloc(tb * per_step * sizeof *tmp); /* as large: huge pages too */
     if (!data || !time_s || !tmp) {
         rc = zm_error_set(c->err, ZM_ENOMEM, "%s: variable '%s': out of memory (%zu values)",
                           c->path, vname, nt * cells);
