@@ -5,6 +5,7 @@
  * checks name, 7 for a reader that crashed or hung). Files are made at test
  * time; the crashers the fuzzers found are in tests/fixtures/damaged/.
  * SPDX-License-Identifier: MIT */
+#define _GNU_SOURCE 1 /* process_vm_readv */
 #include <criterion/criterion.h>
 #include <stdint.h>
 #include <dirent.h>
@@ -15,7 +16,10 @@
 #include <stdio.h>
 #include <stdlib.h>
 #include <string.h>
+#include <errno.h>
 #include <sys/stat.h>
+#include <sys/uio.h>
+#include <sys/wait.h>
 #include <time.h>
 #include <unistd.h>
 
@@ -23,6 +27,7 @@
 #include "../src/weather/file_guard.h"
 #include "../src/weather/weather_internal.h"
 #include "helpers.h"
+#include "zermelo/synth.h"
 
 #define PI 3.14159265358979323846
 #define DAMAGED_DIR ZM_SOURCE_DIR "/tests/fixtures/damaged"
@@ -467,29 +472,35 @@ Test(damaged, guard_after_openmp, .timeout = 30)
 }
 
 /* The guarded read gives what the reader gives in-process: fields, values
- * bit for bit, warnings and errors. */
-Test(damaged, guarded_read_equals_direct, .init = mkdir_tmp, .fini = rm_tmp)
+ * bit for bit, warnings and errors; with the values copied out of the
+ * child's memory (the default) and through the pipe (the fallback). */
+static void guarded_equals_direct(const char *path, int remote)
 {
-    char path[160], cmd[512];
-    snprintf(path, sizeof path, "%s/era5.nc", dir);
-    snprintf(cmd, sizeof cmd, "ncgen -k nc4 -o '%s' '%s/tests/fixtures/cdl/era5_legacy.cdl'",
-             path, ZM_SOURCE_DIR);
-    cr_assert_eq(system(cmd), 0);
     int nd = 0, ng = 0;
     zm_field *fd = NULL, *fg = NULL;
     zm_warnings wd = {0}, wg = {0};
     zm_error e;
+    zm_guard_set_remote_copy(remote);
     cr_assert_eq(zm_read_netcdf(path, NULL, &fd, &nd, &wd, &e), ZM_OK, "%s", e.msg);
-    cr_assert_eq(zm_read_guarded(0, path, NULL, &fg, &ng, &wg, &e), ZM_OK, "%s", e.msg);
+    int rg = zm_read_guarded(0, path, NULL, &fg, &ng, &wg, &e);
+    zm_guard_set_remote_copy(1);
+    cr_assert_eq(rg, ZM_OK, "%s", e.msg);
     cr_assert_eq(nd, ng);
     cr_assert_gt(nd, 0);
     for (int k = 0; k < nd; k++) {
         cr_assert_eq(fd[k].role, fg[k].role);
         cr_assert_str_eq(fd[k].variable, fg[k].variable);
+        cr_assert_str_eq(fd[k].units, fg[k].units);
+        cr_assert_str_eq(fd[k].conversion, fg[k].conversion);
         cr_assert_eq(fd[k].nt, fg[k].nt);
+        cr_assert_eq(fd[k].nlat, fg[k].nlat);
+        cr_assert_eq(fd[k].nlon, fg[k].nlon);
+        cr_assert_eq(memcmp(&fd[k].lat0_deg, &fg[k].lat0_deg, sizeof(double)), 0);
+        cr_assert_eq(memcmp(&fd[k].dlon_deg, &fg[k].dlon_deg, sizeof(double)), 0);
         size_t plane = (size_t)fd[k].nt * (size_t)fd[k].nlat * (size_t)fd[k].nlon;
         cr_assert_eq(memcmp(fd[k].time_s, fg[k].time_s, (size_t)fd[k].nt * sizeof(double)), 0);
-        cr_assert_eq(memcmp(fd[k].data, fg[k].data, plane * sizeof(float)), 0);
+        cr_assert_eq(memcmp(fd[k].data, fg[k].data, plane * sizeof(float)), 0, "%s: values differ",
+                     fd[k].variable);
         zm_field_free(&fd[k]);
         zm_field_free(&fg[k]);
     }
@@ -498,7 +509,21 @@ Test(damaged, guarded_read_equals_direct, .init = mkdir_tmp, .fini = rm_tmp)
     cr_assert_eq(wd.count, wg.count);
     for (int k = 0; k < wd.count; k++)
         cr_assert_str_eq(wd.text[k], wg.text[k]);
+}
+
+Test(damaged, guarded_read_equals_direct, .init = mkdir_tmp, .fini = rm_tmp)
+{
+    char path[160], cmd[512];
+    snprintf(path, sizeof path, "%s/era5.nc", dir);
+    snprintf(cmd, sizeof cmd, "ncgen -k nc4 -o '%s' '%s/tests/fixtures/cdl/era5_legacy.cdl'",
+             path, ZM_SOURCE_DIR);
+    cr_assert_eq(system(cmd), 0);
+    guarded_equals_direct(path, 1);
+    guarded_equals_direct(path, 0);
     /* an error comes back as it is */
+    int nd = 0, ng = 0;
+    zm_field *fd = NULL, *fg = NULL;
+    zm_warnings wd = {0}, wg = {0};
     const char *bad = tmp_path("bad.nc");
     write_bytes(bad, "CDF\001garbage", 11);
     zm_error e1, e2;
@@ -507,6 +532,157 @@ Test(damaged, guarded_read_equals_direct, .init = mkdir_tmp, .fini = rm_tmp)
     cr_assert_eq(r1, r2);
     cr_assert_neq(r1, ZM_OK);
     cr_assert_str_eq(e1.msg, e2.msg);
+}
+
+/* A forecast with fields of 8 MB and more (huge pages asked for; the
+ * values of the guarded read come out of the child's memory): 0.05 deg
+ * over 20 x 20 deg, hourly for 15 h. */
+static void write_big_forecast(const char *path)
+{
+    zm_synth_params p;
+    zm_synth_defaults(&p, ZM_SYNTH_UNIFORM_CURRENT);
+    p.lat_min_deg = 30, p.lat_max_deg = 50, p.lon_min_deg = -40, p.lon_max_deg = -20;
+    p.res_deg = 0.05;
+    p.duration_s = 15 * 3600.0, p.step_s = 3600.0;
+    p.current_mps = 0.5, p.hs_m = 2.0, p.t1_s = 7.0, p.wind_mps = 8.0;
+    p.deflate_level = 1;
+    zm_error e;
+    cr_assert_eq(zm_synth_write(&p, path, &e), ZM_OK, "%s", e.msg);
+}
+
+/* Whether this process may read a child's memory (process_vm_readv; a
+ * seccomp filter or Yama's ptrace_scope 2 or 3 refuse it). */
+static int can_read_child_memory(void)
+{
+    int fds[2];
+    cr_assert_eq(pipe(fds), 0);
+    static int word = 12345;
+    pid_t pid = fork();
+    if (pid == 0) {
+        char c;
+        close(fds[1]);
+        word = 67890;
+        while (read(fds[0], &c, 1) < 0 && errno == EINTR) {
+        }
+        _exit(0);
+    }
+    close(fds[0]);
+    int got = 0;
+    struct timespec ts = {0, 50000000};
+    nanosleep(&ts, NULL); /* the child has written its word */
+    struct iovec mine = {&got, sizeof got}, theirs = {(void *)&word, sizeof word};
+    ssize_t r = process_vm_readv(pid, &mine, 1, &theirs, 1, 0);
+    close(fds[1]);
+    waitpid(pid, NULL, 0);
+    return r == (ssize_t)sizeof got && got == 67890;
+}
+
+/* The values do not go through the pipe (before: a copy into the pipe and
+ * one out of it, 2.2-2.4 s of CPU instead of 1.15 s for `forecast info` of
+ * the demo forecast): the parent copies them once out of the child's
+ * memory, unless the system refuses (then all through the pipe, the same
+ * values). The child is reaped, in well under the 5 s the parent would
+ * wait for a child that does not end. */
+Test(damaged, guarded_read_copies_values_once, .init = mkdir_tmp, .fini = rm_tmp, .timeout = 120)
+{
+    const char *path = tmp_path("big.nc");
+    write_big_forecast(path);
+    guarded_equals_direct(path, 1);
+    guarded_equals_direct(path, 0);
+    size_t by_pipe = 1, copied = 1;
+    zm_guard_last_values(&by_pipe, &copied);
+    cr_assert_gt(by_pipe, (size_t)64 << 20, "the fallback sent %zu bytes", by_pipe);
+    cr_assert_eq(copied, 0);
+    zm_field *f = NULL;
+    int n = 0;
+    zm_error e;
+    double t0 = now_s();
+    cr_assert_eq(zm_read_guarded(0, path, NULL, &f, &n, NULL, &e), ZM_OK, "%s", e.msg);
+    double took = now_s() - t0;
+    size_t total = 0;
+    for (int k = 0; k < n; k++) {
+        total += (size_t)f[k].nt * (size_t)f[k].nlat * (size_t)f[k].nlon * sizeof(float);
+        zm_field_free(&f[k]);
+    }
+    free(f);
+    cr_assert_gt(total, (size_t)64 << 20);
+    zm_guard_last_values(&by_pipe, &copied);
+    if (!can_read_child_memory()) {
+        cr_assert_eq(by_pipe, total);
+        cr_assert_eq(copied, 0);
+        cr_log_warn("process_vm_readv is refused here (seccomp or ptrace_scope): the values "
+                    "came through the pipe, the fallback");
+    } else {
+        cr_assert_eq(copied, total);
+        cr_assert_eq(by_pipe, 0, "%zu bytes through the pipe", by_pipe);
+    }
+    cr_assert_lt(took, 4.5, "the guarded read took %.1f s", took);
+    errno = 0;
+    cr_assert_eq(waitpid(-1, NULL, WNOHANG), -1, "a child is left");
+    cr_assert_eq(errno, ECHILD);
+}
+
+/* Field arrays of 8 MB and more ask for transparent huge pages (one page
+ * fault per 2 MB instead of per 4 kB when the reader fills them): the
+ * mapping that holds a big field's values is marked "hg" (madvise
+ * MADV_HUGEPAGE) in /proc/self/smaps. */
+static int advised_huge(const void *p)
+{
+    FILE *f = fopen("/proc/self/smaps", "r");
+    if (!f)
+        return -1;
+    char line[512];
+    int inside = 0, hg = 0;
+    uintptr_t a = (uintptr_t)p;
+    while (fgets(line, sizeof line, f)) {
+        unsigned long lo, hi;
+        /* a mapping's first line starts with its address range in lower
+         * case hex; the others with a capitalised key */
+        if (!(line[0] >= 'A' && line[0] <= 'Z') && sscanf(line, "%lx-%lx ", &lo, &hi) == 2) {
+            inside = a >= lo && a < hi;
+            continue;
+        }
+        if (inside && strncmp(line, "VmFlags:", 8) == 0) {
+            hg = strstr(line, " hg") != NULL;
+            break;
+        }
+    }
+    fclose(f);
+    return hg;
+}
+
+Test(damaged, big_fields_ask_for_huge_pages, .init = mkdir_tmp, .fini = rm_tmp, .timeout = 120)
+{
+    if (access("/sys/kernel/mm/transparent_hugepage/enabled", R_OK) != 0)
+        cr_skip_test("no transparent huge pages in this kernel");
+    const char *path = tmp_path("big.nc");
+    write_big_forecast(path);
+    zm_field *f = NULL;
+    int n = 0;
+    zm_error e;
+    cr_assert_eq(zm_read_netcdf(path, NULL, &f, &n, NULL, &e), ZM_OK, "%s", e.msg);
+    cr_assert_gt(n, 0);
+    for (int k = 0; k < n; k++) {
+        size_t bytes = (size_t)f[k].nt * (size_t)f[k].nlat * (size_t)f[k].nlon * sizeof(float);
+        cr_assert_geq(bytes, (size_t)8 << 20);
+        /* the middle of the block: inside its 2 MB-aligned interior */
+        cr_assert_eq(advised_huge((const char *)f[k].data + bytes / 2), 1, "%s",
+                     f[k].variable);
+        zm_field_free(&f[k]);
+    }
+    free(f);
+    /* and so do the guarded read's copies */
+    cr_assert_eq(zm_read_guarded(0, path, NULL, &f, &n, NULL, &e), ZM_OK, "%s", e.msg);
+    for (int k = 0; k < n; k++) {
+        size_t bytes = (size_t)f[k].nt * (size_t)f[k].nlat * (size_t)f[k].nlon * sizeof(float);
+        cr_assert_eq(advised_huge((const char *)f[k].data + bytes / 2), 1, "%s",
+                     f[k].variable);
+        zm_field_free(&f[k]);
+    }
+    free(f);
+    void *small = zm_field_data_alloc(1 << 20);
+    cr_assert(small);
+    free(small);
 }
 
 /* ---- the program: messages and exit codes ------------------------------ */

@@ -391,12 +391,22 @@ static int read_child(void *arg, int fd)
     return 0;
 }
 
-/* The switch of zm_guard_set_remote_copy. */
+/* The switch of zm_guard_set_remote_copy, and how the last read's values
+ * came (zm_guard_last_values). */
 static int remote_copy = 1;
+static size_t last_by_pipe, last_copied;
 
 void zm_guard_set_remote_copy(int enabled)
 {
     remote_copy = enabled != 0;
+}
+
+void zm_guard_last_values(size_t *by_pipe, size_t *copied)
+{
+    if (by_pipe)
+        *by_pipe = last_by_pipe;
+    if (copied)
+        *copied = last_copied;
 }
 
 /* Copies n bytes at address at in the child into buf: ZM_OK; 1 if the
@@ -450,6 +460,7 @@ int zm_read_guarded(int kind, const char *path, const zm_forecast_options *opt,
     if (!guard_on)
         return kind ? zm_read_grib(path, opt, fields, nfields, warn, err)
                     : zm_read_netcdf(path, opt, fields, nfields, warn, err);
+    last_by_pipe = last_copied = 0;
     read_job j = {kind, path, opt, {-1, -1}};
     if (socketpair(AF_UNIX, SOCK_STREAM | SOCK_CLOEXEC, 0, j.cmd) != 0)
         return zm_error_set(err, ZM_EIO, "%s: cannot start the guarded reader: socketpair: %s",
@@ -550,7 +561,11 @@ int zm_read_guarded(int kind, const char *path, const zm_forecast_options *opt,
             by_pipe = 1;
         else
             rc = r;
+        if (r == ZM_OK)
+            last_copied += plane * sizeof *out[k].data;
     }
+    if (by_pipe)
+        last_copied = 0; /* all of them come again through the pipe */
     if (rc == ZM_OK && got > 0) {
         char cmd = by_pipe ? CMD_PIPE : CMD_DONE;
         if (send(j.cmd[0], &cmd, 1, MSG_NOSIGNAL) != 1 && by_pipe) {
@@ -566,6 +581,8 @@ int zm_read_guarded(int kind, const char *path, const zm_forecast_options *opt,
     for (int k = 0; rc == ZM_OK && by_pipe && k < got; k++) {
         size_t plane = (size_t)out[k].nt * (size_t)out[k].nlat * (size_t)out[k].nlon;
         rc = zm_guard_recv(&g, out[k].data, plane * sizeof *out[k].data, err);
+        if (rc == ZM_OK)
+            last_by_pipe += plane * sizeof *out[k].data;
     }
     close(j.cmd[0]); /* a child still waiting for its command ends */
     free(h);

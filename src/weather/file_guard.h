@@ -74,6 +74,9 @@ int zm_guard_child_fail(const char *msg);
  * copied out of the child's memory (process_vm_readv) where the system
  * allows it, else through the pipe; 0 always through the pipe (for tests). */
 void zm_guard_set_remote_copy(int enabled);
+/* Bytes of values the last zm_read_guarded received through the pipe and
+ * copied out of the child's memory (for tests and measurements). */
+void zm_guard_last_values(size_t *by_pipe, size_t *copied);
 
 /* The limits and the switch of zm_read_guarded (zm_forecast_set_guard). */
 void zm_guard_get(int *enabled, zm_guard_limits *lim);
