@@ -329,14 +329,34 @@ int zm_guard_end(zm_guard *g, zm_error *err)
 
 /* The answer of the reader's child: the head; for each field its struct,
  * its times and the address of its values in the child; MAGIC_END. The
- * child then waits for one command byte on its own channel: CMD_PIPE,
- * send the values through the pipe (field after field), or anything else
- * (CMD_DONE, or the channel closed): end. The parent copies the values
- * straight out of the waiting child's memory with process_vm_readv (one
- * copy, no pipe); where the system refuses that (a seccomp filter, Yama's
+ * child then obeys command bytes on its own channel: CMD_FREE, release the
+ * next field's values (the parent has copied them) and answer CMD_FREE;
+ * CMD_PIPE, send the values of the fields not yet released through the
+ * pipe, field after field, and end; anything else (CMD_DONE, or the
+ * channel closed): end. The parent copies the values straight out of the
+ * waiting child's memory with process_vm_readv (one copy, no pipe), field
+ * after field, and has the child release each field before it copies the
+ * next: the next copy then reuses those pages (on a virtual machine fresh
+ * memory costs the host's page faults, more than the copy itself). Where
+ * the system refuses process_vm_readv (a seccomp filter, Yama's
  * ptrace_scope 2 or 3, a kernel without it), it asks for CMD_PIPE. */
 #define CMD_DONE 'D'
+#define CMD_FREE 'F'
 #define CMD_PIPE 'P'
+
+/* Returns the pages of a field's values to the system (the child exits
+ * without freeing them; the whole pages inside the block only, malloc's
+ * own data lies outside). */
+static void release_values(void *p, size_t bytes)
+{
+    long ps = sysconf(_SC_PAGESIZE);
+    if (ps <= 0 || !p)
+        return;
+    uintptr_t a = ((uintptr_t)p + (uintptr_t)ps - 1) & ~((uintptr_t)ps - 1);
+    uintptr_t z = ((uintptr_t)p + bytes) & ~((uintptr_t)ps - 1);
+    if (z > a)
+        madvise((void *)a, z - a, MADV_DONTNEED);
+}
 
 typedef struct read_job {
     int kind;
@@ -377,18 +397,28 @@ static int read_child(void *arg, int fd)
         return 1;
     if (h.nfields == 0)
         return 0;
-    char cmd = 0;
-    ssize_t r;
-    while ((r = read(j->cmd[1], &cmd, 1)) < 0 && errno == EINTR) {
+    for (int k = 0;;) {
+        char cmd = 0;
+        ssize_t r;
+        while ((r = read(j->cmd[1], &cmd, 1)) < 0 && errno == EINTR) {
+        }
+        if (r == 1 && cmd == CMD_FREE && k < h.nfields) {
+            size_t plane = (size_t)f[k].nt * (size_t)f[k].nlat * (size_t)f[k].nlon;
+            release_values(f[k].data, plane * sizeof *f[k].data);
+            k++;
+            if (write_all(j->cmd[1], &cmd, 1))
+                return 0; /* the parent is gone */
+            continue;
+        }
+        if (r != 1 || cmd != CMD_PIPE)
+            return 0; /* the parent has the values (or gave up) */
+        for (; k < h.nfields; k++) {
+            size_t plane = (size_t)f[k].nt * (size_t)f[k].nlat * (size_t)f[k].nlon;
+            if (write_all(fd, f[k].data, plane * sizeof *f[k].data))
+                return 1;
+        }
+        return 0;
     }
-    if (r != 1 || cmd != CMD_PIPE)
-        return 0; /* the parent has the values (or gave up) */
-    for (int k = 0; k < h.nfields; k++) {
-        size_t plane = (size_t)f[k].nt * (size_t)f[k].nlat * (size_t)f[k].nlon;
-        if (write_all(fd, f[k].data, plane * sizeof *f[k].data))
-            return 1;
-    }
-    return 0;
 }
 
 /* The switch of zm_guard_set_remote_copy, and how the last read's values
@@ -407,6 +437,42 @@ void zm_guard_last_values(size_t *by_pipe, size_t *copied)
         *by_pipe = last_by_pipe;
     if (copied)
         *copied = last_copied;
+}
+
+/* Sends a command byte to the reader's child; with CMD_FREE, waits for
+ * its answer (within the guard's deadline). ZM_OK, or ZM_EDAMAGED with how
+ * the child ended. */
+static int child_command(zm_guard *g, int sock, char cmd, zm_error *err)
+{
+    char back = 0;
+    ssize_t r = send(sock, &cmd, 1, MSG_NOSIGNAL);
+    while (r == 1 && cmd == CMD_FREE) {
+        double left = g->deadline - now_s();
+        if (left <= 0)
+            return reap(g, 1, 1, err);
+        struct pollfd pf = {sock, POLLIN, 0};
+        int ms = left > 1e6 ? 1000000000 : (int)(left * 1000.0) + 1;
+        int p = poll(&pf, 1, ms);
+        if (p < 0 && errno == EINTR)
+            continue;
+        if (p == 0)
+            continue; /* the deadline is checked above */
+        while ((r = recv(sock, &back, 1, 0)) < 0 && errno == EINTR) {
+        }
+        if (r == 1 && back == CMD_FREE)
+            return ZM_OK;
+        r = -1;
+    }
+    if (r == 1)
+        return ZM_OK;
+    /* the child is gone */
+    int rc = reap(g, 0, 0, err);
+    if (rc != ZM_OK)
+        return rc;
+    g->failed = 1;
+    return zm_error_set(err, ZM_EDAMAGED,
+                        "%s is damaged: the reader stopped before its answer was complete",
+                        g->path);
 }
 
 /* Copies n bytes at address at in the child into buf: ZM_OK; 1 if the
@@ -552,33 +618,26 @@ int zm_read_guarded(int kind, const char *path, const zm_forecast_options *opt,
                               path);
         }
     }
-    /* the values: out of the waiting child's memory, or through the pipe */
-    int by_pipe = !remote_copy;
-    for (int k = 0; rc == ZM_OK && !by_pipe && k < got; k++) {
+    /* the values: out of the waiting child's memory, each field released
+     * there before the next is copied, or through the pipe */
+    int by_pipe = !remote_copy, k = 0;
+    for (; rc == ZM_OK && !by_pipe && k < got; k++) {
         size_t plane = (size_t)out[k].nt * (size_t)out[k].nlat * (size_t)out[k].nlon;
         int r = copy_from_child(&g, at[k], out[k].data, plane * sizeof *out[k].data, err);
-        if (r == 1)
+        if (r == 1) {
             by_pipe = 1;
-        else
-            rc = r;
-        if (r == ZM_OK)
+            break;
+        }
+        rc = r;
+        if (rc == ZM_OK) {
             last_copied += plane * sizeof *out[k].data;
-    }
-    if (by_pipe)
-        last_copied = 0; /* all of them come again through the pipe */
-    if (rc == ZM_OK && got > 0) {
-        char cmd = by_pipe ? CMD_PIPE : CMD_DONE;
-        if (send(j.cmd[0], &cmd, 1, MSG_NOSIGNAL) != 1 && by_pipe) {
-            /* the child is gone: say how */
-            rc = zm_guard_recv(&g, &end, 1, err);
-            if (rc == ZM_OK) {
-                g.failed = 1;
-                rc = zm_error_set(err, ZM_EDAMAGED,
-                                  "%s is damaged: the reader's answer is garbled", path);
-            }
+            if (k + 1 < got)
+                rc = child_command(&g, j.cmd[0], CMD_FREE, err);
         }
     }
-    for (int k = 0; rc == ZM_OK && by_pipe && k < got; k++) {
+    if (rc == ZM_OK && got > 0)
+        rc = child_command(&g, j.cmd[0], by_pipe ? CMD_PIPE : CMD_DONE, err);
+    for (; rc == ZM_OK && by_pipe && k < got; k++) {
         size_t plane = (size_t)out[k].nt * (size_t)out[k].nlat * (size_t)out[k].nlon;
         rc = zm_guard_recv(&g, out[k].data, plane * sizeof *out[k].data, err);
         if (rc == ZM_OK)
