@@ -592,7 +592,11 @@ int zm_read_guarded(int kind, const char *path, const zm_forecast_options *opt,
         if (rc != ZM_OK)
             break;
         got = k + 1;
-        if (f->nt < 0 || f->nlat < 0 || f->nlon < 0) {
+        /* sizes the child cannot have filled (negative, or a product that
+         * overflows) */
+        if (f->nt < 0 || f->nlat < 0 || f->nlon < 0 ||
+            (f->nt > 0 && f->nlat > 0 && f->nlon > 0 &&
+             (size_t)f->nlat * (size_t)f->nlon > SIZE_MAX / sizeof(float) / 2 / (size_t)f->nt)) {
             g.failed = 1;
             rc = zm_error_set(err, ZM_EDAMAGED, "%s is damaged: the reader's answer is garbled",
                               path);

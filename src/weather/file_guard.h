@@ -5,8 +5,13 @@
  * reader (zm_read_netcdf or zm_read_grib) in a child process, forked from a
  * fresh thread, with a time limit (the parent kills it past the limit) and
  * a memory limit (RLIMIT_AS; not under AddressSanitizer, which reserves
- * terabytes of address space), and receives the fields, warnings and error
- * through a pipe. The parent never calls the libraries on the file. A child
+ * terabytes of address space), and receives the fields' descriptions,
+ * warnings and error through a pipe; the values it copies straight out of
+ * the child's memory (process_vm_readv, field after field, the child
+ * releasing each one copied), or, where the system refuses that (seccomp,
+ * Yama's ptrace_scope 2 or 3), through the pipe too. The parent never calls
+ * the libraries on the file; the child's answer is checked (sizes, magic
+ * numbers; an address the child does not have is a garbled answer). A child
  * that dies by a signal, exits without sending a complete answer, passes
  * its time or memory limit, or fails an ecCodes assertion gives ZM_EDAMAGED
  * with "FILE is damaged: the reader crashed (signal 11, Segmentation
@@ -20,8 +25,10 @@
  *   ends with _exit: no atexit handlers, stdio flushes or leak checks run.
  * - Do not call it while other threads of the process use netCDF, HDF5 or
  *   ecCodes (a lock held at fork time would stay held in the child).
- * - Cost: one fork and a copy of the fields through a pipe (about 1 ms plus
- *   the fields' size at memory speed).
+ * - Cost: one fork (about 3 ms) and one copy of the values into fresh
+ *   memory, about 2 GB/s on the project's shared 2-core VM (60 ms for the
+ *   119 MB the demo route reads, 85 ms for the demo forecast's 169 MB);
+ *   the pipe fallback copies twice and costs about twice as much.
  * SPDX-License-Identifier: MIT */
 #ifndef ZERMELO_FILE_GUARD_H
 #define ZERMELO_FILE_GUARD_H
