@@ -123,6 +123,20 @@ static void advise_huge(void *p, size_t bytes)
 
 void *zm_field_data_alloc(size_t bytes)
 {
+#ifdef MADV_HUGEPAGE
+    /* a big block on whole huge pages: no 4 kB pages at its ends (up to
+     * 2 MB of the last huge page unused) */
+    const size_t huge = (size_t)2 << 20;
+    if (bytes >= 4 * huge && bytes <= SIZE_MAX - huge) {
+        size_t whole = (bytes + huge - 1) / huge * huge;
+        void *p = NULL;
+        if (posix_memalign(&p, huge, whole) == 0) {
+            madvise(p, whole, MADV_HUGEPAGE);
+            return p;
+        }
+        return NULL;
+    }
+#endif
     void *p = malloc(bytes);
     advise_huge(p, bytes);
     return p;
