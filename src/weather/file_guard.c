@@ -481,6 +481,10 @@ static int child_command(zm_guard *g, int sock, char cmd, zm_error *err)
  * or died). */
 static int copy_from_child(zm_guard *g, uint64_t at, void *buf, size_t n, zm_error *err)
 {
+#ifndef __linux__
+    (void)g, (void)at, (void)buf, (void)n, (void)err;
+    return 1; /* no process_vm_readv: the pipe */
+#endif
     char *p = buf;
     while (n > 0) {
         struct iovec mine = {p, n};

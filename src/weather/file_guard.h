@@ -18,7 +18,9 @@
  * fault)" / "hung (no answer within T s)" / "ran out of memory (limit M MB)".
  *
  * Contract:
- * - POSIX only (fork, pipe, poll, waitpid, setrlimit); no printing.
+ * - POSIX (fork, pipe, socketpair, poll, waitpid, setrlimit) and, on Linux,
+ *   process_vm_readv (elsewhere the values come through the pipe); no
+ *   printing.
  * - The child is forked from a thread created for the purpose, so that an
  *   OpenMP pool of the calling thread does not hang the child's OpenMP
  *   (libgomp is not fork-safe in the thread that owns a pool). The child
@@ -26,9 +28,9 @@
  * - Do not call it while other threads of the process use netCDF, HDF5 or
  *   ecCodes (a lock held at fork time would stay held in the child).
  * - Cost: one fork (about 3 ms) and one copy of the values into fresh
- *   memory, about 2 GB/s on the project's shared 2-core VM (60 ms for the
- *   119 MB the demo route reads, 85 ms for the demo forecast's 169 MB);
- *   the pipe fallback copies twice and costs about twice as much.
+ *   memory: for the demo forecast's 169 MB 0.03-0.04 s more than reading in
+ *   this process, 0.06-0.4 s more through the pipe (measured on the
+ *   project's shared 2-core VM, whose speed varies with its load).
  * SPDX-License-Identifier: MIT */
 #ifndef ZERMELO_FILE_GUARD_H
 #define ZERMELO_FILE_GUARD_H

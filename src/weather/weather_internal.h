@@ -29,10 +29,11 @@ int zm_forecast_sniff(const char *path, zm_error *err);
 void zm_field_free(zm_field *f);
 
 /* malloc for a field's values (free with free()), asking for transparent
- * huge pages (madvise) in the 2 MB-aligned interior of a block of 8 MB or
- * more: filling fresh memory costs a page fault per 4 kB page otherwise,
- * 5-10 us each on the project's shared VM (0.4 s for the 169 MB of the
- * demo forecast's values); with huge pages one per 2 MB. */
+ * huge pages (madvise): a block of 8 MB or more is 2 MB-aligned and rounded
+ * up to whole huge pages (up to 2 MB of its last one unused). Filling fresh
+ * memory costs a page fault per 4 kB page otherwise, 5-10 us each on the
+ * project's shared VM (0.4 s for the 169 MB of the demo forecast's values);
+ * with huge pages one per 2 MB. */
 void *zm_field_data_alloc(size_t bytes);
 
 #endif
