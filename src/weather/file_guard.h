@@ -5,23 +5,32 @@
  * reader (zm_read_netcdf or zm_read_grib) in a child process, forked from a
  * fresh thread, with a time limit (the parent kills it past the limit) and
  * a memory limit (RLIMIT_AS; not under AddressSanitizer, which reserves
- * terabytes of address space), and receives the fields, warnings and error
- * through a pipe. The parent never calls the libraries on the file. A child
+ * terabytes of address space), and receives the fields' descriptions,
+ * warnings and error through a pipe; the values it copies straight out of
+ * the child's memory (process_vm_readv, field after field, the child
+ * releasing each one copied), or, where the system refuses that (seccomp,
+ * Yama's ptrace_scope 2 or 3), through the pipe too. The parent never calls
+ * the libraries on the file; the child's answer is checked (sizes, magic
+ * numbers; an address the child does not have is a garbled answer). A child
  * that dies by a signal, exits without sending a complete answer, passes
  * its time or memory limit, or fails an ecCodes assertion gives ZM_EDAMAGED
  * with "FILE is damaged: the reader crashed (signal 11, Segmentation
  * fault)" / "hung (no answer within T s)" / "ran out of memory (limit M MB)".
  *
  * Contract:
- * - POSIX only (fork, pipe, poll, waitpid, setrlimit); no printing.
+ * - POSIX (fork, pipe, socketpair, poll, waitpid, setrlimit) and, on Linux,
+ *   process_vm_readv (elsewhere the values come through the pipe); no
+ *   printing.
  * - The child is forked from a thread created for the purpose, so that an
  *   OpenMP pool of the calling thread does not hang the child's OpenMP
  *   (libgomp is not fork-safe in the thread that owns a pool). The child
  *   ends with _exit: no atexit handlers, stdio flushes or leak checks run.
  * - Do not call it while other threads of the process use netCDF, HDF5 or
  *   ecCodes (a lock held at fork time would stay held in the child).
- * - Cost: one fork and a copy of the fields through a pipe (about 1 ms plus
- *   the fields' size at memory speed).
+ * - Cost: one fork (about 3 ms) and one copy of the values into fresh
+ *   memory: for the demo forecast's 169 MB 0.03-0.04 s more than reading in
+ *   this process, 0.06-0.4 s more through the pipe (measured on the
+ *   project's shared 2-core VM, whose speed varies with its load).
  * SPDX-License-Identifier: MIT */
 #ifndef ZERMELO_FILE_GUARD_H
 #define ZERMELO_FILE_GUARD_H
@@ -69,6 +78,14 @@ int zm_guard_end(zm_guard *g, zm_error *err);
  * the answer and ends the child (ecCodes' assertion handler). Outside a
  * child: returns 0 and does nothing. */
 int zm_guard_child_fail(const char *msg);
+
+/* How zm_read_guarded's parent gets the fields' values: 1 (the default)
+ * copied out of the child's memory (process_vm_readv) where the system
+ * allows it, else through the pipe; 0 always through the pipe (for tests). */
+void zm_guard_set_remote_copy(int enabled);
+/* Bytes of values the last zm_read_guarded received through the pipe and
+ * copied out of the child's memory (for tests and measurements). */
+void zm_guard_last_values(size_t *by_pipe, size_t *copied);
 
 /* The limits and the switch of zm_read_guarded (zm_forecast_set_guard). */
 void zm_guard_get(int *enabled, zm_guard_limits *lim);
