@@ -221,7 +221,10 @@ fuzz-seeds:
 
 # One fuzzer at a time (the machine is shared); each for FUZZ_SECONDS, going
 # on past a crash (-fork=1 -ignore_crashes=1: the readers' libraries have
-# their own); every crasher is listed at the end and fails the target.
+# their own); every crasher is sorted at the end by scripts/fuzz-triage: a
+# regression fixture already, or a crash inside a system library that the
+# program itself survives (forecast info gives exit 3 or 7, naming the file),
+# else new, which fails the target.
 fuzz: fuzz-build fuzz-seeds
 	@rm -f $(FUZZ_BUILD)/crashes/*
 	@for t in $(FUZZ_TARGETS); do echo "== fuzz_$$t ($(FUZZ_SECONDS) s)"; \
@@ -232,11 +235,8 @@ fuzz: fuzz-build fuzz-seeds
 	    $(FUZZ_BUILD)/corpus/$$t $(FUZZ_BUILD)/seeds/$$t > $(FUZZ_BUILD)/fuzz_$$t.log 2>&1; \
 	    grep -E '^#[0-9]+: cov' $(FUZZ_BUILD)/fuzz_$$t.log | tail -1; \
 	    grep -E '^SUMMARY' $(FUZZ_BUILD)/fuzz_$$t.log | sort | uniq -c; done
-	@new=0; for c in $(FUZZ_BUILD)/crashes/*; do test -f "$$c" || continue; known=; \
-	    for k in tests/fixtures/damaged/*; do cmp -s "$$c" "$$k" && known=$$k; done; \
-	    if [ -n "$$known" ]; then echo "known (regression test $$known): $$c"; \
-	    else echo "NEW crasher: $$c (logs in $(FUZZ_BUILD)/fuzz_*.log)"; new=1; fi; done; \
-	    if [ $$new = 0 ]; then echo "no new crashers"; else exit 1; fi
+	@test -x $(CLI) || $(MAKE) --no-print-directory $(CLI)
+	scripts/fuzz-triage $(FUZZ_BUILD) $(CLI)
 
 fuzz-smoke:
 	$(MAKE) --no-print-directory fuzz FUZZ_SECONDS=5
