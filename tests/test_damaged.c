@@ -45,7 +45,7 @@ static void rm_tmp(void)
     char cmd[128];
     snprintf(cmd, sizeof cmd, "rm -rf '%s'", dir);
     if (system(cmd) != 0)
-        cr_log_warn("could not remove %s", dir);
+        cr_log_info("could not remove %s", dir);
 }
 
 static const char *tmp_path(const char *name)
@@ -610,7 +610,7 @@ Test(damaged, guarded_read_copies_values_once, .init = mkdir_tmp, .fini = rm_tmp
     if (!can_read_child_memory()) {
         cr_assert_eq(by_pipe, total);
         cr_assert_eq(copied, 0);
-        cr_log_warn("process_vm_readv is refused here (seccomp or ptrace_scope): the values "
+        cr_log_info("process_vm_readv is refused here (seccomp or ptrace_scope): the values "
                     "came through the pipe, the fallback");
     } else {
         cr_assert_eq(copied, total);

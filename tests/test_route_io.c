@@ -655,7 +655,7 @@ Test(route_io, wait_at_departure_in_every_file, .init = make_tmpdir, .fini = rem
         cr_assert_eq(xmllint("--schema '" RTZ_XSD "'", path), 0,
                      "%s does not validate against RTZ 1.2", path);
     else
-        cr_log_warn("xmllint or " RTZ_XSD " absent: RTZ schema validation skipped");
+        cr_log_info("xmllint or " RTZ_XSD " absent: RTZ schema validation skipped");
     /* the checks: a wait is not negative, its fuel not more than the leg's */
     v.legs[0].wait_s = -1;
     cr_assert_eq(zm_route_check(&v, &err), ZM_ERANGE);
