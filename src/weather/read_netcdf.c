@@ -434,109 +434,173 @@ static size_t convert_float_row(const float *src, ptrdiff_t si, size_t n, double
     return nmiss;
 }
 
-/* One variable onto the internal layout (forecast.h): checks the grid,
- * maps dimensions, chooses levels, reads the region by hyperslabs, unpacks,
- * masks and converts to SI. */
-static int read_field(const ctx *c, int varid, zm_field_role role, const zm_forecast_options *opt,
-                      zm_field *f)
-{
-    int ncid = c->ncid, st, rc = ZM_OK;
-    char vname[NC_MAX_NAME + 1];
-    nc_type vtype;
+/* ---- one field, step by step ----------------------------------------
+ * read_field runs the steps below in order, each filling its part of a
+ * var_read: the checks of the variable's grid, the dimensions and their
+ * levels, the three axes (rows, columns and time steps of the region),
+ * the map from raw values to SI, the block reads, and last the
+ * resampling of an irregular latitude axis. */
+
+/* What read_field learns of one variable; the arrays are freed by it. */
+typedef struct var_read {
+    int varid;
+    zm_field_role role;
+    char name[NC_MAX_NAME + 1];
+    nc_type type;
     int ndims, dimids[MAXD];
-    nc_inq_var(ncid, varid, vname, &vtype, &ndims, dimids, NULL);
-    double *lat = NULL, *lon = NULL, *tv = NULL, *tmp = NULL;
-    float *data = NULL;
-    double *time_s = NULL;
+    char sn[128]; /* standard_name */
+    /* dimensions: kind, coordinate variable, length, level chosen, name */
+    int kind[MAXD], cvar[MAXD];
+    size_t dlen[MAXD], sel[MAXD];
+    char (*dname)[NC_MAX_NAME + 1];
+    int ilat, ilon, it, iexp; /* which dimension is each axis (-1: none) */
+    size_t ne;                /* ERA5 expver entries merged (1: none) */
+    double hfac;              /* wind height -> 10 m factor */
+    char conv[160];           /* what was converted, for f->conversion */
+    char units[64];           /* units as the file wrote them */
+    /* latitude rows j0..j0+nj-1 (ascending), first file row fj0 */
+    double *lat;
+    int lat_flip;
+    size_t j0, nj, fj0;
+    /* longitude columns: one or two pieces (across a seam) */
+    double *lon, lon0, dlon;
+    size_t nlon_eff, ni;
+    int periodic, npc;
+    piece pc[2];
+    /* time steps k0..k0+nt-1 of tv (UTC s) */
+    double *tv;
+    size_t k0, nt;
+    /* raw -> SI: packing, missing values, valid range, affine map */
+    double sf, ao, fills[8], vlo, vhi, A, B;
+    int packed, nfill, vr_packed, invert, to_dir;
+    /* the values read */
+    float *data;
+    double *time_s;
+    size_t nmiss, nlat_out;
+    double dlat;
+} var_read;
 
-    memset(f, 0, sizeof *f);
-    f->role = role;
-    snprintf(f->file, sizeof f->file, "%s", c->path);
-    snprintf(f->variable, sizeof f->variable, "%.127s", vname);
-
-    if (vtype == NC_STRING || vtype == NC_CHAR)
-        return zm_error_set(c->err, ZM_EPARSE, "%s: variable '%s' holds text, not numbers", c->path,
-                            vname);
-
-    /* Filters this library cannot decode (formats.md 0 item 7: Debian has no
-     * zstd/blosc); ids from the HDF Group list of registered filters. */
+/* Refuses a variable compressed with an HDF5 filter this netCDF library
+ * cannot decode (zstd and blosc are often missing from distributions'
+ * builds); filter ids as registered with The HDF Group ("Registered
+ * Filter Plugins"). */
+static int check_filters(const ctx *c, const var_read *v)
+{
     size_t nfilt = 0;
-    if (nc_inq_var_filter_ids(ncid, varid, &nfilt, NULL) == NC_NOERR && nfilt > 0) {
-        unsigned int *ids = malloc(nfilt * sizeof *ids);
-        if (ids && nc_inq_var_filter_ids(ncid, varid, &nfilt, ids) == NC_NOERR)
-            for (size_t k = 0; k < nfilt; k++)
-                if (nc_inq_filter_avail(ncid, ids[k]) != NC_NOERR) {
-                    const char *fname = ids[k] == 32015   ? "zstd"
-                                        : ids[k] == 32001 ? "blosc"
-                                        : ids[k] == 307   ? "bzip2"
-                                        : ids[k] == 32004 ? "lz4"
-                                        : ids[k] == 4     ? "szip"
-                                        : ids[k] == 32013 ? "zfp"
-                                                          : "unknown";
-                    zm_error_set(c->err, ZM_EPARSE,
-                                 "%s: variable '%s' is compressed with HDF5 filter %u (%s), "
-                                 "which this netCDF library lacks; decompress it first where "
-                                 "that filter exists (nccopy -F none)",
-                                 c->path, vname, ids[k], fname);
-                    free(ids);
-                    return ZM_EPARSE;
-                }
-        free(ids);
-    }
+    if (nc_inq_var_filter_ids(c->ncid, v->varid, &nfilt, NULL) != NC_NOERR || nfilt == 0)
+        return ZM_OK;
+    unsigned int *ids = malloc(nfilt * sizeof *ids);
+    if (ids && nc_inq_var_filter_ids(c->ncid, v->varid, &nfilt, ids) == NC_NOERR)
+        for (size_t k = 0; k < nfilt; k++)
+            if (nc_inq_filter_avail(c->ncid, ids[k]) != NC_NOERR) {
+                const char *fname = ids[k] == 32015   ? "zstd"
+                                    : ids[k] == 32001 ? "blosc"
+                                    : ids[k] == 307   ? "bzip2"
+                                    : ids[k] == 32004 ? "lz4"
+                                    : ids[k] == 4     ? "szip"
+                                    : ids[k] == 32013 ? "zfp"
+                                                      : "unknown";
+                zm_error_set(c->err, ZM_EPARSE,
+                             "%s: variable '%s' is compressed with HDF5 filter %u (%s), "
+                             "which this netCDF library lacks; decompress it first where "
+                             "that filter exists (nccopy -F none)",
+                             c->path, v->name, ids[k], fname);
+                free(ids);
+                return ZM_EPARSE;
+            }
+    free(ids);
+    return ZM_OK;
+}
 
-    /* grid_mapping other than latitude_longitude (formats.md 1.8). */
+/* Refuses a grid the router cannot use as it is: a CF grid_mapping other
+ * than latitude_longitude (CF Conventions 1.10, section 5.6 and appendix F)
+ * and grid-relative vector components (CF standard names x_wind/y_wind,
+ * grid_*; cfgrib's GRIB_uvRelativeToGrid). Reads v->sn. */
+static int check_earth_grid(const ctx *c, var_read *v)
+{
     char gm[NC_MAX_NAME + 1], gmn[64];
-    if (att_text(ncid, varid, "grid_mapping", gm, sizeof gm)) {
+    if (att_text(c->ncid, v->varid, "grid_mapping", gm, sizeof gm)) {
         char *colon = strpbrk(gm, ": ");
         if (colon)
             *colon = '\0';
         int gv;
-        if (nc_inq_varid(ncid, gm, &gv) == NC_NOERR &&
-            att_text(ncid, gv, "grid_mapping_name", gmn, sizeof gmn) &&
+        if (nc_inq_varid(c->ncid, gm, &gv) == NC_NOERR &&
+            att_text(c->ncid, gv, "grid_mapping_name", gmn, sizeof gmn) &&
             strcmp(gmn, "latitude_longitude") != 0)
             return zm_error_set(c->err, ZM_EPARSE,
                                 "%s: variable '%s': grid_mapping '%s' is '%s', not a "
                                 "latitude_longitude grid; regrid it first (cdo remapbil)",
-                                c->path, vname, gm, gmn);
+                                c->path, v->name, gm, gmn);
         /* A grid_mapping naming no variable (GFS via THREDDS in the Baltic
          * sample) says nothing: the 1-D lat/lon coordinates decide. */
     }
-
-    char sn[128] = "";
-    att_text(ncid, varid, "standard_name", sn, sizeof sn);
+    const char *sn = v->sn;
+    att_text(c->ncid, v->varid, "standard_name", v->sn, sizeof v->sn);
     if (strcmp(sn, "x_wind") == 0 || strcmp(sn, "y_wind") == 0 || strncmp(sn, "grid_", 5) == 0 ||
         strstr(sn, "x_sea_water") || strstr(sn, "y_sea_water"))
         return zm_error_set(c->err, ZM_EPARSE,
                             "%s: variable '%s' is grid-relative (standard_name '%s'); rotate it "
                             "to eastward/northward components first",
-                            c->path, vname, sn);
+                            c->path, v->name, sn);
     double rel;
-    if (att_double(ncid, varid, "GRIB_uvRelativeToGrid", &rel, NULL, NULL) && rel != 0.0)
+    if (att_double(c->ncid, v->varid, "GRIB_uvRelativeToGrid", &rel, NULL, NULL) && rel != 0.0)
         return zm_error_set(c->err, ZM_EPARSE,
                             "%s: variable '%s' is grid-relative wind (GRIB_uvRelativeToGrid = 1)",
-                            c->path, vname);
+                            c->path, v->name);
+    return ZM_OK;
+}
 
-    /* Map dimensions by their coordinates. */
-    int kind[MAXD], cvar[MAXD], idim_lat = -1, idim_lon = -1, idim_t = -1, idim_e = -1;
-    size_t dlen[MAXD], sel[MAXD];
+/* Explains why a variable has no 1-D latitude and longitude coordinate:
+ * 2-D (curvilinear) coordinates, a projection, or none at all. */
+static int no_latlon_axes(const ctx *c, const var_read *v, int projected)
+{
+    char coords[256] = "";
+    att_text(c->ncid, v->varid, "coordinates", coords, sizeof coords);
+    int v2;
+    const char *cand[] = {"lat", "latitude", "nav_lat", NULL};
+    for (int i = 0; cand[i]; i++) {
+        int nd2;
+        if (nc_inq_varid(c->ncid, cand[i], &v2) == NC_NOERR &&
+            nc_inq_varndims(c->ncid, v2, &nd2) == NC_NOERR && nd2 == 2)
+            return zm_error_set(c->err, ZM_EPARSE,
+                                "%s: variable '%s' has 2-D latitude/longitude coordinates "
+                                "('%s'): a curvilinear or projected grid; regrid it first",
+                                c->path, v->name, cand[i]);
+    }
+    if (projected || coords[0])
+        return zm_error_set(c->err, ZM_EPARSE,
+                            "%s: variable '%s' is not on a latitude-longitude grid "
+                            "(coordinates '%s'); regrid it first",
+                            c->path, v->name, coords);
+    return zm_error_set(c->err, ZM_EPARSE,
+                        "%s: variable '%s' has no 1-D latitude and longitude coordinate", c->path,
+                        v->name);
+}
+
+/* Maps each dimension to an axis by its coordinate variable's metadata,
+ * not by its position (CF Conventions section 4): latitude, longitude,
+ * time, ERA5's expver, vertical or other. Refuses a rotated-pole grid and
+ * a variable without 1-D latitude and longitude. */
+static int map_dims(const ctx *c, var_read *v)
+{
     int rotated = 0, projected = 0;
-    char dname[MAXD][NC_MAX_NAME + 1];
-    for (int k = 0; k < ndims; k++) {
-        nc_inq_dimlen(ncid, dimids[k], &dlen[k]);
-        cvar[k] = coord_var(ncid, dimids[k], dname[k]);
-        kind[k] = classify(ncid, dname[k], cvar[k], &rotated, &projected);
-        sel[k] = 0;
-        int *slot = kind[k] == K_LAT      ? &idim_lat
-                    : kind[k] == K_LON    ? &idim_lon
-                    : kind[k] == K_TIME   ? &idim_t
-                    : kind[k] == K_EXPVER ? &idim_e
-                                          : NULL;
+    v->ilat = v->ilon = v->it = v->iexp = -1;
+    for (int k = 0; k < v->ndims; k++) {
+        nc_inq_dimlen(c->ncid, v->dimids[k], &v->dlen[k]);
+        v->cvar[k] = coord_var(c->ncid, v->dimids[k], v->dname[k]);
+        v->kind[k] = classify(c->ncid, v->dname[k], v->cvar[k], &rotated, &projected);
+        v->sel[k] = 0;
+        int *slot = v->kind[k] == K_LAT      ? &v->ilat
+                    : v->kind[k] == K_LON    ? &v->ilon
+                    : v->kind[k] == K_TIME   ? &v->it
+                    : v->kind[k] == K_EXPVER ? &v->iexp
+                                             : NULL;
         if (slot) {
             if (*slot >= 0)
                 return zm_error_set(c->err, ZM_EPARSE,
                                     "%s: variable '%s': dimensions '%s' and '%s' are both "
                                     "taken for the same axis",
-                                    c->path, vname, dname[*slot], dname[k]);
+                                    c->path, v->name, v->dname[*slot], v->dname[k]);
             *slot = k;
         }
     }
@@ -544,186 +608,177 @@ static int read_field(const ctx *c, int varid, zm_field_role role, const zm_fore
         return zm_error_set(c->err, ZM_EPARSE,
                             "%s: variable '%s' is on a rotated-pole grid (grid_latitude/"
                             "grid_longitude); regrid it to latitude-longitude first",
-                            c->path, vname);
-    if (idim_lat < 0 || idim_lon < 0 || cvar[idim_lat] < 0 || cvar[idim_lon] < 0) {
-        char coords[256] = "";
-        att_text(ncid, varid, "coordinates", coords, sizeof coords);
-        int v2;
-        const char *cand[] = {"lat", "latitude", "nav_lat", NULL};
-        for (int i = 0; cand[i]; i++) {
-            int nd2;
-            if (nc_inq_varid(ncid, cand[i], &v2) == NC_NOERR &&
-                nc_inq_varndims(ncid, v2, &nd2) == NC_NOERR && nd2 == 2)
-                return zm_error_set(c->err, ZM_EPARSE,
-                                    "%s: variable '%s' has 2-D latitude/longitude coordinates "
-                                    "('%s'): a curvilinear or projected grid; regrid it first",
-                                    c->path, vname, cand[i]);
-        }
-        if (projected || coords[0])
-            return zm_error_set(c->err, ZM_EPARSE,
-                                "%s: variable '%s' is not on a latitude-longitude grid "
-                                "(coordinates '%s'); regrid it first",
-                                c->path, vname, coords);
-        return zm_error_set(c->err, ZM_EPARSE,
-                            "%s: variable '%s' has no 1-D latitude and longitude coordinate",
-                            c->path, vname);
-    }
+                            c->path, v->name);
+    if (v->ilat < 0 || v->ilon < 0 || v->cvar[v->ilat] < 0 || v->cvar[v->ilon] < 0)
+        return no_latlon_axes(c, v, projected);
+    return ZM_OK;
+}
 
-    /* Other dimensions: one level each, chosen by meaning. */
-    double hfac = 1.0;
-    char conv[160] = "";
-    size_t ne = 1;
-    const int wind = role == ZM_ROLE_WIND_U || role == ZM_ROLE_WIND_V;
-    const int current = role == ZM_ROLE_CURRENT_U || role == ZM_ROLE_CURRENT_V;
-    int have_vert = 0;
-    for (int k = 0; k < ndims; k++) {
-        if (kind[k] == K_LAT || kind[k] == K_LON || kind[k] == K_TIME)
+/* One entry of every other dimension, chosen by meaning: ERA5's expver
+ * entries are all read and merged, a wind's or current's vertical level
+ * is picked (pick_level), a length-1 dimension is taken; anything else is
+ * refused. A wind without a height axis may carry its height as a scalar
+ * coordinate (CF `coordinates`, e.g. cfgrib's heightAboveGround). */
+static int choose_levels(const ctx *c, var_read *v)
+{
+    const int wind = v->role == ZM_ROLE_WIND_U || v->role == ZM_ROLE_WIND_V;
+    const int current = v->role == ZM_ROLE_CURRENT_U || v->role == ZM_ROLE_CURRENT_V;
+    int have_vert = 0, rc;
+    for (int k = 0; k < v->ndims; k++) {
+        if (v->kind[k] == K_LAT || v->kind[k] == K_LON || v->kind[k] == K_TIME)
             continue;
-        if (kind[k] == K_EXPVER) {
-            ne = dlen[k]; /* ERA5/ERA5T: merged, first valid value wins */
+        if (v->kind[k] == K_EXPVER) {
+            v->ne = v->dlen[k]; /* ERA5/ERA5T: merged, first valid value wins */
             continue;
         }
-        if (kind[k] == K_VERT && cvar[k] >= 0 && (wind || current)) {
+        if (v->kind[k] == K_VERT && v->cvar[k] >= 0 && (wind || current)) {
             have_vert = 1;
-            if ((rc = pick_level(c, vname, cvar[k], dname[k], dlen[k], wind, &sel[k], &hfac, conv,
-                                 sizeof conv)) != ZM_OK)
+            if ((rc = pick_level(c, v->name, v->cvar[k], v->dname[k], v->dlen[k], wind, &v->sel[k],
+                                 &v->hfac, v->conv, sizeof v->conv)) != ZM_OK)
                 return rc;
             continue;
         }
-        if (dlen[k] == 1)
+        if (v->dlen[k] == 1)
             continue;
         return zm_error_set(c->err, ZM_EPARSE,
                             "%s: variable '%s': dimension '%s' has %zu entries and no rule "
                             "chooses one (ensemble member? level?)",
-                            c->path, vname, dname[k], dlen[k]);
+                            c->path, v->name, v->dname[k], v->dlen[k]);
     }
-    /* A scalar height coordinate (CF `coordinates`, e.g. cfgrib's
-     * heightAboveGround) tells the level of a wind without a height axis. */
-    if (wind && !have_vert) {
-        char coords[512] = "", *save = NULL;
-        att_text(ncid, varid, "coordinates", coords, sizeof coords);
-        for (char *tok = strtok_r(coords, " ", &save); tok; tok = strtok_r(NULL, " ", &save)) {
-            int sv, snd;
-            char ssn[64] = "";
-            if (nc_inq_varid(ncid, tok, &sv) != NC_NOERR ||
-                nc_inq_varndims(ncid, sv, &snd) != NC_NOERR || snd != 0)
-                continue;
-            att_text(ncid, sv, "standard_name", ssn, sizeof ssn);
-            if (strcmp(ssn, "height") != 0 && !contains_ci(tok, "height"))
-                continue;
-            size_t zero = 0;
-            if ((rc = pick_level(c, vname, sv, tok, 1, 1, &zero, &hfac, conv, sizeof conv)) !=
-                ZM_OK)
-                return rc;
-            break;
-        }
+    if (!wind || have_vert)
+        return ZM_OK;
+    char coords[512] = "", *save = NULL;
+    att_text(c->ncid, v->varid, "coordinates", coords, sizeof coords);
+    for (char *tok = strtok_r(coords, " ", &save); tok; tok = strtok_r(NULL, " ", &save)) {
+        int sv, snd;
+        char ssn[64] = "";
+        if (nc_inq_varid(c->ncid, tok, &sv) != NC_NOERR ||
+            nc_inq_varndims(c->ncid, sv, &snd) != NC_NOERR || snd != 0)
+            continue;
+        att_text(c->ncid, sv, "standard_name", ssn, sizeof ssn);
+        if (strcmp(ssn, "height") != 0 && !contains_ci(tok, "height"))
+            continue;
+        size_t zero = 0;
+        return pick_level(c, v->name, sv, tok, 1, 1, &zero, &v->hfac, v->conv, sizeof v->conv);
     }
+    return ZM_OK;
+}
 
-    /* Latitude: ascending, region rows with bracketing points. */
-    size_t nlat_f = dlen[idim_lat], nlon_f = dlen[idim_lon];
-    if ((rc = read_coord(c, cvar[idim_lat], dname[idim_lat], nlat_f, &lat)) != ZM_OK)
-        goto out;
-    if ((rc = read_coord(c, cvar[idim_lon], dname[idim_lon], nlon_f, &lon)) != ZM_OK)
-        goto out;
-    if ((rc = check_coord_range(c, vname, dname[idim_lat], "latitude", lat, nlat_f, -90.001,
-                                90.001)) != ZM_OK)
-        goto out;
-    int lat_flip = nlat_f > 1 && lat[nlat_f - 1] < lat[0];
-    if (lat_flip)
-        for (size_t i = 0; i < nlat_f / 2; i++) {
+/* Latitude rows: v->lat made ascending (v->lat_flip when the file's run
+ * north to south) and strictly increasing; the rows j0..j0+nj-1 cover the
+ * box (all rows without one) with a bracketing row on each side where the
+ * grid has one. */
+static int lat_rows(const ctx *c, var_read *v, const zm_region *box)
+{
+    const size_t n = v->dlen[v->ilat];
+    double *lat = v->lat;
+    int rc = check_coord_range(c, v->name, v->dname[v->ilat], "latitude", lat, n, -90.001, 90.001);
+    if (rc != ZM_OK)
+        return rc;
+    v->lat_flip = n > 1 && lat[n - 1] < lat[0];
+    if (v->lat_flip)
+        for (size_t i = 0; i < n / 2; i++) {
             double t = lat[i];
-            lat[i] = lat[nlat_f - 1 - i];
-            lat[nlat_f - 1 - i] = t;
+            lat[i] = lat[n - 1 - i];
+            lat[n - 1 - i] = t;
         }
-    for (size_t i = 1; i < nlat_f; i++)
-        if (!(lat[i] > lat[i - 1])) {
-            rc = zm_error_set(c->err, ZM_EPARSE,
-                              "%s: variable '%s': latitude coordinate '%s' is not monotonic",
-                              c->path, vname, dname[idim_lat]);
-            goto out;
-        }
-    const zm_region *rg = opt ? &opt->region : NULL;
-    int all_space = !rg || !(rg->lat_max_deg > rg->lat_min_deg);
-    size_t j0 = 0, j1 = nlat_f - 1;
-    if (!all_space) {
-        if (rg->lat_max_deg < lat[0] || rg->lat_min_deg > lat[nlat_f - 1]) {
-            rc = zm_error_set(c->err, ZM_ERANGE,
-                              "%s: variable '%s': region latitudes %g..%g lie outside the grid "
-                              "%g..%g",
-                              c->path, vname, rg->lat_min_deg, rg->lat_max_deg, lat[0],
-                              lat[nlat_f - 1]);
-            goto out;
-        }
-        while (j0 + 1 < nlat_f && lat[j0 + 1] <= rg->lat_min_deg)
+    for (size_t i = 1; i < n; i++)
+        if (!(lat[i] > lat[i - 1]))
+            return zm_error_set(c->err, ZM_EPARSE,
+                                "%s: variable '%s': latitude coordinate '%s' is not monotonic",
+                                c->path, v->name, v->dname[v->ilat]);
+    size_t j0 = 0, j1 = n - 1;
+    if (box) {
+        if (box->lat_max_deg < lat[0] || box->lat_min_deg > lat[n - 1])
+            return zm_error_set(c->err, ZM_ERANGE,
+                                "%s: variable '%s': region latitudes %g..%g lie outside the grid "
+                                "%g..%g",
+                                c->path, v->name, box->lat_min_deg, box->lat_max_deg, lat[0],
+                                lat[n - 1]);
+        while (j0 + 1 < n && lat[j0 + 1] <= box->lat_min_deg)
             j0++;
-        while (j1 > j0 && lat[j1 - 1] >= rg->lat_max_deg)
+        while (j1 > j0 && lat[j1 - 1] >= box->lat_max_deg)
             j1--;
     }
-    size_t nj = j1 - j0 + 1;
-    size_t fj0 = lat_flip ? nlat_f - 1 - j1 : j0; /* first file row read */
+    v->j0 = j0;
+    v->nj = j1 - j0 + 1;
+    v->fj0 = v->lat_flip ? n - 1 - j1 : j0; /* first file row read */
+    return ZM_OK;
+}
 
-    /* Longitude: unwrap 358..6 style jumps, ascending, regular. */
-    if ((rc = check_coord_range(c, vname, dname[idim_lon], "longitude", lon, nlon_f, -720.0,
-                                720.0)) != ZM_OK)
-        goto out;
-    unwrap_lon(lon, nlon_f);
-    if (nlon_f > 1 && lon[nlon_f - 1] < lon[0]) {
-        rc = zm_error_set(c->err, ZM_EPARSE,
-                          "%s: variable '%s': longitude coordinate '%s' decreases (not supported)",
-                          c->path, vname, dname[idim_lon]);
-        goto out;
-    }
-    for (size_t i = 1; i < nlon_f; i++)
-        if (!(lon[i] > lon[i - 1])) {
-            rc = zm_error_set(c->err, ZM_EPARSE,
-                              "%s: variable '%s': longitude coordinate '%s' is not monotonic",
-                              c->path, vname, dname[idim_lon]);
-            goto out;
-        }
-    double dlon;
-    if (nlon_f < 2) {
-        rc = zm_error_set(c->err, ZM_EPARSE,
-                          "%s: variable '%s': longitude '%s' has a single value; a grid needs two",
-                          c->path, vname, dname[idim_lon]);
-        goto out;
-    }
-    if (!is_regular(lon, nlon_f, &dlon)) {
-        rc = zm_error_set(c->err, ZM_EPARSE,
-                          "%s: variable '%s': longitude coordinate '%s' is not regularly spaced "
-                          "(%zu points); regrid it first",
-                          c->path, vname, dname[idim_lon], nlon_f);
-        goto out;
-    }
-    size_t nlon_eff = nlon_f;
-    if ((double)nlon_f * dlon > 360.0 + 0.5 * dlon) /* duplicate seam columns */
-        nlon_eff = (size_t)floor(360.0 / dlon + 0.5);
-    int periodic = fabs((double)nlon_eff * dlon - 360.0) < 0.02 * dlon;
-    piece pc[2] = {{0, nlon_eff}, {0, 0}};
-    int npc = 1;
-    double out_lon0 = lon[0];
-    if (!all_space) {
-        /* lon_max == lon_min (a latitude band) means all longitudes. */
-        double a0 = rg->lon_min_deg, a1 = rg->lon_max_deg;
+/* Longitude axis: unwraps 358..6 style jumps, then requires it ascending,
+ * strictly increasing and regular (v->dlon); v->nlon_eff drops duplicate
+ * seam columns, v->periodic says whether the columns go round the globe. */
+static int lon_axis(const ctx *c, var_read *v)
+{
+    const size_t n = v->dlen[v->ilon];
+    const char *dn = v->dname[v->ilon];
+    double *lon = v->lon;
+    int rc = check_coord_range(c, v->name, dn, "longitude", lon, n, -720.0, 720.0);
+    if (rc != ZM_OK)
+        return rc;
+    unwrap_lon(lon, n);
+    if (n > 1 && lon[n - 1] < lon[0])
+        return zm_error_set(
+            c->err, ZM_EPARSE,
+            "%s: variable '%s': longitude coordinate '%s' decreases (not supported)", c->path,
+            v->name, dn);
+    for (size_t i = 1; i < n; i++)
+        if (!(lon[i] > lon[i - 1]))
+            return zm_error_set(c->err, ZM_EPARSE,
+                                "%s: variable '%s': longitude coordinate '%s' is not monotonic",
+                                c->path, v->name, dn);
+    if (n < 2)
+        return zm_error_set(
+            c->err, ZM_EPARSE,
+            "%s: variable '%s': longitude '%s' has a single value; a grid needs two", c->path,
+            v->name, dn);
+    if (!is_regular(lon, n, &v->dlon))
+        return zm_error_set(c->err, ZM_EPARSE,
+                            "%s: variable '%s': longitude coordinate '%s' is not regularly spaced "
+                            "(%zu points); regrid it first",
+                            c->path, v->name, dn, n);
+    v->nlon_eff = n;
+    if ((double)n * v->dlon > 360.0 + 0.5 * v->dlon) /* duplicate seam columns */
+        v->nlon_eff = (size_t)floor(360.0 / v->dlon + 0.5);
+    v->periodic = fabs((double)v->nlon_eff * v->dlon - 360.0) < 0.02 * v->dlon;
+    return ZM_OK;
+}
+
+/* Longitude columns of the region: on a periodic grid a run of columns
+ * that may cross the seam (two pieces), else the columns of the grid that
+ * any copy of the region (shifted by whole turns) overlaps. A region with
+ * lon_max == lon_min (a latitude band) means all longitudes. */
+static int lon_columns(const ctx *c, var_read *v, const zm_region *box)
+{
+    const double *lon = v->lon, dlon = v->dlon;
+    const size_t nlon_f = v->dlen[v->ilon];
+    v->pc[0] = (piece){0, v->nlon_eff};
+    v->pc[1] = (piece){0, 0};
+    v->npc = 1;
+    v->lon0 = lon[0];
+    if (box) {
+        double a0 = box->lon_min_deg, a1 = box->lon_max_deg;
         if (a1 == a0)
             a1 = a0 + 360.0;
         else if (a1 < a0)
             a1 += 360.0;
-        if (periodic) {
+        if (v->periodic) {
             if (a1 - a0 < 360.0) {
                 long i0 = (long)floor((a0 - lon[0]) / dlon + 1e-9);
                 long i1 = (long)ceil((a1 - lon[0]) / dlon - 1e-9);
-                long m = i1 - i0 + 1, n = (long)nlon_eff;
+                long m = i1 - i0 + 1, n = (long)v->nlon_eff;
                 if (m < n) {
                     long s = ((i0 % n) + n) % n;
-                    out_lon0 = lon[0] + (double)s * dlon;
-                    pc[0].start = (size_t)s;
-                    pc[0].count = (size_t)(s + m <= n ? m : n - s);
+                    v->lon0 = lon[0] + (double)s * dlon;
+                    v->pc[0].start = (size_t)s;
+                    v->pc[0].count = (size_t)(s + m <= n ? m : n - s);
                     if (s + m > n) {
-                        pc[1].start = 0;
-                        pc[1].count = (size_t)(s + m - n);
-                        npc = 2;
+                        v->pc[1].start = 0;
+                        v->pc[1].count = (size_t)(s + m - n);
+                        v->npc = 2;
                     }
-                    periodic = 0;
+                    v->periodic = 0;
                 }
             }
         } else {
@@ -742,366 +797,473 @@ static int read_field(const ctx *c, int varid, zm_field_role role, const zm_fore
                 if (i1 > hi)
                     hi = i1;
             }
-            if (lo < 0) {
-                rc = zm_error_set(c->err, ZM_ERANGE,
-                                  "%s: variable '%s': region longitudes %g..%g lie outside the "
-                                  "grid %g..%g",
-                                  c->path, vname, rg->lon_min_deg, rg->lon_max_deg, g0, g1);
-                goto out;
-            }
-            pc[0].start = (size_t)lo;
-            pc[0].count = (size_t)(hi - lo + 1);
-            out_lon0 = g0 + (double)lo * dlon;
+            if (lo < 0)
+                return zm_error_set(c->err, ZM_ERANGE,
+                                    "%s: variable '%s': region longitudes %g..%g lie outside the "
+                                    "grid %g..%g",
+                                    c->path, v->name, box->lon_min_deg, box->lon_max_deg, g0, g1);
+            v->pc[0].start = (size_t)lo;
+            v->pc[0].count = (size_t)(hi - lo + 1);
+            v->lon0 = g0 + (double)lo * dlon;
         }
     }
-    size_t ni = pc[0].count + pc[1].count;
+    v->ni = v->pc[0].count + v->pc[1].count;
+    return ZM_OK;
+}
 
-    /* Time axis. */
-    size_t nt_f = 1, k0 = 0, k1 = 0;
-    if (idim_t < 0) {
-        rc = zm_error_set(c->err, ZM_EPARSE, "%s: variable '%s' has no time dimension", c->path,
-                          vname);
-        goto out;
+/* Time steps: the time coordinate in UTC seconds (CF Conventions section
+ * 4.4, units "UNIT since DATE" and calendar, cftime.h), strictly
+ * increasing; the steps k0..k0+nt-1 cover the time window of rg (when
+ * t_end > t_start) with a bracketing step on each side where the file has
+ * one. */
+static int time_steps(const ctx *c, var_read *v, const zm_region *rg)
+{
+    if (v->it < 0)
+        return zm_error_set(c->err, ZM_EPARSE, "%s: variable '%s' has no time dimension", c->path,
+                            v->name);
+    const size_t nt_f = v->dlen[v->it];
+    const int tc = v->cvar[v->it];
+    const char *dn = v->dname[v->it];
+    if (tc < 0)
+        return zm_error_set(c->err, ZM_EPARSE,
+                            "%s: variable '%s': time dimension '%s' has no coordinate variable",
+                            c->path, v->name, dn);
+    char tu[128] = "", cal[64] = "", what[600];
+    att_text(c->ncid, tc, "units", tu, sizeof tu);
+    att_text(c->ncid, tc, "calendar", cal, sizeof cal);
+    snprintf(what, sizeof what, "%.300s: variable '%.256s'", c->path, dn);
+    zm_cftime ct;
+    int rc = zm_cftime_parse(tu, cal, what, &ct, c->err);
+    if (rc == ZM_OK)
+        rc = read_coord(c, tc, dn, nt_f, &v->tv);
+    if (rc != ZM_OK)
+        return rc;
+    double *tv = v->tv;
+    for (size_t k = 0; k < nt_f; k++)
+        tv[k] = ct.ref_s + tv[k] * ct.unit_s;
+    for (size_t k = 1; k < nt_f; k++)
+        if (!(tv[k] > tv[k - 1]))
+            return zm_error_set(c->err, ZM_EPARSE,
+                                "%s: variable '%s': time axis '%s' is not strictly increasing "
+                                "at index %zu",
+                                c->path, v->name, dn, k);
+    size_t k0 = 0, k1 = nt_f - 1;
+    if (rg && rg->t_end_s > rg->t_start_s) {
+        if (rg->t_end_s < tv[0] || rg->t_start_s > tv[nt_f - 1])
+            return zm_error_set(c->err, ZM_ERANGE,
+                                "%s: variable '%s': the time window lies outside the file's "
+                                "times",
+                                c->path, v->name);
+        while (k0 + 1 < nt_f && tv[k0 + 1] <= rg->t_start_s)
+            k0++;
+        while (k1 > k0 && tv[k1 - 1] >= rg->t_end_s)
+            k1--;
     }
-    {
-        nt_f = dlen[idim_t];
-        if (cvar[idim_t] < 0) {
-            rc = zm_error_set(c->err, ZM_EPARSE,
-                              "%s: variable '%s': time dimension '%s' has no coordinate variable",
-                              c->path, vname, dname[idim_t]);
-            goto out;
-        }
-        char tu[128] = "", cal[64] = "", what[600];
-        att_text(ncid, cvar[idim_t], "units", tu, sizeof tu);
-        att_text(ncid, cvar[idim_t], "calendar", cal, sizeof cal);
-        snprintf(what, sizeof what, "%.300s: variable '%.256s'", c->path, dname[idim_t]);
-        zm_cftime ct;
-        if ((rc = zm_cftime_parse(tu, cal, what, &ct, c->err)) != ZM_OK)
-            goto out;
-        if ((rc = read_coord(c, cvar[idim_t], dname[idim_t], nt_f, &tv)) != ZM_OK)
-            goto out;
-        for (size_t k = 0; k < nt_f; k++)
-            tv[k] = ct.ref_s + tv[k] * ct.unit_s;
-        for (size_t k = 1; k < nt_f; k++)
-            if (!(tv[k] > tv[k - 1])) {
-                rc = zm_error_set(c->err, ZM_EPARSE,
-                                  "%s: variable '%s': time axis '%s' is not strictly increasing "
-                                  "at index %zu",
-                                  c->path, vname, dname[idim_t], k);
-                goto out;
-            }
-        k1 = nt_f - 1;
-        if (rg && rg->t_end_s > rg->t_start_s) {
-            if (rg->t_end_s < tv[0] || rg->t_start_s > tv[nt_f - 1]) {
-                rc = zm_error_set(c->err, ZM_ERANGE,
-                                  "%s: variable '%s': the time window lies outside the file's "
-                                  "times",
-                                  c->path, vname);
-                goto out;
-            }
-            while (k0 + 1 < nt_f && tv[k0 + 1] <= rg->t_start_s)
-                k0++;
-            while (k1 > k0 && tv[k1 - 1] >= rg->t_end_s)
-                k1--;
-        }
-    }
-    size_t nt = k1 - k0 + 1;
+    v->k0 = k0;
+    v->nt = k1 - k0 + 1;
+    return ZM_OK;
+}
 
-    /* Packing, missing values, units. */
-    double sf = 1.0, ao = 0.0;
-    nc_type sft = vtype, aot = vtype;
-    int packed = att_double(ncid, varid, "scale_factor", &sf, &sft, NULL);
-    packed |= att_double(ncid, varid, "add_offset", &ao, &aot, NULL);
-    double fills[8];
-    int nfill = 0;
-    {
-        double fv;
-        nc_type ft;
-        size_t fl = 1;
-        if (att_double(ncid, varid, "_FillValue", &fv, &ft, &fl))
-            fills[nfill++] = fv;
-        else {
-            double def = vtype == NC_FLOAT    ? (double)NC_FILL_FLOAT
-                         : vtype == NC_DOUBLE ? NC_FILL_DOUBLE
-                         : vtype == NC_SHORT  ? (double)NC_FILL_SHORT
-                         : vtype == NC_INT    ? (double)NC_FILL_INT
-                                              : (double)NAN;
-            if (!isnan(def))
-                fills[nfill++] = def;
-        }
-        nc_type mt;
-        size_t ml;
-        if (nc_inq_att(ncid, varid, "missing_value", &mt, &ml) == NC_NOERR && ml > 0 &&
-            mt != NC_CHAR && mt != NC_STRING) {
-            double *buf = malloc(ml * sizeof *buf);
-            if (buf && nc_get_att_double(ncid, varid, "missing_value", buf) == NC_NOERR)
-                for (size_t i = 0; i < ml && nfill < 8; i++)
-                    fills[nfill++] = buf[i];
-            free(buf);
-        }
+/* Which raw values are missing (CF Conventions section 2.5.1 and 8.1):
+ * packing (scale_factor, add_offset), _FillValue (else netCDF's default
+ * fill of the type), missing_value, valid_range/valid_min/valid_max. A
+ * valid range in the packed type compares raw values, else unpacked ones
+ * (v->vr_packed 0, moved to raw in si_map). */
+static void raw_validity(const ctx *c, var_read *v)
+{
+    const int ncid = c->ncid, varid = v->varid;
+    nc_type sft = v->type, aot = v->type;
+    v->sf = 1.0;
+    v->ao = 0.0;
+    v->packed = att_double(ncid, varid, "scale_factor", &v->sf, &sft, NULL);
+    v->packed |= att_double(ncid, varid, "add_offset", &v->ao, &aot, NULL);
+    double fv;
+    nc_type ft;
+    size_t fl = 1;
+    v->nfill = 0;
+    if (att_double(ncid, varid, "_FillValue", &fv, &ft, &fl))
+        v->fills[v->nfill++] = fv;
+    else {
+        double def = v->type == NC_FLOAT    ? (double)NC_FILL_FLOAT
+                     : v->type == NC_DOUBLE ? NC_FILL_DOUBLE
+                     : v->type == NC_SHORT  ? (double)NC_FILL_SHORT
+                     : v->type == NC_INT    ? (double)NC_FILL_INT
+                                            : (double)NAN;
+        if (!isnan(def))
+            v->fills[v->nfill++] = def;
     }
-    { /* a NaN fill value never compares equal (NaN is missing anyway) */
-        int k = 0;
-        for (int q = 0; q < nfill; q++)
-            if (!isnan(fills[q]))
-                fills[k++] = fills[q];
-        nfill = k;
+    nc_type mt;
+    size_t ml;
+    if (nc_inq_att(ncid, varid, "missing_value", &mt, &ml) == NC_NOERR && ml > 0 && mt != NC_CHAR &&
+        mt != NC_STRING) {
+        double *buf = malloc(ml * sizeof *buf);
+        if (buf && nc_get_att_double(ncid, varid, "missing_value", buf) == NC_NOERR)
+            for (size_t i = 0; i < ml && v->nfill < 8; i++)
+                v->fills[v->nfill++] = buf[i];
+        free(buf);
     }
-    double vlo = -INFINITY, vhi = INFINITY;
-    int vr_packed = 1; /* CF: valid range in the packed type compares raw values */
-    {
-        double v2[2];
-        nc_type t;
-        size_t l = 2;
-        if (att_double(ncid, varid, "valid_range", v2, &t, &l) && l >= 2) {
-            vlo = v2[0];
-            vhi = v2[1];
-            vr_packed = !packed || t == vtype;
-        }
-        if (att_double(ncid, varid, "valid_min", v2, &t, NULL)) {
-            vlo = v2[0];
-            vr_packed = !packed || t == vtype;
-        }
-        if (att_double(ncid, varid, "valid_max", v2, &t, NULL)) {
-            vhi = v2[0];
-            vr_packed = !packed || t == vtype;
-        }
+    int k = 0; /* a NaN fill value never compares equal (NaN is missing anyway) */
+    for (int q = 0; q < v->nfill; q++)
+        if (!isnan(v->fills[q]))
+            v->fills[k++] = v->fills[q];
+    v->nfill = k;
+    v->vlo = -INFINITY;
+    v->vhi = INFINITY;
+    v->vr_packed = 1;
+    double v2[2];
+    nc_type t;
+    size_t l = 2;
+    if (att_double(ncid, varid, "valid_range", v2, &t, &l) && l >= 2) {
+        v->vlo = v2[0];
+        v->vhi = v2[1];
+        v->vr_packed = !v->packed || t == v->type;
     }
+    if (att_double(ncid, varid, "valid_min", v2, &t, NULL)) {
+        v->vlo = v2[0];
+        v->vr_packed = !v->packed || t == v->type;
+    }
+    if (att_double(ncid, varid, "valid_max", v2, &t, NULL)) {
+        v->vhi = v2[0];
+        v->vr_packed = !v->packed || t == v->type;
+    }
+}
 
-    char un[64] = "", what[600];
-    att_text(ncid, varid, "units", un, sizeof un);
-    snprintf(f->units, sizeof f->units, "%s", un);
-    snprintf(what, sizeof what, "%.300s: variable '%.256s'", c->path, vname);
+/* Appends s to the conversion text (truncated to its buffer). */
+static void conv_add(var_read *v, const char *s)
+{
+    strncat(v->conv, s, sizeof v->conv - strlen(v->conv) - 1);
+}
+
+/* The map from a raw value to SI: the units (units.h: udunits-style
+ * "UNIT", scaled and offset), a peak frequency inverted to Tp, a wave "to"
+ * direction turned to "from", all folded with unpacking and the wind
+ * height factor into y = A raw + B; and the text of what was converted. */
+static int si_map(const ctx *c, var_read *v)
+{
+    char what[600];
+    att_text(c->ncid, v->varid, "units", v->units, sizeof v->units);
+    const char *un = v->units;
+    snprintf(what, sizeof what, "%.300s: variable '%.256s'", c->path, v->name);
     double ua = 1.0, ub = 0.0;
-    int invert = 0, to_dir = 0;
-    if (role == ZM_ROLE_TP && zm_units_convertible(un, ZM_UNIT_HZ)) {
-        invert = 1; /* WW3 fp: peak frequency, Tp = 1/fp */
+    int rc;
+    if (v->role == ZM_ROLE_TP && zm_units_convertible(un, ZM_UNIT_HZ)) {
+        v->invert = 1; /* WW3 fp: peak frequency, Tp = 1/fp */
         if ((rc = zm_units_linear(un, ZM_UNIT_HZ, what, &ua, &ub, c->err)) != ZM_OK)
-            goto out;
-        strncat(conv, "peak frequency -> Tp = 1/fp; ", sizeof conv - strlen(conv) - 1);
-    } else if ((rc = zm_units_linear(un, role_kind[role], what, &ua, &ub, c->err)) != ZM_OK)
-        goto out;
-    if (role == ZM_ROLE_WAVE_FROM && strcmp(sn, "sea_surface_wave_to_direction") == 0) {
-        to_dir = 1;
-        strncat(conv, "wave 'to' direction -> 'from' (+180 deg); ", sizeof conv - strlen(conv) - 1);
+            return rc;
+        conv_add(v, "peak frequency -> Tp = 1/fp; ");
+    } else if ((rc = zm_units_linear(un, role_kind[v->role], what, &ua, &ub, c->err)) != ZM_OK)
+        return rc;
+    if (v->role == ZM_ROLE_WAVE_FROM && strcmp(v->sn, "sea_surface_wave_to_direction") == 0) {
+        v->to_dir = 1;
+        conv_add(v, "wave 'to' direction -> 'from' (+180 deg); ");
     }
     if (ua != 1.0 || ub != 0.0) {
         char t[160];
         snprintf(t, sizeof t, "%.40s -> SI (x %.9g%s); ", un, ua, ub != 0.0 ? " + offset" : "");
-        strncat(conv, t, sizeof conv - strlen(conv) - 1);
+        conv_add(v, t);
     }
-    if (packed) {
+    if (v->packed) {
         char t[96];
-        snprintf(t, sizeof t, "unpacked (scale %.9g, offset %.9g); ", sf, ao);
-        strncat(conv, t, sizeof conv - strlen(conv) - 1);
+        snprintf(t, sizeof t, "unpacked (scale %.9g, offset %.9g); ", v->sf, v->ao);
+        conv_add(v, t);
     }
-    if (ne > 1)
-        strncat(conv, "expver merged; ", sizeof conv - strlen(conv) - 1);
-    size_t cl = strlen(conv);
+    if (v->ne > 1)
+        conv_add(v, "expver merged; ");
+    size_t cl = strlen(v->conv);
     if (cl >= 2)
-        conv[cl - 2] = '\0';
-    snprintf(f->conversion, sizeof f->conversion, "%s", conv);
-
+        v->conv[cl - 2] = '\0';
     /* Combined affine map raw -> SI: ((raw*sf + ao)*ua + ub) * hfac. */
-    const double A = sf * ua * hfac, B = (ao * ua + ub) * hfac;
-    if (!vr_packed) { /* valid range given in unpacked units: move it to raw */
-        double l2 = (vlo - ao) / sf, h2 = (vhi - ao) / sf;
-        vlo = fmin(l2, h2);
-        vhi = fmax(l2, h2);
+    v->A = v->sf * ua * v->hfac;
+    v->B = (v->ao * ua + ub) * v->hfac;
+    if (!v->vr_packed) { /* valid range given in unpacked units: move it to raw */
+        double l2 = (v->vlo - v->ao) / v->sf, h2 = (v->vhi - v->ao) / v->sf;
+        v->vlo = fmin(l2, h2);
+        v->vhi = fmax(l2, h2);
     }
+    return ZM_OK;
+}
 
-    size_t cells = nj * ni;
-    if (nt > SIZE_MAX / sizeof(float) / (cells ? cells : 1)) {
-        rc = zm_error_set(c->err, ZM_ENOMEM, "%s: variable '%s': region too large", c->path, vname);
-        goto out;
+/* Reads one hyperslab, time steps kb..kb+nb-1 of piece p, into tmp:
+ * directly from the chunks where nc4_direct can (nc4_direct.h), else by
+ * netCDF; float variables as float (HDF5's own conversion to double costs
+ * as much as decompressing them; each float converts exactly, so the
+ * values are the same). *stride returns each dimension's stride in tmp. */
+static int read_slab(const ctx *c, const var_read *v, size_t kb, size_t nb, int p, double *tmp,
+                     ptrdiff_t *stride)
+{
+    size_t start[MAXD], count[MAXD];
+    for (int d = 0; d < v->ndims; d++) {
+        start[d] = v->sel[d];
+        count[d] = 1;
+        if (d == v->it)
+            start[d] = v->k0 + kb, count[d] = nb;
+        else if (d == v->ilat)
+            start[d] = v->fj0, count[d] = v->nj;
+        else if (d == v->ilon)
+            start[d] = v->pc[p].start, count[d] = v->pc[p].count;
+        else if (d == v->iexp)
+            start[d] = 0, count[d] = v->ne;
     }
-    data = zm_field_data_alloc(nt * cells * sizeof *data);
-    time_s = malloc(nt * sizeof *time_s);
-    /* Time steps are read in blocks of up to READ_BLOCK values: few calls
-     * (and few re-reads of time-chunked HDF5 data), bounded scratch. */
-    size_t maxpc = pc[0].count > pc[1].count ? pc[0].count : pc[1].count;
-    size_t per_step = ne * nj * maxpc, tb = READ_BLOCK / (per_step ? per_step : 1);
+    ptrdiff_t s = 1;
+    for (int d = v->ndims - 1; d >= 0; d--) {
+        stride[d] = s;
+        s *= (ptrdiff_t)count[d];
+    }
+    const int is_float = v->type == NC_FLOAT;
+    int st;
+    if (is_float
+            ? zm_nc4_direct_read_float(c->direct, v->name, v->ndims, v->dlen, start, count,
+                                       (float *)(void *)tmp)
+            : zm_nc4_direct_read_double(c->direct, v->name, v->ndims, v->dlen, start, count, tmp))
+        st = NC_NOERR;
+    else
+        st = is_float ? nc_get_vara_float(c->ncid, v->varid, start, count, (float *)(void *)tmp)
+                      : nc_get_vara_double(c->ncid, v->varid, start, count, tmp);
+    if (st != NC_NOERR)
+        return zm_error_set(c->err, ZM_EIO, "%s: variable '%s': reading failed: %s%s", c->path,
+                            v->name, nc_strerror(st),
+                            st == NC_EHDFERR ? " (truncated or damaged file?)" : "");
+    return ZM_OK;
+}
+
+/* Converts one hyperslab read by read_slab (time steps kb..kb+nb-1 of
+ * piece p) to SI into v->data at column ioff, with the map of si_map; the
+ * first valid expver entry wins. Returns the number of values missing. */
+static size_t convert_slab(const var_read *v, size_t kb, size_t nb, int p, size_t ioff,
+                           const double *tmp, const ptrdiff_t *stride)
+{
+    const ptrdiff_t sj = stride[v->ilat], si = stride[v->ilon];
+    const ptrdiff_t se = v->iexp >= 0 ? stride[v->iexp] : 0, stt = stride[v->it];
+    const float *tf = v->type == NC_FLOAT ? (const float *)(const void *)tmp : NULL;
+    const size_t nj = v->nj, ni = v->ni, ne = v->ne, cnt = v->pc[p].count;
+    const double vlo = v->vlo, vhi = v->vhi, A = v->A, B = v->B, *fills = v->fills;
+    const int nfill = v->nfill, invert = v->invert, to_dir = v->to_dir, lat_flip = v->lat_flip;
+    const int direction = v->role == ZM_ROLE_WAVE_FROM;
+    float *data = v->data;
+    size_t nmiss = 0;
+    /* rows in parallel: each is written by one thread; nmiss is an integer
+     * sum (the same for any thread count) */
+#pragma omp parallel for collapse(2) schedule(static) reduction(+ : nmiss)
+    for (size_t k = kb; k < kb + nb; k++)
+        for (size_t j = 0; j < nj; j++) {
+            size_t jf = lat_flip ? nj - 1 - j : j;
+            float *row = data + (k * nj + j) * ni + ioff;
+            const ptrdiff_t off = (ptrdiff_t)(k - kb) * stt + (ptrdiff_t)jf * sj;
+            const double *src = tf ? NULL : tmp + off;
+            const float *srcf = tf ? tf + off : NULL;
+            /* most forecasts: the same steps, decided once per row */
+            if (srcf && ne == 1 && !invert) {
+                nmiss += convert_float_row(srcf, si, cnt, vlo, vhi, fills, nfill, A, B, direction,
+                                           to_dir, row);
+                continue;
+            }
+            for (size_t i = 0; i < cnt; i++) {
+                double y = NAN;
+                for (size_t e = 0; e < ne; e++) {
+                    ptrdiff_t q0 = (ptrdiff_t)i * si + (ptrdiff_t)e * se;
+                    double r = srcf ? (double)srcf[q0] : src[q0];
+                    int bad = isnan(r) || r < vlo || r > vhi;
+                    for (int q = 0; q < nfill && !bad; q++)
+                        bad = r == fills[q];
+                    if (!bad) {
+                        y = r * A + B;
+                        break;
+                    }
+                }
+                if (invert)
+                    y = y > 0.0 ? 1.0 / y : (double)NAN;
+                y = finish_value(y, direction, to_dir);
+                nmiss += isnan(y) != 0;
+                row[i] = (float)y;
+            }
+        }
+    return nmiss;
+}
+
+/* Reads the region's values into v->data (and its times into v->time_s),
+ * in blocks of time steps of up to READ_BLOCK values: few calls (and few
+ * re-reads of time-chunked HDF5 data), bounded scratch. */
+static int read_values(const ctx *c, var_read *v)
+{
+    const size_t nt = v->nt, cells = v->nj * v->ni;
+    if (nt > SIZE_MAX / sizeof(float) / (cells ? cells : 1))
+        return zm_error_set(c->err, ZM_ENOMEM, "%s: variable '%s': region too large", c->path,
+                            v->name);
+    v->data = zm_field_data_alloc(nt * cells * sizeof *v->data);
+    v->time_s = malloc(nt * sizeof *v->time_s);
+    size_t maxpc = v->pc[0].count > v->pc[1].count ? v->pc[0].count : v->pc[1].count;
+    size_t per_step = v->ne * v->nj * maxpc, tb = READ_BLOCK / (per_step ? per_step : 1);
     if (tb < 1)
         tb = 1;
     if (tb > nt)
         tb = nt;
-    tmp = zm_field_data_alloc(tb * per_step * sizeof *tmp); /* as large: huge pages too */
-    if (!data || !time_s || !tmp) {
+    double *tmp = zm_field_data_alloc(tb * per_step * sizeof *tmp); /* as large: huge pages too */
+    int rc = ZM_OK;
+    if (!v->data || !v->time_s || !tmp)
         rc = zm_error_set(c->err, ZM_ENOMEM, "%s: variable '%s': out of memory (%zu values)",
-                          c->path, vname, nt * cells);
-        goto out;
-    }
-    for (size_t k = 0; k < nt; k++)
-        time_s[k] = tv[k0 + k];
-    size_t nmiss = 0;
-    for (size_t kb = 0; kb < nt; kb += tb) {
-        size_t nb = nt - kb < tb ? nt - kb : tb;
-        size_t ioff = 0;
-        for (int p = 0; p < npc; p++) {
-            size_t start[MAXD], count[MAXD];
-            ptrdiff_t stride_of[MAXD];
-            for (int d = 0; d < ndims; d++) {
-                start[d] = sel[d];
-                count[d] = 1;
-                if (d == idim_t)
-                    start[d] = k0 + kb, count[d] = nb;
-                else if (d == idim_lat)
-                    start[d] = fj0, count[d] = nj;
-                else if (d == idim_lon)
-                    start[d] = pc[p].start, count[d] = pc[p].count;
-                else if (d == idim_e)
-                    start[d] = 0, count[d] = ne;
-            }
-            ptrdiff_t s = 1;
-            for (int d = ndims - 1; d >= 0; d--) {
-                stride_of[d] = s;
-                s *= (ptrdiff_t)count[d];
-            }
-            /* float variables (most forecasts) read as float: HDF5's own
-             * conversion to double costs as much as decompressing them; each
-             * float converts exactly, so the values are the same */
-            const float *tf = vtype == NC_FLOAT ? (const float *)(void *)tmp : NULL;
-            if (tf ? zm_nc4_direct_read_float(c->direct, vname, ndims, dlen, start, count,
-                                              (float *)(void *)tmp)
-                   : zm_nc4_direct_read_double(c->direct, vname, ndims, dlen, start, count, tmp))
-                st = NC_NOERR;
-            else
-                st = tf ? nc_get_vara_float(ncid, varid, start, count, (float *)(void *)tmp)
-                        : nc_get_vara_double(ncid, varid, start, count, tmp);
-            if (st != NC_NOERR) {
-                rc = zm_error_set(c->err, ZM_EIO, "%s: variable '%s': reading failed: %s%s",
-                                  c->path, vname, nc_strerror(st),
-                                  st == NC_EHDFERR ? " (truncated or damaged file?)" : "");
-                goto out;
-            }
-            const ptrdiff_t sj = stride_of[idim_lat], si = stride_of[idim_lon];
-            const ptrdiff_t se = idim_e >= 0 ? stride_of[idim_e] : 0, stt = stride_of[idim_t];
-            /* rows in parallel: each is written by one thread; nmiss is
-             * an integer sum (the same for any thread count) */
-#pragma omp parallel for collapse(2) schedule(static) reduction(+ : nmiss)
-            for (size_t k = kb; k < kb + nb; k++)
-                for (size_t j = 0; j < nj; j++) {
-                    size_t jf = lat_flip ? nj - 1 - j : j;
-                    float *row = data + (k * nj + j) * ni + ioff;
-                    const ptrdiff_t off = (ptrdiff_t)(k - kb) * stt + (ptrdiff_t)jf * sj;
-                    const double *src = tf ? NULL : tmp + off;
-                    const float *srcf = tf ? tf + off : NULL;
-                    /* most forecasts: the same steps, decided once per row */
-                    if (srcf && ne == 1 && !invert) {
-                        nmiss += convert_float_row(srcf, si, pc[p].count, vlo, vhi, fills, nfill, A,
-                                                   B, role == ZM_ROLE_WAVE_FROM, to_dir, row);
-                        continue;
-                    }
-                    for (size_t i = 0; i < pc[p].count; i++) {
-                        double y = NAN;
-                        for (size_t e = 0; e < ne; e++) {
-                            ptrdiff_t q0 = (ptrdiff_t)i * si + (ptrdiff_t)e * se;
-                            double r = srcf ? (double)srcf[q0] : src[q0];
-                            int bad = isnan(r) || r < vlo || r > vhi;
-                            for (int q = 0; q < nfill && !bad; q++)
-                                bad = r == fills[q];
-                            if (!bad) {
-                                y = r * A + B;
-                                break;
-                            }
-                        }
-                        if (invert)
-                            y = y > 0.0 ? 1.0 / y : (double)NAN;
-                        y = finish_value(y, role == ZM_ROLE_WAVE_FROM, to_dir);
-                        nmiss += isnan(y) != 0;
-                        row[i] = (float)y;
-                    }
-                }
-            ioff += pc[p].count;
+                          c->path, v->name, nt * cells);
+    for (size_t k = 0; rc == ZM_OK && k < nt; k++)
+        v->time_s[k] = v->tv[v->k0 + k];
+    v->nmiss = 0;
+    for (size_t kb = 0; rc == ZM_OK && kb < nt; kb += tb) {
+        size_t nb = nt - kb < tb ? nt - kb : tb, ioff = 0;
+        for (int p = 0; p < v->npc; p++) {
+            ptrdiff_t stride[MAXD];
+            if ((rc = read_slab(c, v, kb, nb, p, tmp, stride)) != ZM_OK)
+                break;
+            v->nmiss += convert_slab(v, kb, nb, p, ioff, tmp, stride);
+            ioff += v->pc[p].count;
         }
     }
-
-    /* Latitude: regular, or resampled linearly onto its median step. */
-    double *la = lat + j0, dlat;
-    size_t nlat_out = nj;
-    if (!is_regular(la, nj, &dlat)) {
-        double *steps = malloc((nj - 1) * sizeof *steps);
-        if (!steps) {
-            rc = zm_error_set(c->err, ZM_ENOMEM, "%s: out of memory", c->path);
-            goto out;
-        }
-        double smin = INFINITY, smax = 0.0;
-        for (size_t j = 0; j + 1 < nj; j++) {
-            steps[j] = la[j + 1] - la[j];
-            smin = fmin(smin, steps[j]);
-            smax = fmax(smax, steps[j]);
-        }
-        qsort(steps, nj - 1, sizeof *steps, cmp_d);
-        dlat = steps[(nj - 1) / 2];
-        free(steps);
-        nlat_out = (size_t)floor((la[nj - 1] - la[0]) / dlat + 1e-3) + 1;
-        if (nlat_out > 4 * nj + 4) {
-            rc = zm_error_set(c->err, ZM_EPARSE,
-                              "%s: variable '%s': latitude '%s' is too irregular to resample "
-                              "(steps %g..%g)",
-                              c->path, vname, dname[idim_lat], smin, smax);
-            goto out;
-        }
-        float *nd = zm_field_data_alloc(nt * nlat_out * ni * sizeof *nd);
-        if (!nd) {
-            rc = zm_error_set(c->err, ZM_ENOMEM, "%s: out of memory", c->path);
-            goto out;
-        }
-        nmiss = 0;
-        size_t jl = 0;
-        for (size_t j = 0; j < nlat_out; j++) {
-            double y = la[0] + (double)j * dlat;
-            while (jl + 2 < nj && la[jl + 1] <= y)
-                jl++;
-            double w = (y - la[jl]) / (la[jl + 1] - la[jl]);
-            /* Snap to a file row within 1e-3 of a step: float coordinates
-             * (1e-5 deg) are not more exact than that. */
-            if (w < 1e-3)
-                w = 0.0;
-            if (w > 1.0 - 1e-3)
-                w = 1.0;
-            for (size_t k = 0; k < nt; k++) {
-                const float *r0 = data + (k * nj + jl) * ni, *r1 = r0 + ni;
-                float *o = nd + (k * nlat_out + j) * ni;
-                for (size_t i = 0; i < ni; i++) {
-                    /* a NaN neighbour with zero weight does not spoil the value */
-                    double v = w == 0.0   ? (double)r0[i]
-                               : w == 1.0 ? (double)r1[i]
-                                          : (1.0 - w) * (double)r0[i] + w * (double)r1[i];
-                    o[i] = (float)v;
-                    if (isnan(v))
-                        nmiss++;
-                }
-            }
-        }
-        free(data);
-        data = nd;
-        zm_warn(c->warn,
-                "%s: '%s': latitude '%s' is irregular (steps %g..%g deg): resampled linearly "
-                "to %g deg steps",
-                c->path, vname, dname[idim_lat], smin, smax, dlat);
-    }
-
-    f->nt = (int)nt;
-    f->nlat = (int)nlat_out;
-    f->nlon = (int)ni;
-    f->time_s = time_s;
-    f->data = data;
-    f->lat0_deg = la[0];
-    f->dlat_deg = nlat_out > 1 ? dlat : 1.0;
-    f->lon0_deg = out_lon0;
-    f->dlon_deg = dlon;
-    f->periodic = periodic;
-    f->missing_share = (double)nmiss / (double)(nt * nlat_out * ni);
-    time_s = NULL;
-    data = NULL;
-out:
-    free(lat);
-    free(lon);
-    free(tv);
     free(tmp);
-    free(data);
-    free(time_s);
+    return rc;
+}
+
+/* An irregular latitude axis (rows v->lat[j0..]) resampled linearly onto
+ * its median step (v->dlat, v->nlat_out rows), with a warning; a regular
+ * one is kept as it is. Refuses an axis too irregular for that. */
+static int resample_lat(const ctx *c, var_read *v)
+{
+    const double *la = v->lat + v->j0;
+    const size_t nj = v->nj, ni = v->ni, nt = v->nt;
+    v->nlat_out = nj;
+    if (is_regular(la, nj, &v->dlat))
+        return ZM_OK;
+    double *steps = malloc((nj - 1) * sizeof *steps);
+    if (!steps)
+        return zm_error_set(c->err, ZM_ENOMEM, "%s: out of memory", c->path);
+    double smin = INFINITY, smax = 0.0;
+    for (size_t j = 0; j + 1 < nj; j++) {
+        steps[j] = la[j + 1] - la[j];
+        smin = fmin(smin, steps[j]);
+        smax = fmax(smax, steps[j]);
+    }
+    qsort(steps, nj - 1, sizeof *steps, cmp_d);
+    const double dlat = steps[(nj - 1) / 2];
+    free(steps);
+    v->dlat = dlat;
+    size_t nlat_out = (size_t)floor((la[nj - 1] - la[0]) / dlat + 1e-3) + 1;
+    if (nlat_out > 4 * nj + 4)
+        return zm_error_set(c->err, ZM_EPARSE,
+                            "%s: variable '%s': latitude '%s' is too irregular to resample "
+                            "(steps %g..%g)",
+                            c->path, v->name, v->dname[v->ilat], smin, smax);
+    float *nd = zm_field_data_alloc(nt * nlat_out * ni * sizeof *nd);
+    if (!nd)
+        return zm_error_set(c->err, ZM_ENOMEM, "%s: out of memory", c->path);
+    size_t nmiss = 0, jl = 0;
+    for (size_t j = 0; j < nlat_out; j++) {
+        double y = la[0] + (double)j * dlat;
+        while (jl + 2 < nj && la[jl + 1] <= y)
+            jl++;
+        double w = (y - la[jl]) / (la[jl + 1] - la[jl]);
+        /* Snap to a file row within 1e-3 of a step: float coordinates
+         * (1e-5 deg) are not more exact than that. */
+        if (w < 1e-3)
+            w = 0.0;
+        if (w > 1.0 - 1e-3)
+            w = 1.0;
+        for (size_t k = 0; k < nt; k++) {
+            const float *r0 = v->data + (k * nj + jl) * ni, *r1 = r0 + ni;
+            float *o = nd + (k * nlat_out + j) * ni;
+            for (size_t i = 0; i < ni; i++) {
+                /* a NaN neighbour with zero weight does not spoil the value */
+                double x = w == 0.0   ? (double)r0[i]
+                           : w == 1.0 ? (double)r1[i]
+                                      : (1.0 - w) * (double)r0[i] + w * (double)r1[i];
+                o[i] = (float)x;
+                if (isnan(x))
+                    nmiss++;
+            }
+        }
+    }
+    free(v->data);
+    v->data = nd;
+    v->nmiss = nmiss;
+    v->nlat_out = nlat_out;
+    zm_warn(c->warn,
+            "%s: '%s': latitude '%s' is irregular (steps %g..%g deg): resampled linearly "
+            "to %g deg steps",
+            c->path, v->name, v->dname[v->ilat], smin, smax, dlat);
+    return ZM_OK;
+}
+
+/* Hands the values and times over to f (v no longer owns them). */
+static void finish_field(var_read *v, zm_field *f)
+{
+    snprintf(f->units, sizeof f->units, "%s", v->units);
+    snprintf(f->conversion, sizeof f->conversion, "%s", v->conv);
+    f->nt = (int)v->nt;
+    f->nlat = (int)v->nlat_out;
+    f->nlon = (int)v->ni;
+    f->time_s = v->time_s;
+    f->data = v->data;
+    f->lat0_deg = v->lat[v->j0];
+    f->dlat_deg = v->nlat_out > 1 ? v->dlat : 1.0;
+    f->lon0_deg = v->lon0;
+    f->dlon_deg = v->dlon;
+    f->periodic = v->periodic;
+    f->missing_share = (double)v->nmiss / (double)(v->nt * v->nlat_out * v->ni);
+    v->time_s = NULL;
+    v->data = NULL;
+}
+
+/* One variable onto the internal layout (forecast.h): checks the grid,
+ * maps dimensions, chooses levels, finds the region's rows, columns and
+ * time steps, maps raw values to SI, reads the region by hyperslabs and
+ * resamples an irregular latitude axis. */
+static int read_field(const ctx *c, int varid, zm_field_role role, const zm_forecast_options *opt,
+                      zm_field *f)
+{
+    char dname[MAXD][NC_MAX_NAME + 1];
+    var_read v = {.varid = varid, .role = role, .dname = dname, .ne = 1, .hfac = 1.0};
+    nc_inq_var(c->ncid, varid, v.name, &v.type, &v.ndims, v.dimids, NULL);
+    memset(f, 0, sizeof *f);
+    f->role = role;
+    snprintf(f->file, sizeof f->file, "%s", c->path);
+    snprintf(f->variable, sizeof f->variable, "%.127s", v.name);
+    if (v.type == NC_STRING || v.type == NC_CHAR)
+        return zm_error_set(c->err, ZM_EPARSE, "%s: variable '%s' holds text, not numbers", c->path,
+                            v.name);
+    /* rows and columns of the region's box, all of them without one
+     * (lat_max <= lat_min); the time window apart (t_end > t_start) */
+    const zm_region *rg = opt ? &opt->region : NULL;
+    const zm_region *box = rg && rg->lat_max_deg > rg->lat_min_deg ? rg : NULL;
+    int rc = check_filters(c, &v);
+    if (rc == ZM_OK)
+        rc = check_earth_grid(c, &v);
+    if (rc == ZM_OK)
+        rc = map_dims(c, &v);
+    if (rc == ZM_OK)
+        rc = choose_levels(c, &v);
+    if (rc != ZM_OK)
+        return rc;
+    rc = read_coord(c, v.cvar[v.ilat], v.dname[v.ilat], v.dlen[v.ilat], &v.lat);
+    if (rc == ZM_OK)
+        rc = read_coord(c, v.cvar[v.ilon], v.dname[v.ilon], v.dlen[v.ilon], &v.lon);
+    if (rc == ZM_OK)
+        rc = lat_rows(c, &v, box);
+    if (rc == ZM_OK)
+        rc = lon_axis(c, &v);
+    if (rc == ZM_OK)
+        rc = lon_columns(c, &v, box);
+    if (rc == ZM_OK)
+        rc = time_steps(c, &v, rg);
+    if (rc == ZM_OK) {
+        raw_validity(c, &v);
+        rc = si_map(c, &v);
+    }
+    if (rc == ZM_OK)
+        rc = read_values(c, &v);
+    if (rc == ZM_OK)
+        rc = resample_lat(c, &v);
+    if (rc == ZM_OK)
+        finish_field(&v, f);
+    free(v.lat);
+    free(v.lon);
+    free(v.tv);
+    free(v.data);
+    free(v.time_s);
     return rc;
 }
 
