@@ -250,6 +250,39 @@ static int reap(zm_guard *g, int kill_it, int timed_out, zm_error *err)
     return ZM_OK;
 }
 
+/* The child closed its end or is gone before its answer was complete: how
+ * it ended (reap), or, where it exited with status 0, "stopped before its
+ * answer was complete"; ZM_EDAMAGED either way. */
+static int stopped_short(zm_guard *g, zm_error *err)
+{
+    int rc = reap(g, 0, 0, err);
+    if (rc != ZM_OK)
+        return rc;
+    g->failed = 1;
+    return zm_error_set(err, ZM_EDAMAGED,
+                        "%s is damaged: the reader stopped before its answer was complete",
+                        g->path);
+}
+
+/* Waits until fd can be read (or poll fails otherwise than by a signal:
+ * the read that follows tells) within the guard's deadline: 1; past the
+ * deadline the child is killed and reaped: what reap says (ZM_EDAMAGED
+ * "hung", or ZM_OK where it was already reaped). */
+static int wait_readable(zm_guard *g, int fd, zm_error *err)
+{
+    for (;;) {
+        double left = g->deadline - now_s();
+        if (left <= 0)
+            return reap(g, 1, 1, err);
+        struct pollfd pf = {fd, POLLIN, 0};
+        int ms = left > 1e6 ? 1000000000 : (int)(left * 1000.0) + 1;
+        int r = poll(&pf, 1, ms);
+        if ((r < 0 && errno == EINTR) || r == 0)
+            continue; /* the deadline is checked above */
+        return 1;
+    }
+}
+
 int zm_guard_recv(zm_guard *g, void *buf, size_t n, zm_error *err)
 {
     char *p = buf;
@@ -259,29 +292,14 @@ int zm_guard_recv(zm_guard *g, void *buf, size_t n, zm_error *err)
                              : zm_error_set(err, ZM_EDAMAGED, "%s is damaged: the reader "
                                                               "stopped",
                                             g->path);
-        double left = g->deadline - now_s();
-        if (left <= 0)
-            return reap(g, 1, 1, err);
-        struct pollfd pf = {g->fd, POLLIN, 0};
-        int ms = left > 1e6 ? 1000000000 : (int)(left * 1000.0) + 1;
-        int r = poll(&pf, 1, ms);
-        if (r < 0 && errno == EINTR)
-            continue;
-        if (r == 0)
-            continue; /* the deadline is checked above */
+        int rc = wait_readable(g, g->fd, err);
+        if (rc != 1)
+            return rc;
         ssize_t got = read(g->fd, p, n);
         if (got < 0 && errno == EINTR)
             continue;
-        if (got <= 0) {
-            /* the child closed its end: it ended, or is ending */
-            int rc = reap(g, 0, 0, err);
-            if (rc != ZM_OK)
-                return rc;
-            g->failed = 1;
-            return zm_error_set(err, ZM_EDAMAGED,
-                                "%s is damaged: the reader stopped before its answer was complete",
-                                g->path);
-        }
+        if (got <= 0) /* the child closed its end: it ended, or is ending */
+            return stopped_short(g, err);
         p += got;
         n -= (size_t)got;
     }
@@ -447,16 +465,9 @@ static int child_command(zm_guard *g, int sock, char cmd, zm_error *err)
     char back = 0;
     ssize_t r = send(sock, &cmd, 1, MSG_NOSIGNAL);
     while (r == 1 && cmd == CMD_FREE) {
-        double left = g->deadline - now_s();
-        if (left <= 0)
-            return reap(g, 1, 1, err);
-        struct pollfd pf = {sock, POLLIN, 0};
-        int ms = left > 1e6 ? 1000000000 : (int)(left * 1000.0) + 1;
-        int p = poll(&pf, 1, ms);
-        if (p < 0 && errno == EINTR)
-            continue;
-        if (p == 0)
-            continue; /* the deadline is checked above */
+        int rc = wait_readable(g, sock, err);
+        if (rc != 1)
+            return rc;
         while ((r = recv(sock, &back, 1, 0)) < 0 && errno == EINTR) {
         }
         if (r == 1 && back == CMD_FREE)
@@ -465,14 +476,7 @@ static int child_command(zm_guard *g, int sock, char cmd, zm_error *err)
     }
     if (r == 1)
         return ZM_OK;
-    /* the child is gone */
-    int rc = reap(g, 0, 0, err);
-    if (rc != ZM_OK)
-        return rc;
-    g->failed = 1;
-    return zm_error_set(err, ZM_EDAMAGED,
-                        "%s is damaged: the reader stopped before its answer was complete",
-                        g->path);
+    return stopped_short(g, err); /* the child is gone */
 }
 
 /* Copies n bytes at address at in the child into buf: ZM_OK; 1 if the
@@ -494,15 +498,8 @@ static int copy_from_child(zm_guard *g, uint64_t at, void *buf, size_t n, zm_err
             continue;
         if (got < 0 && (errno == EPERM || errno == EACCES || errno == ENOSYS))
             return 1;
-        if (got < 0 && errno == ESRCH) {
-            int rc = reap(g, 0, 0, err);
-            if (rc != ZM_OK)
-                return rc;
-            g->failed = 1;
-            return zm_error_set(err, ZM_EDAMAGED,
-                                "%s is damaged: the reader stopped before its answer was complete",
-                                g->path);
-        }
+        if (got < 0 && errno == ESRCH)
+            return stopped_short(g, err);
         if (got <= 0) {
             g->failed = 1;
             return zm_error_set(err, ZM_EDAMAGED, "%s is damaged: the reader's answer is garbled",
