@@ -74,26 +74,6 @@ struct zm_forecast {
     signed char q_pack[NQ], q_lane[NQ]; /* where each quantity is (-1: absent) */
 };
 
-static const char *const role_names[ZM_ROLE_COUNT] = {
-    "hs", "t1", "tm10", "tm02", "tp", "wave_from", "wind_u", "wind_v", "current_u", "current_v"};
-
-const char *zm_field_role_name(zm_field_role role)
-{
-    if ((int)role < 0 || role >= ZM_ROLE_COUNT)
-        return NULL;
-    return role_names[role];
-}
-
-int zm_field_role_parse(const char *name)
-{
-    if (!name)
-        return -1;
-    for (int r = 0; r < ZM_ROLE_COUNT; r++)
-        if (strcmp(name, role_names[r]) == 0)
-            return r;
-    return -1;
-}
-
 const char *zm_sample_status_name(zm_sample_status s)
 {
     switch (s) {
@@ -188,7 +168,7 @@ const zm_field *zm_forecast_field(const zm_forecast *fc, zm_field_role role)
 /* Checks the layout promised in forecast.h; the message names the field. */
 static int check_field(const zm_field *f, size_t *npoints, zm_error *err)
 {
-    const char *who = f->variable[0] ? f->variable : role_names[f->role];
+    const char *who = f->variable[0] ? f->variable : zm_field_role_name(f->role);
     if (f->nt < 1 || f->nlat < 1 || f->nlon < 1)
         return zm_error_set(err, ZM_EINVAL, "%s: field '%s' has an empty grid (%d x %d x %d)",
                             f->file, who, f->nt, f->nlat, f->nlon);
@@ -382,7 +362,7 @@ int zm_forecast_add_field(zm_forecast *fc, zm_field *f, zm_error *err)
     else if (fc->e[in.role].present)
         rc = zm_error_set(err, ZM_EINVAL,
                           "%s: field '%s': the forecast already has %s from %s (variable '%s')",
-                          in.file, in.variable, role_names[in.role], fc->e[in.role].f.file,
+                          in.file, in.variable, zm_field_role_name(in.role), fc->e[in.role].f.file,
                           fc->e[in.role].f.variable);
     else
         rc = check_field(&in, &n, err);
@@ -437,11 +417,27 @@ static const struct {
     double t1_per_t; /* T1 = t1_per_t * T */
     const char *text;
 } t1_from[] = {
-    {ZM_ROLE_TM10, 2.0 * M_SQRT2 / M_PI,
-     "Tm-1,0 -> T1 (ITTC 1978 spectrum: T1 = Tm-1,0/1.1107)"},
+    {ZM_ROLE_TM10, 2.0 * M_SQRT2 / M_PI, "Tm-1,0 -> T1 (ITTC 1978 spectrum: T1 = Tm-1,0/1.1107)"},
     {ZM_ROLE_TM02, 1.0 / 0.921, "Tm02 -> T1 (ITTC 1978 spectrum: T1 = Tz/0.921 = 1.086 Tz)"},
     {ZM_ROLE_TP, 1.0 / 1.296, "Tp -> T1 (ITTC 1978 spectrum: T1 = Tp/1.296)"},
 };
+
+/* A T1 field on the grid and times of s (description copied, role T1),
+ * its values not yet written; oom names what failed in the message. */
+static int derived_t1_field(const zm_field *s, const char *oom, zm_field *t, zm_error *err)
+{
+    *t = *s;
+    t->role = ZM_ROLE_T1;
+    size_t n = (size_t)s->nt * (size_t)s->nlat * (size_t)s->nlon;
+    t->time_s = malloc((size_t)s->nt * sizeof *t->time_s);
+    t->data = zm_field_data_alloc(n * sizeof *t->data);
+    if (!t->time_s || !t->data) {
+        zm_field_free(t);
+        return zm_error_set(err, ZM_ENOMEM, "forecast: out of memory %s", oom);
+    }
+    memcpy(t->time_s, s->time_s, (size_t)s->nt * sizeof *t->time_s);
+    return ZM_OK;
+}
 
 int zm_forecast_derive_t1(zm_forecast *fc, zm_warnings *warn, zm_error *err)
 {
@@ -453,16 +449,11 @@ int zm_forecast_derive_t1(zm_forecast *fc, zm_warnings *warn, zm_error *err)
         if (!fc->e[t1_from[k].role].present)
             continue;
         const zm_field *s = &fc->e[t1_from[k].role].f;
-        zm_field t = *s;
-        t.role = ZM_ROLE_T1;
+        zm_field t;
+        int rc = derived_t1_field(s, "deriving T1", &t, err);
+        if (rc != ZM_OK)
+            return rc;
         size_t n = (size_t)s->nt * (size_t)s->nlat * (size_t)s->nlon;
-        t.time_s = malloc((size_t)s->nt * sizeof *t.time_s);
-        t.data = zm_field_data_alloc(n * sizeof *t.data);
-        if (!t.time_s || !t.data) {
-            zm_field_free(&t);
-            return zm_error_set(err, ZM_ENOMEM, "forecast: out of memory deriving T1");
-        }
-        memcpy(t.time_s, s->time_s, (size_t)s->nt * sizeof *t.time_s);
         double c = t1_from[k].t1_per_t;
         for (size_t i = 0; i < n; i++)
             t.data[i] = (float)(c * (double)s->data[i]);
@@ -495,23 +486,18 @@ int zm_forecast_derive_t1_from_hs(zm_forecast *fc, zm_warnings *warn, zm_error *
     if (fc->e[ZM_ROLE_T1].present || !fc->e[ZM_ROLE_HS].present)
         return ZM_OK;
     const zm_field *s = &fc->e[ZM_ROLE_HS].f;
-    zm_field t = *s;
-    t.role = ZM_ROLE_T1;
+    zm_field t;
+    int rc = derived_t1_field(s, "deriving T1 from Hs", &t, err);
+    if (rc != ZM_OK)
+        return rc;
     size_t n = (size_t)s->nt * (size_t)s->nlat * (size_t)s->nlon;
-    t.time_s = malloc((size_t)s->nt * sizeof *t.time_s);
-    t.data = malloc(n * sizeof *t.data);
-    if (!t.time_s || !t.data) {
-        zm_field_free(&t);
-        return zm_error_set(err, ZM_ENOMEM, "forecast: out of memory deriving T1 from Hs");
-    }
-    memcpy(t.time_s, s->time_s, (size_t)s->nt * sizeof *t.time_s);
     /* NaN (no data) stays NaN; a negative Hs gives NaN here and is refused
      * as Hs by zm_forecast_check_values */
     for (size_t i = 0; i < n; i++)
         t.data[i] = (float)(T1_PER_SQRT_HS * sqrt((double)s->data[i]));
     snprintf(t.conversion, sizeof t.conversion, "%.90s%sHs -> T1 (%s)", s->conversion,
              s->conversion[0] ? "; " : "", ZM_T1_FROM_HS_RELATION);
-    int rc = zm_forecast_add_field(fc, &t, err);
+    rc = zm_forecast_add_field(fc, &t, err);
     if (rc)
         return rc;
     fc->t1_from_hs = 1;
@@ -1042,8 +1028,8 @@ int zm_forecast_open(const char *const *paths, int npaths, const zm_forecast_opt
                     /* several files give this role on different grids: the
                      * first named wins */
                     zm_warn(warn, "%s is in %s ('%s') and in %s ('%s'): using the first",
-                            role_names[r], all[first].file, all[first].variable, all[k].file,
-                            all[k].variable);
+                            zm_field_role_name(r), all[first].file, all[first].variable,
+                            all[k].file, all[k].variable);
                     zm_field_free(&all[k]);
                 }
                 if (rc)
@@ -1077,7 +1063,7 @@ int zm_forecast_open(const char *const *paths, int npaths, const zm_forecast_opt
             zm_forecast_destroy(fc);
             return zm_error_set(err, ZM_EPARSE,
                                 "variable '%s' named for %s is in none of the files", o->name,
-                                role_names[o->role]);
+                                zm_field_role_name(o->role));
         }
     }
     if ((rc = zm_forecast_derive_t1(fc, warn, err)) ||
@@ -1146,8 +1132,8 @@ void zm_field_check_values(const zm_field *f, zm_field_check *out)
     memset(out, 0, sizeof *out);
     out->bad_min = out->bad_max = out->first_value = NAN;
     out->first_time_s = out->first_lat_deg = out->first_lon_deg = NAN;
-    if (zm_field_role_range(f->role, &out->lo, &out->hi, NULL) != ZM_OK || !f->data ||
-        f->nt < 1 || f->nlat < 1 || f->nlon < 1)
+    if (zm_field_role_range(f->role, &out->lo, &out->hi, NULL) != ZM_OK || !f->data || f->nt < 1 ||
+        f->nlat < 1 || f->nlon < 1)
         return;
     size_t n = (size_t)f->nt * (size_t)f->nlat * (size_t)f->nlon;
     const float lo = (float)out->lo, hi = (float)out->hi;
@@ -1218,8 +1204,9 @@ int zm_forecast_check_values(const zm_forecast *fc, zm_error *err)
         zm_field_role_range(f->role, NULL, NULL, &why);
         const char *u = role_unit(f->role);
         char units[96];
-        snprintf(units, sizeof units, "%s%s%s", f->units[0] ? "declared in '" : "declared in no unit",
-                 f->units, f->units[0] ? "'" : "");
+        snprintf(units, sizeof units, "%s%s%s",
+                 f->units[0] ? "declared in '" : "declared in no unit", f->units,
+                 f->units[0] ? "'" : "");
         if (c.nbad > 0) {
             char when[40];
             utc_text(c.first_time_s, when, sizeof when);
@@ -1231,8 +1218,8 @@ int zm_forecast_check_values(const zm_forecast *fc, zm_error *err)
                 "%s: variable '%s' (%s, %s%s): %zu of %zu values are not physically possible "
                 "(outside %g..%g %s: %s); they span %.4g..%.4g %s, the first %.4g %s at %s, "
                 "%.4f %s %.4f %s. A wrong unit in the file, or the wrong variable?",
-                f->file, f->variable, role_names[r], units, conv, c.nbad, c.n, c.lo, c.hi, u, why,
-                c.bad_min, c.bad_max, u, c.first_value, u, when, fabs(c.first_lat_deg),
+                f->file, f->variable, zm_field_role_name(r), units, conv, c.nbad, c.n, c.lo, c.hi,
+                u, why, c.bad_min, c.bad_max, u, c.first_value, u, when, fabs(c.first_lat_deg),
                 c.first_lat_deg < 0 ? "S" : "N", fabs(c.first_lon_deg),
                 c.first_lon_deg < 0 ? "W" : "E");
         }
@@ -1240,7 +1227,7 @@ int zm_forecast_check_values(const zm_forecast *fc, zm_error *err)
             return zm_error_set(err, ZM_EPARSE,
                                 "%s: variable '%s' (%s) has no value: all %zu values are missing "
                                 "in the region and times read",
-                                f->file, f->variable, role_names[r], c.n);
+                                f->file, f->variable, zm_field_role_name(r), c.n);
     }
     return ZM_OK;
 }
