@@ -242,16 +242,6 @@ static const char *table_units(int role)
     }
 }
 
-/* Role names as zm_field_role_name() gives them (kept here so that the
- * reader does not depend on the container). */
-static const char *role_name(int role)
-{
-    static const char *const names[ZM_ROLE_COUNT] = {
-        "hs", "t1", "tm10", "tm02", "tp", "wave_from", "wind_u", "wind_v", "current_u", "current_v",
-    };
-    return role >= 0 && role < ZM_ROLE_COUNT ? names[role] : "?";
-}
-
 static int push(cand_list *l, const cand *c)
 {
     if (l->n == l->cap) {
@@ -398,7 +388,7 @@ static int scan(FILE *fp, const char *path, const zm_forecast_options *opt, cand
             if (!units_fit(r, c.units)) {
                 rc = zm_error_set(err, ZM_EPARSE,
                                   "%s: message %ld: %s has units '%s', role %s needs %s", path,
-                                  msgno, c.variable, c.units, role_name(r),
+                                  msgno, c.variable, c.units, zm_field_role_name((zm_field_role)r),
                                   table_units(r));
                 break;
             }
@@ -555,14 +545,6 @@ static size_t value_index(const grid_desc *g, long j, long i)
     return (size_t)(g->j_consec ? q * g->nj + r : r * g->ni + q);
 }
 
-static void field_clear(zm_field *f)
-{
-    free(f->time_s);
-    free(f->data);
-    f->time_s = NULL;
-    f->data = NULL;
-}
-
 /* Decodes the chosen messages of one role into a field. */
 static int build_field(FILE *fp, const char *path, const zm_forecast_options *opt, cand *m,
                        int n, zm_field *f, zm_warnings *warn, zm_error *err)
@@ -627,7 +609,7 @@ static int build_field(FILE *fp, const char *path, const zm_forecast_options *op
     double *vals = malloc(npts * sizeof *vals);
     if (!f->time_s || !f->data || !vals) {
         free(vals);
-        field_clear(f);
+        zm_field_free(f);
         return zm_error_set(err, ZM_ENOMEM, "%s: %s: out of memory for %d x %d x %d values",
                             path, m[0].variable, f->nt, f->nlat, f->nlon);
     }
@@ -705,7 +687,7 @@ static int build_field(FILE *fp, const char *path, const zm_forecast_options *op
     }
     free(vals);
     if (rc != ZM_OK) {
-        field_clear(f);
+        zm_field_free(f);
         return rc;
     }
     f->missing_share = (double)nan_count / ((double)f->nt * (double)plane);
@@ -768,8 +750,8 @@ int zm_read_grib(const char *path, const zm_forecast_options *opt, zm_field **fi
             if (same_group(&l.v[k], best))
                 sel[n++] = l.v[k];
             else if (l.v[k].prio == best->prio)
-                zm_warn(warn, "%s: %s: took %s, ignored %s", path, role_name(r),
-                        best->variable, l.v[k].variable);
+                zm_warn(warn, "%s: %s: took %s, ignored %s", path,
+                        zm_field_role_name((zm_field_role)r), best->variable, l.v[k].variable);
         }
         rc = build_field(fp, path, opt, sel, n, &out[nout], warn, err);
         if (rc == ZM_OK)
@@ -785,7 +767,7 @@ int zm_read_grib(const char *path, const zm_forecast_options *opt, zm_field **fi
                           path, assert_msg);
     if (rc != ZM_OK) {
         for (int k = 0; k < nout; k++)
-            field_clear(&out[k]);
+            zm_field_free(&out[k]);
         free(out);
         return rc;
     }
