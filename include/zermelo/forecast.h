@@ -1,7 +1,8 @@
 /* Gridded forecasts of waves, wind and current, read from NetCDF (CF) and
  * GRIB files into one internal layout, and sampled at any (time, lat, lon).
  *
- * Internal layout of a field (architecture.md, formats.md section 0):
+ * Internal layout of a field (the one layout every reader converts to; see
+ * docs/methods-weather.md):
  * float data[t][lat][lon], latitude ascending, longitude lon0_deg + i*dlon_deg
  * (with `periodic` when the grid wraps round the globe), SI units, NaN where
  * the file has no data. Time: UTC seconds since 1970-01-01. Geographic
@@ -21,7 +22,8 @@ extern "C" {
 #endif
 
 /* What a field means for the router. Wave periods other than T1 are kept
- * only to derive T1 (physics.md 3.1); components are in SI (m/s). */
+ * only to derive T1 (through the ITTC 1978 two-parameter spectrum,
+ * zm_forecast_derive_t1); components are in SI (m/s). */
 typedef enum zm_field_role {
     ZM_ROLE_HS = 0,     /* significant wave height [m] */
     ZM_ROLE_T1,         /* mean period Tm01 [s] */
@@ -91,7 +93,7 @@ typedef struct zm_forecast zm_forecast;
  * their fields into one forecast; each field keeps its own grid and time
  * axis. Where several files give the same role, the first wins and a
  * warning says so. Derives T1 from Tm-1,0, Tm02 or Tp when the files have no
- * T1 (physics.md 3.1; the conversion is recorded in the field). Errors name
+ * T1 (zm_forecast_derive_t1; the conversion is recorded in the field). Errors name
  * the file and the variable or attribute. */
 int zm_forecast_open(const char *const *paths, int npaths, const zm_forecast_options *opt,
                      zm_forecast **out, zm_warnings *warn, zm_error *err);
@@ -116,7 +118,7 @@ void zm_forecast_set_guard(int enabled, double timeout_s, double memory_mb);
  * computed here; `periodic` is set when nlon*dlon is 360. */
 int zm_forecast_add_field(zm_forecast *fc, zm_field *f, zm_error *err);
 
-/* Derives a T1 field (physics.md 3.1, ITTC two-parameter spectrum) when the
+/* Derives a T1 field (ITTC 1978 two-parameter spectrum) when the
  * forecast has none, from the first of Tm-1,0 (T1 = Tm-1,0/1.1107), Tm02
  * (T1 = 1.086 Tm02) and Tp (T1 = Tp/1.296); the new field keeps the source's
  * file, variable and grid and records the conversion, and a warning says so.

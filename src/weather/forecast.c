@@ -303,7 +303,8 @@ static int lane_for(zm_forecast *fc, int q, int g, size_t n)
 }
 
 /* Copies a sampled role into its pack lane(s). Directions are averaged as
- * unit vectors (formats.md 0.2), stored as cos and sin so that sampling
+ * unit vectors (the circular mean: Mardia and Jupp 2000, Directional
+ * Statistics, section 2.2.1), stored as cos and sin so that sampling
  * needs no trigonometry per corner. */
 static int pack_field(zm_forecast *fc, const zm_field *f, int g, size_t n)
 {
@@ -398,13 +399,17 @@ int zm_forecast_add_field(zm_forecast *fc, zm_field *f, zm_error *err)
 }
 
 /* T1 from the other periods through the ITTC two-parameter spectrum
- * S = A w^-5 exp(-B w^-4) (physics.md 3.1), whose moments are
+ * S = A w^-5 exp(-B w^-4), in T1: A = 173 Hs^2 T1^-4, B = 691 T1^-4 (ITTC
+ * 1978, Report of the Seakeeping Committee, Proc. 15th ITTC; the
+ * Bretschneider / modified Pierson-Moskowitz form), whose moments are
  * m_n = (A/4) B^((n-4)/4) Gamma(1 - n/4):
  *   Tm-1,0 / T1 = Gamma(5/4) Gamma(3/4) = pi/(2 sqrt 2) = 1.1107 (exact for
- *     this shape; GSL integration of physics.md 3.1's spectrum gives 1.11072,
+ *     this shape; GSL integration of the spectrum gives 1.11072,
  *     tests/test_forecast.c);
- *   Tz = Tm02 = 0.921 T1 and Tp = 1.296 T1 as ITTC states them (physics.md
- *     3.1 [PUB]; exact for the shape: 0.92044, 1.29572).
+ *   Tz = Tm02 = 0.921 T1 and Tp = 1.296 T1 as the ITTC states them (also
+ *     Journee and Massie 2001, Offshore Hydromechanics, ch. 5: T1 = 1.086
+ *     T2 = 0.772 Tp; exact for the shape: 0.92044, 1.29572).
+ * docs/methods-weather.md ("Mean period T1") derives these.
  * Priority T1 > Tm-1,0 > Tm02 > Tp, by how little the ratio depends on a
  * spectral shape the file does not give. Between the ITTC shape and JONSWAP
  * (gamma 3.3) the ratios move by 2.5 % (Tm-1,0), 1.2 % (Tm02) and 8 % (Tp);
@@ -847,8 +852,9 @@ void zm_forecast_sample(const zm_forecast *fc, double time_s, double lat_deg, do
     if (s == ZM_SAMPLE_OK) {
         double u = v[Q_WU], w = v[Q_WV];
         out->sea.wind_speed_mps = sqrt(u * u + w * w);
-        /* meteorological "from" (CF wind_from_direction, formats.md 1.8): the
-         * bearing opposite to the one the vector (u, v) points to */
+        /* meteorological "from" (CF standard name wind_from_direction: the
+         * direction the wind comes from, clockwise from north): the bearing
+         * opposite to the one the vector (u, v) points to */
         out->sea.wind_from_rad = angle_2pi(atan2_fast(-u, -w));
     }
     s = max_status(st[Q_CU], st[Q_CV]);

@@ -92,8 +92,10 @@ static int known_short_name(const char *s)
 }
 
 /* Automatic role of a message from its parameter (ecCodes paramId, which
- * folds GRIB1 tables and GRIB2 discipline/category/number into one number;
- * formats.md 1.4-1.6) and level. Returns the role or -1; *prio ranks
+ * folds GRIB1 tables and GRIB2 discipline/category/number into one number:
+ * ECMWF parameter database, codes.ecmwf.int/grib/param-db; WMO Manual on
+ * Codes, WMO-No. 306 Vol. I.2, GRIB2 code table 4.2 discipline 10 and GRIB1
+ * code table 2) and level. Returns the role or -1; *prio ranks
  * alternatives for the same role, *height_m is set for winds. */
 static int auto_role(long pid, long edition, long centre, long table2, long iop,
                      const char *ltype, long level, int *prio, double *height_m,
@@ -103,7 +105,8 @@ static int auto_role(long pid, long edition, long centre, long table2, long iop,
     *height_m = NAN;
     *note = NULL;
     /* met.no WAM GRIB1, local table 128 (centre 88, Oslo): 100 Hs, 107 mean
-     * direction (formats.md 1.1). ecCodes reads table 128 as ECMWF's, so the
+     * direction, as MET Norway's weatherapi wave GRIB files encode them
+     * (docs/methods-weather.md, "GRIB parameters"). ecCodes reads table 128 as ECMWF's, so the
      * numbers are taken from indicatorOfParameter here. */
     if (edition == 1 && table2 == 128 && centre == 88) {
         if (iop == 100) {
@@ -132,7 +135,8 @@ static int auto_role(long pid, long edition, long centre, long table2, long iop,
     case 3108:   /* GRIB1 param 108 */
         /* WW3's ww3_grib writes 1/fp under "primary wave mean period"
          * (NOAA-EMC/WW3 issue 835); NWW3 GRIB1 108 is the peak period
-         * (formats.md 1.5). */
+         * (NOAA NCEI, NWW3 multi_1 GRIB1 archive README: 100 Hs, 107 peak
+         * direction, 108 peak period). */
         *prio = 1;
         *note = "PERPW = 1/fp, taken as Tp (NOAA-EMC/WW3#835)";
         return ZM_ROLE_TP;
@@ -161,7 +165,9 @@ static int auto_role(long pid, long edition, long centre, long table2, long iop,
     if (strcmp(ltype, "heightAboveGround") == 0)
         h = (double)level;
     else if (strcmp(ltype, "surface") == 0) {
-        /* GFS-Wave tags its (10 m) forcing wind "surface" (formats.md 1.5). */
+        /* GFS-Wave tags its (10 m) forcing wind "surface" (level type 1,
+         * "UGRD:surface" in NCEP's gfswave .idx inventories), GFS itself
+         * "10 m above ground" (level type 103). */
         if (isnan(h)) {
             h = REF_HEIGHT_M;
             *note = "level \"surface\" taken as 10 m (GFS-Wave)";

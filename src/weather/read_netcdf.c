@@ -27,10 +27,13 @@
 #endif
 #define READ_BLOCK ((size_t)(ZM_NC_READ_BLOCK))
 
-/* Names by role: CF standard_names first, then the products' own names
- * (formats.md 1.1-1.8). ECMWF `mwp` (140232) is the WAM mean period from the
- * inverse (-1) moment, Tm-1,0 like CMEMS VTM10 (formats.md 1.4), so it maps
- * to TM10, not T1; `mp1` (140220) is Tm01. Checked: ecWAM's FEMEAN
+/* Names by role: CF standard_names first (CF Standard Name Table), then the
+ * products' own names (CMEMS product user manuals CMEMS-GLO-PUM-001-027
+ * waves and -001-024 currents; ERA5 data documentation; ECMWF parameter
+ * database; NCEP GRIB2 table 4.2-10; WAVEWATCH III ww3_ounf; HYCOM; see
+ * docs/methods-weather.md). ECMWF `mwp` (140232) is the WAM mean period
+ * from the inverse (-1) moment, Tm-1,0 like CMEMS VTM10, so it maps to
+ * TM10, not T1; `mp1` (140220) is Tm01. Checked: ecWAM's FEMEAN
  * (ecmwf-ifs/ecwam src/ecwam/femean.F90) forms the mean frequency as
  * m0 / integral(F/f), i.e. 1/Tm-1,0, and the IFS CY28r1 wave documentation
  * (Table 6.1) lists MWP apart from MP1 "from 1st moment". WW3 `fp` is the
@@ -170,7 +173,12 @@ static int contains_ci(const char *s, const char *w)
     return 0;
 }
 
-/* ---- dimension classification (formats.md 5.1: by metadata, not order) -- */
+/* ---- dimension classification: by metadata, not order ---------------
+ * CF Conventions section 4: a coordinate variable is recognised by its
+ * units (4.1 degrees_north, 4.2 degrees_east, 4.4 "UNIT since DATE"), its
+ * standard_name or its axis attribute; products differ in dimension names
+ * and order ((depth, time, lat, lon) and (time, depth, lat, lon) both occur)
+ * and carry size-1 extra dimensions. */
 
 static int classify(int ncid, const char *dimname, int cvar, int *rotated, int *projected)
 {
@@ -320,8 +328,9 @@ static int pick_level(const ctx *c, const char *vname, int cv, const char *cname
         if (!(h > 0.0))
             return zm_error_set(c->err, ZM_EPARSE, "%s: variable '%s': no positive height in '%s'",
                                 c->path, vname, cname);
-        /* Power law V(z) = V(z_a) (z/z_a)^(1/7), ISO 15016:2015 (physics.md
-         * 2.1), the wind-profile rule the ship model itself uses. */
+        /* Power law V(z) = V(z_a) (z/z_a)^(1/7), ISO 15016:2015 (height
+         * correction of the true wind in its wind resistance correction),
+         * the wind-profile rule the ship model itself uses. */
         *hfac = pow(10.0 / h, 1.0 / 7.0);
         snprintf(conv, nconv, "wind at %g m -> 10 m (1/7 power law); ", h);
         zm_warn(c->warn, "%s: '%s' has no 10 m level: converted from %g m with the 1/7 power law",

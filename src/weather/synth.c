@@ -12,13 +12,17 @@
 #include <unistd.h>
 
 #include "zermelo/synth.h"
-#include "zermelo/zermelo.h"
+#include "zermelo/zermelo.h" /* ZM_VERSION */
 
 #define G_MPS2 9.80665           /* standard gravity (CGPM 1901) */
 #define R_EARTH_M 6371008.8      /* mean Earth radius (IUGG) */
 #define DEG (M_PI / 180.0)
-#define T1_PER_TM02 1.086        /* ITTC spectrum: Tz = 0.921 T1 (physics.md 3.1 [PUB]) */
-#define TP_PER_T1_JONSWAP 1.199  /* JONSWAP gamma 3.3: Tp = 1.199 T1 (physics.md 3.1) */
+/* ITTC (1978) two-parameter spectrum: Tz = 0.921 T1 (Journee and Massie
+ * 2001, Offshore Hydromechanics, ch. 5: T1 = 1.086 T2) */
+#define T1_PER_TM02 1.086
+/* JONSWAP, gamma 3.3 (Hasselmann et al. 1973, Dtsch. Hydrogr. Z. A8(12)):
+ * T1 = 0.834 Tp (Journee and Massie 2001, ch. 5), i.e. Tp = 1.199 T1 */
+#define TP_PER_T1_JONSWAP 1.199
 
 /* ---- storm scenario constants (documented in forecasts/README.md) ---- */
 #define TRACK_LAT0 40.0   /* start of track, deg N */

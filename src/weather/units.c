@@ -29,7 +29,8 @@ static void ut_init(void)
 }
 
 /* Spellings found in forecast files that udunits2 does not parse: GRIB's
- * "Degree true", "degrees true", "deg" (formats.md 1.4, 1.6). */
+ * "Degree true" (the unit of mwd, 140230, in the ECMWF parameter database,
+ * which cfgrib copies into netCDF), "degrees true", "deg". */
 static void normalise(const char *in, char *out, size_t n)
 {
     size_t k = 0;
