@@ -673,6 +673,20 @@ static int choose_levels(const ctx *c, var_read *v)
     return ZM_OK;
 }
 
+/* Narrows i0..i1 (on entry 0..n-1) of the increasing axis a[0..n-1] to
+ * the points covering [lo, hi], keeping one bracketing point on each side
+ * where the axis has one. */
+static void bracket(const double *a, size_t n, double lo, double hi, size_t *i0, size_t *i1)
+{
+    size_t b0 = *i0, b1 = *i1;
+    while (b0 + 1 < n && a[b0 + 1] <= lo)
+        b0++;
+    while (b1 > b0 && a[b1 - 1] >= hi)
+        b1--;
+    *i0 = b0;
+    *i1 = b1;
+}
+
 /* Latitude rows: v->lat made ascending (v->lat_flip when the file's run
  * north to south) and strictly increasing; the rows j0..j0+nj-1 cover the
  * box (all rows without one) with a bracketing row on each side where the
@@ -704,10 +718,7 @@ static int lat_rows(const ctx *c, var_read *v, const zm_region *box)
                                 "%g..%g",
                                 c->path, v->name, box->lat_min_deg, box->lat_max_deg, lat[0],
                                 lat[n - 1]);
-        while (j0 + 1 < n && lat[j0 + 1] <= box->lat_min_deg)
-            j0++;
-        while (j1 > j0 && lat[j1 - 1] >= box->lat_max_deg)
-            j1--;
+        bracket(lat, n, box->lat_min_deg, box->lat_max_deg, &j0, &j1);
     }
     v->j0 = j0;
     v->nj = j1 - j0 + 1;
@@ -863,10 +874,7 @@ static int time_steps(const ctx *c, var_read *v, const zm_region *rg)
                                 "%s: variable '%s': the time window lies outside the file's "
                                 "times",
                                 c->path, v->name);
-        while (k0 + 1 < nt_f && tv[k0 + 1] <= rg->t_start_s)
-            k0++;
-        while (k1 > k0 && tv[k1 - 1] >= rg->t_end_s)
-            k1--;
+        bracket(tv, nt_f, rg->t_start_s, rg->t_end_s, &k0, &k1);
     }
     v->k0 = k0;
     v->nt = k1 - k0 + 1;
