@@ -618,6 +618,22 @@ static const char *scenario_comment(zm_synth_scenario s)
     }
 }
 
+/* A coordinate variable (double, named as its dimension and as its CF
+ * standard_name) with its long_name, units, calendar (time only) and axis. */
+static int define_axis(writer *w, const char *name, int dim, const char *long_name,
+                       const char *units, const char *calendar, const char *axis, int *var)
+{
+    char what[64];
+    snprintf(what, sizeof what, "defining %s", name);
+    NCTRY(nc_def_var(w->nc, name, NC_DOUBLE, 1, &dim, var), what);
+    TRY(put_text(w, *var, "standard_name", name));
+    TRY(put_text(w, *var, "long_name", long_name));
+    TRY(put_text(w, *var, "units", units));
+    if (calendar)
+        TRY(put_text(w, *var, "calendar", calendar));
+    return put_text(w, *var, "axis", axis);
+}
+
 static int define_file(writer *w, const zm_synth_params *p, int nt, int nlat, int nlon,
                        int *dimv, int *varid)
 {
@@ -625,22 +641,10 @@ static int define_file(writer *w, const zm_synth_params *p, int nt, int nlat, in
     NCTRY(nc_def_dim(nc, "time", (size_t)nt, &dt), "defining dimension time");
     NCTRY(nc_def_dim(nc, "latitude", (size_t)nlat, &dy), "defining dimension latitude");
     NCTRY(nc_def_dim(nc, "longitude", (size_t)nlon, &dx), "defining dimension longitude");
-    NCTRY(nc_def_var(nc, "time", NC_DOUBLE, 1, &dt, &dimv[0]), "defining time");
-    TRY(put_text(w, dimv[0], "standard_name", "time"));
-    TRY(put_text(w, dimv[0], "long_name", "Time"));
-    TRY(put_text(w, dimv[0], "units", "hours since 1970-01-01 00:00:00"));
-    TRY(put_text(w, dimv[0], "calendar", "standard"));
-    TRY(put_text(w, dimv[0], "axis", "T"));
-    NCTRY(nc_def_var(nc, "latitude", NC_DOUBLE, 1, &dy, &dimv[1]), "defining latitude");
-    TRY(put_text(w, dimv[1], "standard_name", "latitude"));
-    TRY(put_text(w, dimv[1], "long_name", "Latitude"));
-    TRY(put_text(w, dimv[1], "units", "degrees_north"));
-    TRY(put_text(w, dimv[1], "axis", "Y"));
-    NCTRY(nc_def_var(nc, "longitude", NC_DOUBLE, 1, &dx, &dimv[2]), "defining longitude");
-    TRY(put_text(w, dimv[2], "standard_name", "longitude"));
-    TRY(put_text(w, dimv[2], "long_name", "Longitude"));
-    TRY(put_text(w, dimv[2], "units", "degrees_east"));
-    TRY(put_text(w, dimv[2], "axis", "X"));
+    TRY(define_axis(w, "time", dt, "Time", "hours since 1970-01-01 00:00:00", "standard", "T",
+                    &dimv[0]));
+    TRY(define_axis(w, "latitude", dy, "Latitude", "degrees_north", NULL, "Y", &dimv[1]));
+    TRY(define_axis(w, "longitude", dx, "Longitude", "degrees_east", NULL, "X", &dimv[2]));
     /* Scalar coordinate: the wind is at 10 m (CF 5.7). */
     NCTRY(nc_def_var(nc, "height", NC_DOUBLE, 0, NULL, &dimv[3]), "defining height");
     TRY(put_text(w, dimv[3], "standard_name", "height"));
