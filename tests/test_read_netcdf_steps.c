@@ -52,6 +52,19 @@ static void free_fields(zm_field *f, int n)
     free(f);
 }
 
+/* zm_read_netcdf of path over region rg (NULL: all of it). */
+static int read_case(const char *path, const zm_region *rg, zm_field **f, int *n, zm_error *e)
+{
+    zm_forecast_options o;
+    memset(&o, 0, sizeof o);
+    if (rg)
+        o.region = *rg;
+    static zm_warnings w;
+    zm_warnings_clear(&w);
+    zm_error_clear(e);
+    return zm_read_netcdf(path, &o, f, n, &w, e);
+}
+
 /* Reads the case (region rg, or all of it) and expects code with a message
  * naming the file, n1 and n2. */
 static void expect_refused(const char *name, const char *cdl, const zm_region *rg, int code,
@@ -59,17 +72,10 @@ static void expect_refused(const char *name, const char *cdl, const zm_region *r
 {
     case_nc t;
     make_case(&t, name, cdl);
-    zm_forecast_options o;
-    memset(&o, 0, sizeof o);
-    if (rg)
-        o.region = *rg;
     zm_field *f = NULL;
     int n = 0;
-    zm_warnings w;
     zm_error e;
-    zm_warnings_clear(&w);
-    zm_error_clear(&e);
-    int rc = zm_read_netcdf(t.path, &o, &f, &n, &w, &e);
+    int rc = read_case(t.path, rg, &f, &n, &e);
     cr_assert_eq(rc, code, "%s: rc %d (%s)", name, rc, e.msg);
     cr_assert_null(f);
     cr_assert(strstr(e.msg, name), "%s: message must name the file: %s", name, e.msg);
@@ -194,15 +200,10 @@ Test(ncread_steps, valid_range_and_to_direction)
               "data:\n time = 0, 3 ; latitude = 50, 51 ; longitude = 0, 1 ;\n"
               " VHM0 = 100, 1500, 1600, 250, 100, 100, 100, 100 ;\n"
               " VMDR = 100, 3500, 3580, 900, 0, 0, 0, 0 ;\n");
-    zm_forecast_options o;
-    memset(&o, 0, sizeof o);
     zm_field *f = NULL;
     int n = 0;
-    zm_warnings w;
     zm_error e;
-    zm_warnings_clear(&w);
-    zm_error_clear(&e);
-    cr_assert_eq(zm_read_netcdf(t.path, &o, &f, &n, &w, &e), ZM_OK, "%s", e.msg);
+    cr_assert_eq(read_case(t.path, NULL, &f, &n, &e), ZM_OK, "%s", e.msg);
     const zm_field *hs = NULL, *dir = NULL;
     for (int k = 0; k < n; k++) {
         if (f[k].role == ZM_ROLE_HS)
