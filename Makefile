@@ -92,10 +92,10 @@ $(LIB): $(LIB_OBJ)
 	ar rcs $@ $^
 
 $(CLI): $(CLI_OBJ) $(LIB)
-	$(CC) $(LDFLAGS_ALL) -o $@ $(CLI_OBJ) $(LIB) $(PKG_LIBS) -lm
+	$(CC) $(LDFLAGS_ALL) -o $@ $(CLI_OBJ) $(LIB) $(PKG_LIBS) -lm -lpthread
 
 $(TESTS): $(TEST_OBJ) $(LIB)
-	$(CC) $(LDFLAGS_ALL) -o $@ $(TEST_OBJ) $(LIB) $(TEST_LIBS) $(PKG_LIBS) -lm
+	$(CC) $(LDFLAGS_ALL) -o $@ $(TEST_OBJ) $(LIB) $(TEST_LIBS) $(PKG_LIBS) -lm -lpthread
 
 # Run the suite once (in this BUILD/SANITIZE configuration); the CLI's
 # response-model cache in $(BUILD)/test-cache, never in the user's home.

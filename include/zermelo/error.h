@@ -60,8 +60,9 @@ typedef struct zm_warnings {
 void zm_warn(zm_warnings *w, const char *fmt, ...) __attribute__((format(printf, 2, 3)));
 void zm_warnings_clear(zm_warnings *w);
 
-/* Turns off GSL's aborting error handler (idempotent). Library entry points
- * that call GSL invoke it; applications may call it once at start-up. */
+/* Turns off GSL's aborting error handler, once per process (pthread_once:
+ * safe to call from any number of threads). Library entry points that call
+ * GSL invoke it; applications may call it once at start-up. */
 void zm_init(void);
 
 #ifdef __cplusplus

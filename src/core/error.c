@@ -3,6 +3,7 @@
 #include "zermelo/error.h"
 
 #include <gsl/gsl_errno.h>
+#include <pthread.h>
 #include <stdarg.h>
 #include <stdio.h>
 #include <string.h>
@@ -90,7 +91,18 @@ void zm_warnings_clear(zm_warnings *w)
     }
 }
 
-void zm_init(void)
+/* GSL's error handler is one global of the process: set once (the speed
+ * solver calls zm_init from every thread of the route search, and an
+ * unsynchronised store from many threads is a data race in C11 even when
+ * every thread stores the same value). */
+static pthread_once_t init_once = PTHREAD_ONCE_INIT;
+
+static void init_gsl(void)
 {
     gsl_set_error_handler_off();
+}
+
+void zm_init(void)
+{
+    pthread_once(&init_once, init_gsl);
 }
