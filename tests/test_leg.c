@@ -89,9 +89,13 @@ Test(leg, unsettled_pieces_blocked_only_by_the_planner, .timeout = 120)
                     zm_leg_result r[2];
                     for (int b = 0; b < 2; b++) {
                         zm_error err = {0};
-                        cr_assert_eq(zm_leg_evaluate(ev[b], lat, lon, lat2, lon2,
-                                                     1767225600.0 + 6 * 3600, 0, &r[b], &err),
-                                     ZM_OK, "%s", err.msg);
+                        const zm_leg_request lq = {.lat1_deg = lat,
+                                                   .lon1_deg = lon,
+                                                   .lat2_deg = lat2,
+                                                   .lon2_deg = lon2,
+                                                   .t_depart_s = 1767225600.0 + 6 * 3600};
+                        cr_assert_eq(zm_leg_evaluate(ev[b], &lq, &r[b], &err), ZM_OK, "%s",
+                                     err.msg);
                     }
                     n++;
                     cr_assert_eq(r[1].solver_fallbacks, 0,
@@ -127,7 +131,7 @@ Test(leg, unsettled_pieces_blocked_only_by_the_planner, .timeout = 120)
 
 /* A leg's geometry computed once (zm_leg_geometry_init) and sailed at
  * several settings and departure times, as the router does, gives the
- * results of zm_leg_evaluate_bounded bit for bit: legs of 1 to 90 pieces
+ * results of the leg from its end points bit for bit: legs of 1 to 90 pieces
  * (beyond ZM_LEG_GEOMETRY_PIECES the midpoints are computed as sailed),
  * with and without a bound that gives some of them up part-way. */
 Test(leg, geometry_sails_like_the_leg, .timeout = 120)
@@ -161,12 +165,16 @@ Test(leg, geometry_sails_like_the_leg, .timeout = 120)
                             /* a bound at about the calm-water fuel of a third of the leg */
                             zm_leg_bound bound = {0.05, 0.4 * lengths_nm[li] * NM / 7.0, 8.0};
                             zm_leg_result r1, r2;
-                            cr_assert_eq(zm_leg_evaluate_bounded(ev, lat, lon, lat2, lon2, t, set,
-                                                                 0, b ? &bound : NULL, &r1, &err),
-                                         ZM_OK, "%s", err.msg);
-                            cr_assert_eq(zm_leg_evaluate_geometry(ev, &g, t, set, 0,
-                                                                  b ? &bound : NULL, &r2, &err),
-                                         ZM_OK, "%s", err.msg);
+                            zm_leg_request lq = {.lat1_deg = lat,
+                                                 .lon1_deg = lon,
+                                                 .lat2_deg = lat2,
+                                                 .lon2_deg = lon2,
+                                                 .t_depart_s = t,
+                                                 .setting = set,
+                                                 .bound = b ? &bound : NULL};
+                            cr_assert_eq(zm_leg_evaluate(ev, &lq, &r1, &err), ZM_OK, "%s", err.msg);
+                            lq.geometry = &g; /* the same leg from its geometry */
+                            cr_assert_eq(zm_leg_evaluate(ev, &lq, &r2, &err), ZM_OK, "%s", err.msg);
                             n++;
                             blocked += r1.block != ZM_BLOCK_NONE;
                             given_up += r1.given_up;

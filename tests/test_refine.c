@@ -320,9 +320,12 @@ Test(refine, storm_limit_is_kept, .timeout = 120)
     for (int k = 0; k < v.nlegs; k++) {
         zm_leg_result r;
         const zm_leg *l = &v.legs[k];
-        cr_assert_eq(zm_leg_evaluate(ev, l->lat_start_deg, l->lon_start_deg, l->lat_end_deg,
-                                     l->lon_end_deg, l->t_start_s, 0, &r, &err),
-                     ZM_OK);
+        const zm_leg_request lq = {.lat1_deg = l->lat_start_deg,
+                                   .lon1_deg = l->lon_start_deg,
+                                   .lat2_deg = l->lat_end_deg,
+                                   .lon2_deg = l->lon_end_deg,
+                                   .t_depart_s = l->t_start_s};
+        cr_assert_eq(zm_leg_evaluate(ev, &lq, &r, &err), ZM_OK);
         cr_assert_eq(r.block, ZM_BLOCK_NONE, "leg %d: %s", k, zm_block_name(r.block));
     }
     check_contiguous(&v);

@@ -446,10 +446,13 @@ Test(response_cache, leg_evaluator_rebuilds_a_bad_file, .init = setup, .fini = t
     for (int d = 0; d < 8; d++) {
         double lat2 = 45 + 1.5 * cos(d * M_PI / 4), lon2 = -40 + 2.0 * sin(d * M_PI / 4);
         zm_leg_result a, b;
-        cr_assert_eq(zm_leg_evaluate(e1, 45, -40, lat2, lon2, 1767225600.0 + 3600, 0, &a, &err),
-                     ZM_OK, "%s", err.msg);
-        cr_assert_eq(zm_leg_evaluate(e2, 45, -40, lat2, lon2, 1767225600.0 + 3600, 0, &b, &err),
-                     ZM_OK, "%s", err.msg);
+        const zm_leg_request lq = {.lat1_deg = 45,
+                                   .lon1_deg = -40,
+                                   .lat2_deg = lat2,
+                                   .lon2_deg = lon2,
+                                   .t_depart_s = 1767225600.0 + 3600};
+        cr_assert_eq(zm_leg_evaluate(e1, &lq, &a, &err), ZM_OK, "%s", err.msg);
+        cr_assert_eq(zm_leg_evaluate(e2, &lq, &b, &err), ZM_OK, "%s", err.msg);
         cr_assert_eq(a.block, b.block);
         cr_assert_eq(a.solver_fallbacks, b.solver_fallbacks);
         cr_assert(same_double(a.leg.t_end_s, b.leg.t_end_s) &&

@@ -383,3 +383,71 @@ Test(route, storm_band_is_waited_out, .timeout = 120)
     zm_forecast_destroy(fc);
     zm_ship_destroy(s);
 }
+
+/* A forecast of 1 m seas of 10 s period but for one grid point of 60 s (a
+ * swell beyond the speed model's range of T1, 30 s, seastate.h) at 42 N 40
+ * W: a leg there is outside the response model's tables (ZM_OUTSIDE_PERIOD)
+ * and the full solver refuses the sea state: an error, not a block, which
+ * stops the search. */
+static zm_forecast *one_bad_point_forecast(void)
+{
+    zm_forecast *fc = NULL;
+    zm_error err = {0};
+    cr_assert_eq(zm_forecast_create(&fc, &err), ZM_OK);
+    zm_field t1 = test_field(ZM_ROLE_T1);
+    for (int t = 0; t < t1.nt; t++)
+        for (int k = 0; k < 46 * 91; k++)
+            t1.data[(size_t)t * 46 * 91 + k] = k == (42 - 20) * 91 + (-40 + 80) ? 60.0f : 10.0f;
+    cr_assert_eq(zm_forecast_add_field(fc, &t1, &err), ZM_OK, "%s", err.msg);
+    add_uniform_field(fc, ZM_ROLE_HS, 1);
+    add_uniform_field(fc, ZM_ROLE_WAVE_FROM, 0);
+    add_uniform_field(fc, ZM_ROLE_WIND_U, 0);
+    add_uniform_field(fc, ZM_ROLE_WIND_V, 0);
+    add_uniform_field(fc, ZM_ROLE_CURRENT_U, 0);
+    add_uniform_field(fc, ZM_ROLE_CURRENT_V, 0);
+    return fc;
+}
+
+/* An edge that fails (the solver's error, not a block) reaches the user
+ * with its cause, the leg (where, when, at which setting) and the piece
+ * where it failed; the same message with 1 and 4 search threads, and from
+ * the isochrone method. Before, the search dropped the edge's message and
+ * the user read "value out of range". */
+Test(route, failing_edge_message_reaches_the_user, .timeout = 120)
+{
+    zm_ship *s = load_ship("bulker-185.ship");
+    zm_forecast *fc = one_bad_point_forecast();
+    zm_leg_evaluator *ev = evaluator(s, fc);
+    zm_voyage v;
+    zm_route_stats st;
+    zm_route_request q = request(ev, 40, -40, 45, -40, 16);
+    char first[ZM_ERROR_MSG_LEN] = "";
+    for (int threads = 1; threads <= 4; threads += 3) {
+        zm_error err = {0};
+        q.threads = threads;
+        int rc = zm_route_min_time(&q, &v, &st, &err);
+        cr_assert_eq(rc, ZM_ERANGE, "rc %d: %s", rc, err.msg);
+        cr_assert_eq(err.code, ZM_ERANGE);
+        cr_log_info("%d thread(s): %s", threads, err.msg);
+        cr_assert(strstr(err.msg, "route search: leg ") == err.msg, "%s", err.msg);
+        cr_assert(strstr(err.msg, "leaving 2026-01-01T"), "%s", err.msg);
+        cr_assert(strstr(err.msg, "at setting 1 of 1 (power "), "%s", err.msg);
+        cr_assert(strstr(err.msg, ", piece at 4"), "%s", err.msg);
+        cr_assert(strstr(err.msg, "40.00 W at 2026-01-01T"), "%s", err.msg);
+        cr_assert(strstr(err.msg, ": mean wave period T1 "), "%s", err.msg);
+        cr_assert(strstr(err.msg, "is outside the model's range 0-30 s"), "%s", err.msg);
+        if (threads == 1)
+            snprintf(first, sizeof first, "%s", err.msg);
+        else
+            cr_assert_str_eq(err.msg, first);
+    }
+    zm_error err = {0};
+    q.threads = 0;
+    cr_assert_eq(zm_route_isochrone(&q, NULL, NULL, &v, &st, &err), ZM_ERANGE, "%s", err.msg);
+    cr_log_info("isochrones: %s", err.msg);
+    cr_assert(strstr(err.msg, "isochrones: leg ") == err.msg, "%s", err.msg);
+    cr_assert(strstr(err.msg, "is outside the model's range 0-30 s"), "%s", err.msg);
+    zm_leg_evaluator_destroy(ev);
+    zm_forecast_destroy(fc);
+    zm_ship_destroy(s);
+}

@@ -36,7 +36,7 @@ typedef enum zm_block {
     ZM_BLOCK_SLOW,       /* the ship would make less than a quarter of its calm-water speed
                             at this setting: hove-to weather, not a leg to plan */
     ZM_BLOCK_MODEL,      /* outside the response model's tables, and the full solver was
-                            not to be asked (zm_leg_evaluate_ex, ZM_LEG_MODEL_ONLY) */
+                            not to be asked (zm_leg_request.flags, ZM_LEG_MODEL_ONLY) */
     ZM_BLOCK_UNSETTLED,  /* no settled balance for the course on the response model's
                             tables, at the track's heading or along it (see
                             zm_leg_config.block_unsettled): a course the ship can barely
@@ -120,30 +120,15 @@ typedef struct zm_leg_result {
     double block_lat_deg, block_lon_deg, block_time_s;
     zm_leg leg;
     int solver_fallbacks; /* pieces where the response model sent us to the full solver */
-    int given_up;         /* zm_leg_evaluate_bounded stopped at its bound: block is NONE but
+    int given_up;         /* zm_leg_evaluate stopped at the request's bound: block is NONE but
                              the leg is incomplete (only the pieces sailed are summed) */
 } zm_leg_result;
 
-/* Evaluates the leg along the geodesic from (lat1, lon1) to (lat2, lon2),
- * leaving at t_depart_s, with setting number `setting`: the geodesic is cut
- * into pieces no longer than substep_m; each piece is sailed with the
- * weather sampled at its midpoint at the time the ship is there, making
- * good the piece's course (heading with crab angle), and its time and fuel
- * are summed. Returns ZM_OK (also when blocked: see res->block) or an error
- * of the underlying solver. Thread-safe for distinct results. */
-int zm_leg_evaluate(const zm_leg_evaluator *ev, double lat1_deg, double lon1_deg, double lat2_deg,
-                    double lon2_deg, double t_depart_s, int setting, zm_leg_result *res,
-                    zm_error *err);
-
-/* Flags of zm_leg_evaluate_ex. ZM_LEG_MODEL_ONLY: where the response model
- * is outside its tables the piece is blocked (ZM_BLOCK_MODEL) instead of
+/* Flags of a leg request. ZM_LEG_MODEL_ONLY: where the response model is
+ * outside its tables the piece is blocked (ZM_BLOCK_MODEL) instead of
  * asking the full solver: the router's retries when it waits out weather,
  * where heavy weather would send thousands of pieces to the solver. */
 enum { ZM_LEG_MODEL_ONLY = 1 };
-
-int zm_leg_evaluate_ex(const zm_leg_evaluator *ev, double lat1_deg, double lon1_deg,
-                       double lat2_deg, double lon2_deg, double t_depart_s, int setting, int flags,
-                       zm_leg_result *res, zm_error *err);
 
 /* A bound on what a leg may cost the caller: fuel + lambda x time
  * (lambda_kg_per_s < 0: time alone) [kg, or s]. */
@@ -153,15 +138,6 @@ typedef struct zm_leg_bound {
     double max_sog_mps; /* bound of the speed over ground on the rest of the leg (<= 0: none;
                            then the rest counts as free) */
 } zm_leg_bound;
-
-/* zm_leg_evaluate_ex with a bound (NULL: none): after each piece, if the
- * fuel so far plus lambda times (the time so far plus the rest of the leg
- * at max_sog_mps) reaches max_cost, the leg stops with res->given_up = 1.
- * For a search that only wants legs cheaper than a bound. */
-int zm_leg_evaluate_bounded(const zm_leg_evaluator *ev, double lat1_deg, double lon1_deg,
-                            double lat2_deg, double lon2_deg, double t_depart_s, int setting,
-                            int flags, const zm_leg_bound *bound, zm_leg_result *res,
-                            zm_error *err);
 
 /* The geometry of a leg, the same at every setting and departure time: its
  * geodesic, the coastline's and bathymetry's verdicts on it, and the
@@ -188,11 +164,37 @@ typedef struct zm_leg_geometry {
 int zm_leg_geometry_init(const zm_leg_evaluator *ev, double lat1_deg, double lon1_deg,
                          double lat2_deg, double lon2_deg, zm_leg_geometry *g, zm_error *err);
 
-/* zm_leg_evaluate_bounded on a geometry from zm_leg_geometry_init with the
- * same evaluator: the same result, bit for bit. */
-int zm_leg_evaluate_geometry(const zm_leg_evaluator *ev, const zm_leg_geometry *g,
-                             double t_depart_s, int setting, int flags, const zm_leg_bound *bound,
-                             zm_leg_result *res, zm_error *err);
+/* What to sail: one leg along the geodesic between two points, leaving at a
+ * time with one engine setting. Fill it with a designated initializer; the
+ * fields left out are 0 / NULL, which is the plain leg. */
+typedef struct zm_leg_request {
+    double lat1_deg, lon1_deg; /* start [deg N, deg E] */
+    double lat2_deg, lon2_deg; /* end [deg N, deg E] (longitudes may be unrolled) */
+    double t_depart_s;         /* departure from the start [s, Unix time, UTC] */
+    int setting;               /* engine setting number, 0 .. nsettings-1 (0: the highest) */
+    int flags;                 /* 0 or ZM_LEG_MODEL_ONLY */
+    /* NULL: none. Else after each piece, if the fuel so far plus lambda
+     * times (the time so far plus the rest of the leg at max_sog_mps)
+     * reaches max_cost, the leg stops with res->given_up = 1: for a search
+     * that only wants legs cheaper than a bound. */
+    const zm_leg_bound *bound;
+    /* NULL: computed here from the four end coordinates. Else a geometry from
+     * zm_leg_geometry_init with the same evaluator, whose end points are the
+     * leg's (the four coordinates above are then not read): the same
+     * result, bit for bit, without the geodesic and land checks again. */
+    const zm_leg_geometry *geometry;
+} zm_leg_request;
+
+/* Sails the leg q asks for: the geodesic is cut into pieces no longer than
+ * substep_m; each piece is sailed with the weather sampled at its midpoint
+ * at the time the ship is there, making good the piece's course (heading
+ * with crab angle), and its time and fuel are summed. Returns ZM_OK (also
+ * when blocked: see res->block, and res->given_up for the bound) or an error
+ * of the underlying solver, whose message then names the leg (end points,
+ * departure, setting) and the piece (position, time) where it failed.
+ * Thread-safe for distinct results. */
+int zm_leg_evaluate(const zm_leg_evaluator *ev, const zm_leg_request *q, zm_leg_result *res,
+                    zm_error *err);
 
 #ifdef __cplusplus
 }

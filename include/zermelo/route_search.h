@@ -20,34 +20,46 @@ typedef struct zm_grid {
     int nlat, nlon;
 } zm_grid;
 
-static inline int zm_grid_id(const zm_grid *g, int j, int i) { return j * g->nlon + i; }
-static inline double zm_grid_lat(const zm_grid *g, int id) { return g->lat0_deg + (id / g->nlon) * g->dlat_deg; }
-static inline double zm_grid_lon(const zm_grid *g, int id) { return g->lon0_deg + (id % g->nlon) * g->dlon_deg; }
+static inline int zm_grid_id(const zm_grid *g, int j, int i)
+{
+    return j * g->nlon + i;
+}
+static inline double zm_grid_lat(const zm_grid *g, int id)
+{
+    return g->lat0_deg + (id / g->nlon) * g->dlat_deg;
+}
+static inline double zm_grid_lon(const zm_grid *g, int id)
+{
+    return g->lon0_deg + (id % g->nlon) * g->dlon_deg;
+}
 
 /* What an edge costs when the ship leaves `from` at t_depart_s with engine
  * setting number `setting` (0 .. nsettings-1, 0 the highest). */
 typedef struct zm_edge {
-    int blocked;        /* 1: impossible (land, depth, seakeeping, outside the forecast), or
-                           given up as unable to help (max_cost) */
-    double t_arrive_s;  /* arrival at `to` */
-    double fuel_kg;     /* fuel burnt on the edge */
-    double max_cost;    /* in: the search's cost (time, or fuel + lambda time) at or beyond
-                           which the edge cannot help; the evaluator may stop as soon as a
-                           lower bound of the edge's cost reaches it and report blocked.
-                           INFINITY: no such bound. Set only for a lower setting of an edge
-                           whose higher setting was feasible, so that giving up cannot hide
-                           a wait (route.c waits only where every setting is blocked). */
-    double budget;      /* in: the cost at or beyond which the edge cannot improve the label
-                           of its end node (INFINITY when that has none), for every setting:
-                           the evaluator may skip a wait that cannot help */
+    int blocked;       /* 1: impossible (land, depth, seakeeping, outside the forecast), or
+                          given up as unable to help (max_cost) */
+    double t_arrive_s; /* arrival at `to` */
+    double fuel_kg;    /* fuel burnt on the edge */
+    double max_cost;   /* in: the search's cost (time, or fuel + lambda time) at or beyond
+                          which the edge cannot help; the evaluator may stop as soon as a
+                          lower bound of the edge's cost reaches it and report blocked.
+                          INFINITY: no such bound. Set only for a lower setting of an edge
+                          whose higher setting was feasible, so that giving up cannot hide
+                          a wait (route.c waits only where every setting is blocked). */
+    double budget;     /* in: the cost at or beyond which the edge cannot improve the label
+                          of its end node (INFINITY when that has none), for every setting:
+                          the evaluator may skip a wait that cannot help */
+    zm_error *err;     /* in: where the evaluator writes the message of its failure (never
+                          NULL; cleared before the call), which the search hands on */
 } zm_edge;
 
 /* Edge evaluator: returns ZM_OK (blocked edges are ZM_OK with blocked = 1),
- * or an error that stops the search. With opts.threads > 1 it is called
- * concurrently from several threads; `thread` (0 .. threads-1) says which,
- * so that the callback can keep per-thread scratch and counters in ctx. */
-typedef int (*zm_edge_fn)(void *ctx, int thread, int from, int to, double t_depart_s,
-                          int setting, zm_edge *out);
+ * or an error that stops the search, its message in out->err. With
+ * opts.threads > 1 it is called concurrently from several threads; `thread`
+ * (0 .. threads-1) says which, so that the callback can keep per-thread
+ * scratch and counters in ctx. */
+typedef int (*zm_edge_fn)(void *ctx, int thread, int from, int to, double t_depart_s, int setting,
+                          zm_edge *out);
 
 #define ZM_SEARCH_MAX_THREADS 16
 #define ZM_SEARCH_MAX_SETTINGS 8 /* as ZM_MAX_SETTINGS of leg.h */
@@ -74,15 +86,15 @@ typedef struct zm_search_opts {
 } zm_search_opts;
 
 typedef struct zm_search_result {
-    int nnodes;             /* path length in nodes (start .. goal) */
-    int *nodes;             /* owned: zm_search_result_free */
-    int *settings;          /* setting used on the edge leaving nodes[k] (nnodes-1 values) */
-    double *times_s;        /* time at each node */
-    double fuel_kg;         /* total fuel */
-    double cost;            /* objective value */
+    int nnodes;      /* path length in nodes (start .. goal) */
+    int *nodes;      /* owned: zm_search_result_free */
+    int *settings;   /* setting used on the edge leaving nodes[k] (nnodes-1 values) */
+    double *times_s; /* time at each node */
+    double fuel_kg;  /* total fuel */
+    double cost;     /* objective value */
     long expansions, edges_evaluated;
-    long edges_pruned;      /* edges not evaluated: their lower bound could not improve the
-                               end node's label */
+    long edges_pruned; /* edges not evaluated: their lower bound could not improve the
+                          end node's label */
 } zm_search_result;
 
 /* Searches from node start at t0_s to node goal. Labels are settled in
@@ -90,10 +102,14 @@ typedef struct zm_search_result {
  * when max_sog_mps > 0). For minimum time the FIFO property of arrival times
  * (leaving later never arrives earlier) makes the result exact; for fuel +
  * lambda time it is the best path under one label per node. Returns
- * ZM_ENOTATTAINABLE when the goal cannot be reached (every path blocked). */
-int zm_search_run(const zm_grid *grid, int start, int goal, double t0_s,
-                  const zm_search_opts *opts, zm_edge_fn edge, void *ctx,
-                  zm_search_result *out, zm_error *err);
+ * ZM_ENOTATTAINABLE when the goal cannot be reached (every path blocked).
+ * An edge that fails stops the search: its code is returned and its message
+ * (out->err of the callback; "edge <from> -> <to> failed: <code's text>"
+ * when it wrote none) is put in err. Of several edges failing in one
+ * expansion, the first in the fixed order of relaxation is reported, so the
+ * message does not depend on the thread count either. */
+int zm_search_run(const zm_grid *grid, int start, int goal, double t0_s, const zm_search_opts *opts,
+                  zm_edge_fn edge, void *ctx, zm_search_result *out, zm_error *err);
 
 void zm_search_result_free(zm_search_result *r);
 

@@ -561,8 +561,13 @@ int zm_audit_run(const zm_audit_config *cfg, zm_track *t, zm_audit_report *out,
             int k = pk[i];
             L->setting = sp.set[k];
             zm_leg_result res;
-            rc = zm_leg_evaluate(sp.ev[k / 8], a->lat_deg, a->lon_deg, L->model.lat_end_deg,
-                                 L->model.lon_end_deg, a->t_s, k % 8, &res, err);
+            const zm_leg_request lq = {.lat1_deg = a->lat_deg,
+                                       .lon1_deg = a->lon_deg,
+                                       .lat2_deg = L->model.lat_end_deg,
+                                       .lon2_deg = L->model.lon_end_deg,
+                                       .t_depart_s = a->t_s,
+                                       .setting = k % 8};
+            rc = zm_leg_evaluate(sp.ev[k / 8], &lq, &res, err);
             if (rc)
                 goto fail_sk;
             if (res.block != ZM_BLOCK_NONE) {

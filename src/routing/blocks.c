@@ -55,8 +55,8 @@ int zm_block_stats_message(const zm_block_stats *b, const char *detail, const ch
         return zm_error_set(err, ZM_ENOTATTAINABLE, "%s", none);
     char when[32], p0[40], p1[40];
     return zm_error_set(err, ZM_ENOTATTAINABLE,
-                        "every route is blocked%s, mostly by %s, between %s and %s from %s",
-                        detail, zm_block_name((zm_block)worst),
+                        "every route is blocked%s, mostly by %s, between %s and %s from %s", detail,
+                        zm_block_name((zm_block)worst),
                         zm_format_position(p0, sizeof p0, b->lat_min, b->lon_min),
                         zm_format_position(p1, sizeof p1, b->lat_max, b->lon_max),
                         zm_format_utc_minute(when, sizeof when, b->t_first));

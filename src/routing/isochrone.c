@@ -78,6 +78,14 @@ static int setting_dependent(zm_block b)
            b == ZM_BLOCK_NO_HEADWAY || b == ZM_BLOCK_UNSETTLED;
 }
 
+/* A leg's error (its message names the leg and the piece) as the
+ * isochrones' own; returns rc. */
+static int leg_error(int rc, zm_error *err)
+{
+    zm_error_prefix(err, "isochrones: ");
+    return rc;
+}
+
 /* The leg p -> (lat2, lon2) at the first setting that is not blocked;
  * *ok = 0 when every setting is blocked (the last verdict is noted). */
 static int leg_first_feasible(iso_ctx *c, const iso_node *p, double lat2, double lon2,
@@ -88,12 +96,13 @@ static int leg_first_feasible(iso_ctx *c, const iso_node *p, double lat2, double
     zm_leg_geometry g; /* the same for every setting */
     int rc = zm_leg_geometry_init(c->ev, p->lat, p->lon, lat2, lon2, &g, err);
     if (rc)
-        return rc;
+        return leg_error(rc, err);
     for (int s = 0; s < c->nsettings; s++) {
-        rc = zm_leg_evaluate_geometry(c->ev, &g, p->t_s, s, 0, NULL, r, err);
+        const zm_leg_request lq = {.t_depart_s = p->t_s, .setting = s, .geometry = &g};
+        rc = zm_leg_evaluate(c->ev, &lq, r, err);
         c->legs++;
         if (rc)
-            return rc;
+            return leg_error(rc, err);
         c->fallbacks += r->solver_fallbacks;
         if (r->block == ZM_BLOCK_NONE) {
             *ok = 1;
@@ -201,11 +210,22 @@ static int build_voyage(iso_ctx *c, const iso_node *nodes, int last, int last_se
         double lon2 = k + 1 < len ? nodes[chain[k + 1]].lon : q->lon_to_deg;
         int s = k + 1 < len ? nodes[chain[k + 1]].setting : last_setting;
         zm_leg_result top, r;
-        if ((rc = zm_leg_evaluate(c->ev, a->lat, a->lon, lat2, lon2, t, 0, &top, err)))
+        zm_leg_request lq = {.lat1_deg = a->lat,
+                             .lon1_deg = a->lon,
+                             .lat2_deg = lat2,
+                             .lon2_deg = lon2,
+                             .t_depart_s = t,
+                             .setting = 0};
+        if ((rc = zm_leg_evaluate(c->ev, &lq, &top, err))) {
+            leg_error(rc, err);
             break;
+        }
         r = top;
-        if (s > 0 && (rc = zm_leg_evaluate(c->ev, a->lat, a->lon, lat2, lon2, t, s, &r, err)))
+        lq.setting = s;
+        if (s > 0 && (rc = zm_leg_evaluate(c->ev, &lq, &r, err))) {
+            leg_error(rc, err);
             break;
+        }
         if (r.block != ZM_BLOCK_NONE) {
             char pos[40];
             rc =

@@ -10,6 +10,7 @@
 #include <string.h>
 
 #include "zermelo/speed.h"
+#include "blocks.h"
 
 struct zm_leg_evaluator {
     zm_leg_config cfg;
@@ -328,20 +329,6 @@ static int sail_piece(const zm_leg_evaluator *ev, int setting, const zm_sea_stat
     return ZM_OK;
 }
 
-int zm_leg_evaluate(const zm_leg_evaluator *ev, double lat1, double lon1, double lat2, double lon2,
-                    double t_depart_s, int setting, zm_leg_result *res, zm_error *err)
-{
-    return zm_leg_evaluate_ex(ev, lat1, lon1, lat2, lon2, t_depart_s, setting, 0, res, err);
-}
-
-int zm_leg_evaluate_ex(const zm_leg_evaluator *ev, double lat1, double lon1, double lat2,
-                       double lon2, double t_depart_s, int setting, int flags, zm_leg_result *res,
-                       zm_error *err)
-{
-    return zm_leg_evaluate_bounded(ev, lat1, lon1, lat2, lon2, t_depart_s, setting, flags, NULL,
-                                   res, err);
-}
-
 int zm_leg_geometry_init(const zm_leg_evaluator *ev, double lat1, double lon1, double lat2,
                          double lon2, zm_leg_geometry *g, zm_error *err)
 {
@@ -397,29 +384,76 @@ int zm_leg_geometry_init(const zm_leg_evaluator *ev, double lat1, double lon1, d
     return ZM_OK;
 }
 
-int zm_leg_evaluate_bounded(const zm_leg_evaluator *ev, double lat1, double lon1, double lat2,
-                            double lon2, double t_depart_s, int setting, int flags,
-                            const zm_leg_bound *bound, zm_leg_result *res, zm_error *err)
+/* The engine setting as a user reads it: "setting 2 of 5 (power 6096 kW)". */
+static void describe_setting(const zm_leg_evaluator *ev, int setting, char *buf, size_t n)
+{
+    const zm_engine_setting *e = &ev->cfg.settings[setting];
+    static const char *const name[] = {"revolutions", "power", "SFOC", "fuel rate", "speed"};
+    static const char *const unit[] = {"rpm", "kW", "g/kWh", "t/h", "kn"};
+    /* from the SI value to the unit above: rev/s, W, kg/J, kg/s, m/s */
+    static const double scale[] = {60.0, 1e-3, 3.6e9, 3.6, 3600.0 / 1852.0};
+    int m = (int)e->mode;
+    if (m < 0 || m > (int)ZM_MODE_SPEED)
+        snprintf(buf, n, "setting %d of %d", setting + 1, ev->cfg.nsettings);
+    else
+        snprintf(buf, n, "setting %d of %d (%s %.4g %s)", setting + 1, ev->cfg.nsettings, name[m],
+                 e->value * scale[m], unit[m]);
+}
+
+/* err (code rc) prefixed with the leg and, when piece_lat is finite, the
+ * piece where it failed, so that the user sees where and when; returns rc. */
+static int leg_failed(const zm_leg_evaluator *ev, const zm_leg_geometry *g, double t_depart_s,
+                      int setting, double piece_lat, double piece_lon, double piece_t, int rc,
+                      zm_error *err)
+{
+    if (!err)
+        return rc;
+    char a[40], b[40], when[32], set[96], piece[96] = "";
+    describe_setting(ev, setting, set, sizeof set);
+    if (isfinite(piece_lat)) {
+        char pp[40], pt[32];
+        snprintf(piece, sizeof piece, ", piece at %s at %s",
+                 zm_format_position(pp, sizeof pp, piece_lat, piece_lon),
+                 zm_format_utc_minute(pt, sizeof pt, piece_t));
+    }
+    err->code = rc;
+    zm_error_prefix(err, "leg %s -> %s leaving %s at %s%s: ",
+                    zm_format_position(a, sizeof a, g->lat1_deg, g->lon1_deg),
+                    zm_format_position(b, sizeof b, g->lat2_deg, g->lon2_deg),
+                    zm_format_utc_minute(when, sizeof when, t_depart_s), set, piece);
+    return rc;
+}
+
+static int sail_leg(const zm_leg_evaluator *ev, const zm_leg_geometry *g, const zm_leg_request *q,
+                    zm_leg_result *res, zm_error *err);
+
+int zm_leg_evaluate(const zm_leg_evaluator *ev, const zm_leg_request *q, zm_leg_result *res,
+                    zm_error *err)
 {
     const zm_leg_config *cfg = &ev->cfg;
-    if (setting < 0 || setting >= cfg->nsettings) {
+    if (q->geometry)
+        return sail_leg(ev, q->geometry, q, res, err);
+    if (q->setting < 0 || q->setting >= cfg->nsettings) {
         memset(res, 0, sizeof *res);
-        return zm_error_set(err, ZM_EINVAL, "engine setting %d out of range 0-%d", setting,
+        return zm_error_set(err, ZM_EINVAL, "engine setting %d out of range 0-%d", q->setting,
                             cfg->nsettings - 1);
     }
     zm_leg_geometry g;
-    int rc = zm_leg_geometry_init(ev, lat1, lon1, lat2, lon2, &g, err);
+    int rc = zm_leg_geometry_init(ev, q->lat1_deg, q->lon1_deg, q->lat2_deg, q->lon2_deg, &g, err);
     if (rc) {
         memset(res, 0, sizeof *res);
-        return rc;
+        return leg_failed(ev, &g, q->t_depart_s, q->setting, (double)NAN, 0, 0, rc, err);
     }
-    return zm_leg_evaluate_geometry(ev, &g, t_depart_s, setting, flags, bound, res, err);
+    return sail_leg(ev, &g, q, res, err);
 }
 
-int zm_leg_evaluate_geometry(const zm_leg_evaluator *ev, const zm_leg_geometry *g,
-                             double t_depart_s, int setting, int flags, const zm_leg_bound *bound,
-                             zm_leg_result *res, zm_error *err)
+/* The leg of q on geometry g (zm_leg_evaluate). */
+static int sail_leg(const zm_leg_evaluator *ev, const zm_leg_geometry *g, const zm_leg_request *q,
+                    zm_leg_result *res, zm_error *err)
 {
+    const double t_depart_s = q->t_depart_s;
+    const int setting = q->setting, flags = q->flags;
+    const zm_leg_bound *bound = q->bound;
     memset(res, 0, sizeof *res);
     const zm_leg_config *cfg = &ev->cfg;
     if (setting < 0 || setting >= cfg->nsettings)
@@ -450,7 +484,7 @@ int zm_leg_evaluate_geometry(const zm_leg_evaluator *ev, const zm_leg_geometry *
             azim = g->mid_cog_rad[k];
         } else if ((rc = zm_geo_direct(lat1, lon1, azi1, (k + 0.5) * piece, &latm, &lonm, &azim,
                                        err))) {
-            return rc;
+            return leg_failed(ev, g, t_depart_s, setting, (double)NAN, 0, 0, rc, err);
         }
         double tm = t + 0.5 * piece / fmax(sog_guess, 0.5);
         zm_sample smp;
@@ -473,7 +507,7 @@ int zm_leg_evaluate_geometry(const zm_leg_evaluator *ev, const zm_leg_geometry *
         int fb;
         zm_block why;
         if ((rc = sail_piece(ev, setting, sea, azim, flags, &p, &fb, &why, err)))
-            return rc;
+            return leg_failed(ev, g, t_depart_s, setting, latm, lonm, tm, rc, err);
         if (why != ZM_BLOCK_NONE)
             return blocked(res, why, latm, lonm, tm);
         res->solver_fallbacks += fb;

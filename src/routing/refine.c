@@ -26,16 +26,16 @@ typedef struct problem {
     const zm_leg_evaluator *ev;
     zm_refine_objective objective;
     double eta_s, lambda, radius_m, max_leg_m;
-    int ns;           /* evaluator settings */
-    double t0;        /* departure */
-    int np;           /* turning points, ends included; np - 1 legs */
-    double *lat, *lon;/* original turning points */
-    double *perp;     /* azimuth across the track at interior points */
-    int *set0;        /* setting of each leg */
-    int *node;        /* voyage node (0..nlegs) of each turning point */
+    int ns;            /* evaluator settings */
+    double t0;         /* departure */
+    int np;            /* turning points, ends included; np - 1 legs */
+    double *lat, *lon; /* original turning points */
+    double *perp;      /* azimuth across the track at interior points */
+    int *set0;         /* setting of each leg */
+    int *node;         /* voyage node (0..nlegs) of each turning point */
     int nturn, var_settings, nvar;
-    double big;       /* value of an infeasible candidate: above any feasible one */
-    double dur_ref;   /* duration scale for the lateness penalty */
+    double big;     /* value of an infeasible candidate: above any feasible one */
+    double dur_ref; /* duration scale for the lateness penalty */
     /* the pieces of the last candidate and their results (prefix reuse) */
     piece *pc, *prev;
     zm_leg *res, *prev_res;
@@ -68,8 +68,7 @@ static int cmp_double(const void *a, const void *b)
 
 /* Cross-track distance of point 3 from the great circle through 1 and 2
  * (spherical; Williams, Aviation Formulary, "cross track error"). */
-static double cross_track_m(double la1, double lo1, double la2, double lo2, double la3,
-                            double lo3)
+static double cross_track_m(double la1, double lo1, double la2, double lo2, double la3, double lo3)
 {
     double d13, a13, a12, x;
     if (zm_geo_inverse(la1, lo1, la3, lo3, &d13, &a13, &x, NULL) ||
@@ -102,7 +101,10 @@ static void simplify(const double *la, const double *lo, int a, int b, double to
 
 /* lon shifted by whole turns to lie within 180 deg of ref: the geodesic
  * solver returns [-180, 180), the grid's longitudes may be unrolled. */
-static double unroll(double lon, double ref) { return lon + 360 * round((ref - lon) / 360); }
+static double unroll(double lon, double ref)
+{
+    return lon + 360 * round((ref - lon) / 360);
+}
 
 static int grow(problem *p, int n)
 {
@@ -215,8 +217,8 @@ static int build_pieces(problem *p, const double *x)
 
 static int same_piece(const piece *a, const piece *b)
 {
-    return a->lat1 == b->lat1 && a->lon1 == b->lon1 && a->lat2 == b->lat2 &&
-           a->lon2 == b->lon2 && a->setting == b->setting;
+    return a->lat1 == b->lat1 && a->lon1 == b->lon1 && a->lat2 == b->lat2 && a->lon2 == b->lon2 &&
+           a->setting == b->setting;
 }
 
 /* Sails the pieces in p->pc; results in p->res. *blocked: index of the
@@ -234,11 +236,18 @@ static int sail(problem *p, int *blocked)
     for (int k = reuse; k < p->npc; k++) {
         const piece *q = &p->pc[k];
         zm_leg_result r;
-        int rc = zm_leg_evaluate(p->ev, q->lat1, q->lon1, q->lat2, q->lon2, t, q->setting, &r,
-                                 p->err);
+        const zm_leg_request lq = {.lat1_deg = q->lat1,
+                                   .lon1_deg = q->lon1,
+                                   .lat2_deg = q->lat2,
+                                   .lon2_deg = q->lon2,
+                                   .t_depart_s = t,
+                                   .setting = q->setting};
+        int rc = zm_leg_evaluate(p->ev, &lq, &r, p->err);
         p->legs_evaluated++;
-        if (rc)
+        if (rc) {
+            zm_error_prefix(p->err, "route refinement: ");
             return rc;
+        }
         p->res[k] = r.leg;
         if (r.block != ZM_BLOCK_NONE) {
             *blocked = k;
@@ -277,11 +286,18 @@ static double value(const problem *p, int blocked, double *duration_s, double *f
     return fuel + p->lambda * *duration_s;
 }
 
+/* NLopt's objective. A candidate that fails (an error, not a block) stops
+ * the optimisation (nlopt_force_stop) and keeps its code in p->rc and its
+ * message in p->err, the caller's, which zm_route_refine returns: the first
+ * failure is the one reported, NLopt's own result code says only "forced
+ * stop". */
 static double nl_objective(unsigned n, const double *x, double *grad, void *data)
 {
     (void)n;
     (void)grad;
     problem *p = data;
+    if (p->rc)
+        return HUGE_VAL;
     int blocked, rc = build_pieces(p, x);
     if (!rc)
         rc = sail(p, &blocked);
@@ -303,12 +319,18 @@ static int leg_setting(const zm_leg_evaluator *ev, const zm_leg *l, int hint, in
     for (int i = 0; i < ns; i++) {
         int c = i == 0 ? hint : (i <= hint ? i - 1 : i);
         zm_leg_result r;
-        int rc = zm_leg_evaluate(ev, l->lat_start_deg, l->lon_start_deg, l->lat_end_deg,
-                                 l->lon_end_deg, l->t_start_s, c, &r, err);
-        if (rc)
+        const zm_leg_request lq = {.lat1_deg = l->lat_start_deg,
+                                   .lon1_deg = l->lon_start_deg,
+                                   .lat2_deg = l->lat_end_deg,
+                                   .lon2_deg = l->lon_end_deg,
+                                   .t_depart_s = l->t_start_s,
+                                   .setting = c};
+        int rc = zm_leg_evaluate(ev, &lq, &r, err);
+        if (rc) {
+            zm_error_prefix(err, "route refinement: ");
             return rc;
-        if (r.block == ZM_BLOCK_NONE &&
-            fabs(r.leg.t_end_s - l->t_end_s) <= 1e-6 &&
+        }
+        if (r.block == ZM_BLOCK_NONE && fabs(r.leg.t_end_s - l->t_end_s) <= 1e-6 &&
             fabs(r.leg.fuel_kg - l->fuel_kg) <= 1e-9 * fmax(1, l->fuel_kg)) {
             *s = c;
             return ZM_OK;
@@ -317,8 +339,7 @@ static int leg_setting(const zm_leg_evaluator *ev, const zm_leg *l, int hint, in
     return zm_error_set(err, ZM_EINVAL,
                         "route refinement: leg %d (%.4f,%.4f -> %.4f,%.4f) is not reproduced by "
                         "any setting of the leg evaluator",
-                        k + 1, l->lat_start_deg, l->lon_start_deg, l->lat_end_deg,
-                        l->lon_end_deg);
+                        k + 1, l->lat_start_deg, l->lon_start_deg, l->lat_end_deg, l->lon_end_deg);
 }
 
 /* Turning points from the kept nodes, and the azimuth across the track at
@@ -354,10 +375,10 @@ static int set_turning_points(problem *p, const zm_voyage *v, const int *set, co
     for (int i = 1; i + 1 < p->np; i++) {
         double d, a_in, a_out, x;
         int rc;
-        if ((rc = zm_geo_inverse(p->lat[i - 1], p->lon[i - 1], p->lat[i], p->lon[i], &d, &x,
-                                 &a_in, p->err)) ||
-            (rc = zm_geo_inverse(p->lat[i], p->lon[i], p->lat[i + 1], p->lon[i + 1], &d, &a_out,
-                                 &x, p->err)))
+        if ((rc = zm_geo_inverse(p->lat[i - 1], p->lon[i - 1], p->lat[i], p->lon[i], &d, &x, &a_in,
+                                 p->err)) ||
+            (rc = zm_geo_inverse(p->lat[i], p->lon[i], p->lat[i + 1], p->lon[i + 1], &d, &a_out, &x,
+                                 p->err)))
             return rc;
         p->perp[i] = atan2(sin(a_in) + sin(a_out), cos(a_in) + cos(a_out)) + M_PI / 2;
     }
@@ -490,8 +511,9 @@ int zm_route_refine(const zm_leg_evaluator *ev, const zm_refine_opts *o, zm_voya
      * need the waits as variables too (not done), so it is left as it is. */
     for (int k = 0; k < nl; k++)
         if (v->legs[k].wait_s > 0) {
-            zm_warn(&v->warnings, "not refined: the route waits out weather (leg %d waits %.0f h), "
-                                  "and refinement does not move waits",
+            zm_warn(&v->warnings,
+                    "not refined: the route waits out weather (leg %d waits %.0f h), "
+                    "and refinement does not move waits",
                     k + 1, v->legs[k].wait_s / 3600);
             double d = v->t_arrive_s - v->t_depart_s;
             st.fuel_before_kg = st.fuel_after_kg = v->fuel_kg;
@@ -612,9 +634,16 @@ int zm_route_refine(const zm_leg_evaluator *ev, const zm_refine_opts *o, zm_voya
         if (p.pc[k].setting == 0)
             continue;
         zm_leg_result top;
-        if ((rc = zm_leg_evaluate(ev, p.pc[k].lat1, p.pc[k].lon1, p.pc[k].lat2, p.pc[k].lon2,
-                                  legs[k].t_start_s, 0, &top, err)))
+        const zm_leg_request lq = {.lat1_deg = p.pc[k].lat1,
+                                   .lon1_deg = p.pc[k].lon1,
+                                   .lat2_deg = p.pc[k].lat2,
+                                   .lon2_deg = p.pc[k].lon2,
+                                   .t_depart_s = legs[k].t_start_s,
+                                   .setting = 0};
+        if ((rc = zm_leg_evaluate(ev, &lq, &top, err))) {
+            zm_error_prefix(err, "route refinement: ");
             goto out;
+        }
         if (top.block != ZM_BLOCK_NONE)
             snprintf(legs[k].reduced_because, sizeof legs[k].reduced_because,
                      "%.70s at the higher setting",

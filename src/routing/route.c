@@ -44,22 +44,44 @@ typedef struct edge_ctx {
     edge_tls tls[ZM_SEARCH_MAX_THREADS];
 } edge_ctx;
 
+/* A question to judge_leg: one leg (its geometry) from a departure time,
+ * the settings to try, the bounds and the waiting allowed. */
+typedef struct leg_question {
+    const zm_leg_evaluator *ev;
+    const wait_policy *wait;        /* NULL or max_s 0: no waiting */
+    const zm_leg_geometry *geo;     /* the leg (zm_leg_geometry_init) */
+    double t_s;                     /* departure before any wait [s, Unix time] */
+    int s_first;                    /* without delay: settings s_first..s_hi, fastest first */
+    int s_lo, s_hi;                 /* after a wait: settings s_lo..s_hi */
+    int flags;                      /* the leg evaluator's flags without delay */
+    const zm_leg_bound *bound;      /* the bound without delay (NULL: none) */
+    const zm_leg_bound *wait_bound; /* the search's budget for a wait (NULL: none) */
+} leg_question;
+
+/* judge_leg's answer: the leg sailed (r.leg.t_start_s after the wait), at
+ * which setting, after how long a wait [s]. */
+typedef struct leg_verdict {
+    zm_leg_result r;
+    int setting;
+    double wait_s;
+} leg_verdict;
+
 /* Waiting out weather: where a leg is blocked by weather at every setting
  * it may take, the ship waits at the leg's start (hove-to, burning the
  * evaluator's idle fuel rate) in steps of wait->step_s, up to wait->max_s,
  * and leaves at the first time a setting gets through. Settings tried at
- * each time: s_lo..s_hi, fastest first. r is the leg sailed (r->leg.t_start_s
- * after the wait), *wait_s the wait; when nothing gets through r is the
- * blocked leg at the first time. Without delay only s_lo0..s_hi are tried
- * (the caller knows the others are blocked then), with flags0. One function for the search and for
- * the legs it reports, so that the two agree. */
-static int judge_leg(const zm_leg_evaluator *ev, const wait_policy *w, int flags0,
-                     const zm_leg_bound *bound, const zm_leg_bound *wait_bound,
-                     const zm_leg_geometry *g, double t, int s_lo0, int s_lo, int s_hi,
-                     zm_leg_result *r, int *setting, double *wait_s, long *fallbacks, zm_error *err)
+ * each time: s_lo..s_hi, fastest first; when nothing gets through the
+ * verdict is the blocked leg at the first time. Without delay only
+ * s_first..s_hi are tried (the caller knows the others are blocked then),
+ * with flags. One function for the search and for the legs it reports, so
+ * that the two agree. Adds the solver fallbacks to *fallbacks. */
+static int judge_leg(const leg_question *lq, leg_verdict *out, long *fallbacks, zm_error *err)
 {
-    zm_leg_result first;
-    *wait_s = 0;
+    const zm_leg_evaluator *ev = lq->ev;
+    const wait_policy *w = lq->wait;
+    const zm_leg_bound *wait_bound = lq->wait_bound;
+    zm_leg_result first, *r = &out->r;
+    out->wait_s = 0;
     int nwait = w && w->step_s > 0 ? (int)floor(w->max_s / w->step_s + 1e-9) : 0;
     double travel_s = -1; /* a lower bound of the leg's time after a wait (-1: not yet) */
     for (int k = 0; k <= nwait; k++) {
@@ -70,7 +92,7 @@ static int judge_leg(const zm_leg_evaluator *ev, const wait_policy *w, int flags
          * neither (exact). */
         if (k > 0 && wait_bound && isfinite(wait_bound->max_cost) && wait_bound->max_sog_mps > 0) {
             if (travel_s < 0)
-                travel_s = g->distance_m / wait_bound->max_sog_mps;
+                travel_s = lq->geo->distance_m / wait_bound->max_sog_mps;
             double lam = wait_bound->lambda_kg_per_s;
             double lb = lam >= 0 ? zm_leg_evaluator_idle_fuel_rate(ev) * d + lam * (d + travel_s)
                                  : d + travel_s;
@@ -78,25 +100,29 @@ static int judge_leg(const zm_leg_evaluator *ev, const wait_policy *w, int flags
                 break;
         }
         int weather = 1;
-        for (int s = k ? s_lo : s_lo0; s <= s_hi; s++) {
+        for (int s = k ? lq->s_lo : lq->s_first; s <= lq->s_hi; s++) {
             /* the retries after a wait use the response model only: in the
              * heavy weather that made the ship wait the full solver would be
              * asked for thousands of pieces; where the model's tables end
              * the ship keeps waiting (conservative) */
-            int rc = zm_leg_evaluate_geometry(ev, g, t + d, s, k ? ZM_LEG_MODEL_ONLY : flags0,
-                                              k ? NULL : bound, r, err);
+            const zm_leg_request req = {.t_depart_s = lq->t_s + d,
+                                        .setting = s,
+                                        .flags = k ? ZM_LEG_MODEL_ONLY : lq->flags,
+                                        .bound = k ? NULL : lq->bound,
+                                        .geometry = lq->geo};
+            int rc = zm_leg_evaluate(ev, &req, r, err);
             if (rc)
                 return rc;
             *fallbacks += r->solver_fallbacks;
             if (r->given_up) { /* the caller's bound: neither blocked nor a leg */
-                *setting = s;
+                out->setting = s;
                 return ZM_OK;
             }
-            if (k == 0 && s == s_lo0)
+            if (k == 0 && s == lq->s_first)
                 first = *r;
             if (r->block == ZM_BLOCK_NONE) {
-                *setting = s;
-                *wait_s = d;
+                out->setting = s;
+                out->wait_s = d;
                 if (d > 0) {
                     r->leg.wait_fuel_kg = d * zm_leg_evaluator_idle_fuel_rate(ev);
                     r->leg.fuel_kg += r->leg.wait_fuel_kg;
@@ -109,7 +135,7 @@ static int judge_leg(const zm_leg_evaluator *ev, const wait_policy *w, int flags
             break;
     }
     *r = first;
-    *setting = s_lo0;
+    out->setting = lq->s_first;
     return ZM_OK;
 }
 
@@ -129,8 +155,7 @@ static int grid_edge(void *ctx, int thread, int from, int to, double t_dep, int 
 {
     edge_ctx *c = ctx;
     edge_tls *tl = &c->tls[thread];
-    zm_leg_result r;
-    zm_error err = {0};
+    zm_error *err = out->err;
     /* Settings come fastest first, each edge's in one thread (route_search.c
      * eval_cand). Every setting is sailed when the ship leaves the node;
      * when the lowest one is blocked by weather as every higher one was,
@@ -138,11 +163,9 @@ static int grid_edge(void *ctx, int thread, int from, int to, double t_dep, int 
      * times. Minimum time stops at the first feasible setting, so reaching
      * the lowest means the higher ones were blocked; minimum fuel tries them
      * all and the flag says whether all were blocked by weather. */
-    int last = setting == c->nsettings - 1, used;
+    int last = setting == c->nsettings - 1;
     if (setting == 0)
         tl->higher_weather_blocked = 1;
-    wait_policy none = {0, 0};
-    double wait;
     const double la1 = zm_grid_lat(c->grid, from), lo1 = zm_grid_lon(c->grid, from);
     const double la2 = zm_grid_lat(c->grid, to), lo2 = zm_grid_lon(c->grid, to);
     /* a lower setting of minimum fuel may stop once it cannot beat the best
@@ -153,38 +176,55 @@ static int grid_edge(void *ctx, int thread, int from, int to, double t_dep, int 
     if (!(tl->have_geo && geo->lat1_deg == la1 && geo->lon1_deg == lo1 && geo->lat2_deg == la2 &&
           geo->lon2_deg == lo2)) {
         tl->have_geo = 0;
-        int rc = zm_leg_geometry_init(c->ev, la1, lo1, la2, lo2, geo, &err);
-        if (rc)
+        int rc = zm_leg_geometry_init(c->ev, la1, lo1, la2, lo2, geo, err);
+        if (rc) {
+            zm_error_prefix(err, "route search: ");
             return rc;
+        }
         tl->have_geo = 1;
     }
-    int rc = judge_leg(c->ev, &none, setting_flags(c->first_feasible, setting),
-                       isfinite(out->max_cost) ? &bound : NULL, NULL, geo, t_dep, setting, setting,
-                       setting, &r, &used, &wait, &tl->fallbacks, &err);
-    if (!rc && r.given_up) {
+    leg_question lq = {.ev = c->ev,
+                       .wait = NULL,
+                       .geo = geo,
+                       .t_s = t_dep,
+                       .s_first = setting,
+                       .s_lo = setting,
+                       .s_hi = setting,
+                       .flags = setting_flags(c->first_feasible, setting),
+                       .bound = isfinite(out->max_cost) ? &bound : NULL,
+                       .wait_bound = NULL};
+    leg_verdict lv;
+    const zm_leg_result *r = &lv.r;
+    int rc = judge_leg(&lq, &lv, &tl->fallbacks, err);
+    if (!rc && r->given_up) {
         tl->higher_weather_blocked = 0;
         tl->given_up++;
         out->blocked = 1;
-        out->t_arrive_s = r.leg.t_end_s;
-        out->fuel_kg = r.leg.fuel_kg;
+        out->t_arrive_s = r->leg.t_end_s;
+        out->fuel_kg = r->leg.fuel_kg;
         return ZM_OK;
     }
-    if (!rc && last && tl->higher_weather_blocked && r.block != ZM_BLOCK_NONE &&
-        zm_block_is_weather(r.block) && c->wait.max_s > 0)
-        rc =
-            judge_leg(c->ev, &c->wait, setting_flags(c->first_feasible, setting), NULL, &wait_bound,
-                      geo, t_dep, setting, 0, setting, &r, &used, &wait, &tl->fallbacks, &err);
-    if (rc)
+    if (!rc && last && tl->higher_weather_blocked && r->block != ZM_BLOCK_NONE &&
+        zm_block_is_weather(r->block) && c->wait.max_s > 0) {
+        lq.wait = &c->wait;
+        lq.s_lo = 0;
+        lq.bound = NULL;
+        lq.wait_bound = &wait_bound;
+        rc = judge_leg(&lq, &lv, &tl->fallbacks, err);
+    }
+    if (rc) {
+        zm_error_prefix(err, "route search: ");
         return rc;
-    tl->higher_weather_blocked &= r.block != ZM_BLOCK_NONE && zm_block_is_weather(r.block);
-    out->blocked = r.block != ZM_BLOCK_NONE;
+    }
+    tl->higher_weather_blocked &= r->block != ZM_BLOCK_NONE && zm_block_is_weather(r->block);
+    out->blocked = r->block != ZM_BLOCK_NONE;
     if (out->blocked)
-        zm_block_stats_note(&tl->bs, &r);
-    out->t_arrive_s = r.leg.t_end_s;
-    out->fuel_kg = r.leg.fuel_kg;
-    if (!out->blocked && r.leg.t_end_s > r.leg.t_start_s)
+        zm_block_stats_note(&tl->bs, r);
+    out->t_arrive_s = r->leg.t_end_s;
+    out->fuel_kg = r->leg.fuel_kg;
+    if (!out->blocked && r->leg.t_end_s > r->leg.t_start_s)
         tl->max_sog_mps =
-            fmax(tl->max_sog_mps, r.leg.distance_m / (r.leg.t_end_s - r.leg.t_start_s));
+            fmax(tl->max_sog_mps, r->leg.distance_m / (r->leg.t_end_s - r->leg.t_start_s));
     return ZM_OK;
 }
 
@@ -203,27 +243,43 @@ static int append_leg(const zm_leg_evaluator *ev, const wait_policy *w, int casc
                       double lon1, double lat2, double lon2, double t, int nominal,
                       int first_setting, zm_voyage *v, zm_error *err)
 {
-    int ns = zm_leg_evaluator_nsettings(ev), used, rc;
-    zm_leg_result r, top;
-    double wait = 0;
+    int ns = zm_leg_evaluator_nsettings(ev), rc;
+    zm_leg_result top;
     long fb = 0;
-    wait_policy none = {0, 0};
     int s0 = first_setting > nominal ? first_setting : nominal;
     zm_leg_geometry g;
-    if ((rc = zm_leg_geometry_init(ev, lat1, lon1, lat2, lon2, &g, err)) ||
-        (rc = zm_leg_evaluate_geometry(ev, &g, t, nominal, 0, NULL, &top, err)))
+    if ((rc = zm_leg_geometry_init(ev, lat1, lon1, lat2, lon2, &g, err)))
+        return rc;
+    const zm_leg_request tq = {.t_depart_s = t, .setting = nominal, .geometry = &g};
+    if ((rc = zm_leg_evaluate(ev, &tq, &top, err)))
         return rc;
     /* without waiting first */
-    rc = judge_leg(ev, &none, setting_flags(cascade, s0), NULL, NULL, &g, t, s0, s0,
-                   cascade ? ns - 1 : s0, &r, &used, &wait, &fb, err);
+    leg_question lq = {.ev = ev,
+                       .wait = NULL,
+                       .geo = &g,
+                       .t_s = t,
+                       .s_first = s0,
+                       .s_lo = s0,
+                       .s_hi = cascade ? ns - 1 : s0,
+                       .flags = setting_flags(cascade, s0)};
+    leg_verdict lv;
+    rc = judge_leg(&lq, &lv, &fb, err);
     /* the search waits only where its lowest setting is blocked by weather
      * (after every higher one was): then all settings again, fastest first */
-    if (!rc && r.block != ZM_BLOCK_NONE && zm_block_is_weather(r.block) && w && w->max_s > 0 &&
-        (cascade || s0 == ns - 1))
-        rc = judge_leg(ev, w, setting_flags(cascade, ns - 1), NULL, NULL, &g, t, ns - 1, nominal,
-                       ns - 1, &r, &used, &wait, &fb, err);
+    if (!rc && lv.r.block != ZM_BLOCK_NONE && zm_block_is_weather(lv.r.block) && w &&
+        w->max_s > 0 && (cascade || s0 == ns - 1)) {
+        lq.wait = w;
+        lq.s_first = ns - 1;
+        lq.s_lo = nominal;
+        lq.s_hi = ns - 1;
+        lq.flags = setting_flags(cascade, ns - 1);
+        rc = judge_leg(&lq, &lv, &fb, err);
+    }
     if (rc)
         return rc;
+    zm_leg_result r = lv.r;
+    int used = lv.setting;
+    double wait = lv.wait_s;
     if (r.block != ZM_BLOCK_NONE) {
         /* the reason at the nominal setting, where the ship would sail:
          * the lower settings (slower, with less rudder flow) often block

@@ -17,11 +17,11 @@
 /* Neighbour offsets (dj, di): 8 king moves, 8 knight moves, 16 (1,3)/(2,3)
  * moves. Longer moves reduce the angular error of a grid path (the 16
  * directions keep it below 13.3 deg, 32 below 7.1 deg). */
-static const int OFFSETS[32][2] = {
-    {0, 1},  {1, 0},  {0, -1}, {-1, 0}, {1, 1},   {1, -1},  {-1, 1},  {-1, -1},
-    {1, 2},  {2, 1},  {-1, 2}, {-2, 1}, {1, -2},  {2, -1},  {-1, -2}, {-2, -1},
-    {1, 3},  {3, 1},  {-1, 3}, {-3, 1}, {1, -3},  {3, -1},  {-1, -3}, {-3, -1},
-    {2, 3},  {3, 2},  {-2, 3}, {-3, 2}, {2, -3},  {3, -2},  {-2, -3}, {-3, -2}};
+static const int OFFSETS[32][2] = {{0, 1},   {1, 0},   {0, -1},  {-1, 0}, {1, 1},  {1, -1}, {-1, 1},
+                                   {-1, -1}, {1, 2},   {2, 1},   {-1, 2}, {-2, 1}, {1, -2}, {2, -1},
+                                   {-1, -2}, {-2, -1}, {1, 3},   {3, 1},  {-1, 3}, {-3, 1}, {1, -3},
+                                   {3, -1},  {-1, -3}, {-3, -1}, {2, 3},  {3, 2},  {-2, 3}, {-3, 2},
+                                   {2, -3},  {3, -2},  {-2, -3}, {-3, -2}};
 
 int zm_search_offsets(int neighbourhood, const int (**offsets)[2])
 {
@@ -39,8 +39,7 @@ typedef struct label {
  * geodesic distance at the fastest speed over ground. Distances are cached
  * per node (hd, NaN until first needed): a node is reached from up to 32
  * neighbours, and a Karney inverse costs as much as an edge's sub-step. */
-static double heuristic(const zm_grid *g, int node, int goal, const zm_search_opts *o,
-                        double *hd)
+static double heuristic(const zm_grid *g, int node, int goal, const zm_search_opts *o, double *hd)
 {
     if (!(o->max_sog_mps > 0))
         return 0;
@@ -61,8 +60,9 @@ typedef struct cand {
     int v;
     double budget;
     int rc;
-    int nev;                      /* settings evaluated */
+    int nev; /* settings evaluated */
     zm_edge e[ZM_SEARCH_MAX_SETTINGS];
+    zm_error err; /* the failing setting's message (rc != ZM_OK) */
 } cand;
 
 /* budget: the cost of the edge at or beyond which it cannot improve its
@@ -74,14 +74,20 @@ static void eval_cand(cand *c, int thread, int u, double t_u, double budget,
 {
     c->rc = ZM_OK;
     c->nev = 0;
+    zm_error_clear(&c->err);
     double best = INFINITY;
     for (int s = 0; s < o->nsettings; s++) {
         zm_edge *e = &c->e[s];
         c->nev++;
         e->max_cost = isfinite(best) ? fmin(best, budget) : (double)INFINITY;
         e->budget = budget;
-        if ((c->rc = edge(ctx, thread, u, c->v, t_u, s, e)))
+        e->err = &c->err;
+        if ((c->rc = edge(ctx, thread, u, c->v, t_u, s, e))) {
+            if (!c->err.msg[0])
+                zm_error_set(&c->err, c->rc, "edge %d -> %d failed: %s", u, c->v,
+                             zm_strerror(c->rc));
             return;
+        }
         if (e->blocked)
             continue;
         if (o->first_feasible)
@@ -134,8 +140,7 @@ static void pool_work(pool *p, unsigned long long gen, int thread)
                                                    memory_order_acquire))
             continue; /* c now holds the slot's value */
         int k = (int)(c & 0xffULL);
-        eval_cand(&p->cands[k], thread, p->u, p->t_u, p->cands[k].budget, p->o, p->edge,
-                  p->ctx);
+        eval_cand(&p->cands[k], thread, p->u, p->t_u, p->cands[k].budget, p->o, p->edge, p->ctx);
         atomic_fetch_add_explicit(&p->done, 1, memory_order_acq_rel);
         c = atomic_load_explicit(&p->slot, memory_order_acquire);
     }
@@ -204,14 +209,13 @@ int zm_search_run(const zm_grid *g, int start, int goal, double t0_s, const zm_s
                   zm_edge_fn edge, void *ctx, zm_search_result *out, zm_error *err)
 {
     memset(out, 0, sizeof *out);
-    const int (*off)[2];
+    const int(*off)[2];
     int noff = zm_search_offsets(o->neighbourhood, &off);
     if (!noff)
         return zm_error_set(err, ZM_EINVAL, "neighbourhood must be 8, 16 or 32, got %d",
                             o->neighbourhood);
     if (g->nlat < 1 || g->nlon < 1 || (long)g->nlat * g->nlon > 50000000L)
-        return zm_error_set(err, ZM_EINVAL, "grid of %d x %d nodes out of range", g->nlat,
-                            g->nlon);
+        return zm_error_set(err, ZM_EINVAL, "grid of %d x %d nodes out of range", g->nlat, g->nlon);
     long nn = (long)g->nlat * g->nlon;
     if (start < 0 || start >= nn || goal < 0 || goal >= nn)
         return zm_error_set(err, ZM_EINVAL, "start %d or goal %d outside the grid", start, goal);
@@ -222,7 +226,8 @@ int zm_search_run(const zm_grid *g, int start, int goal, double t0_s, const zm_s
         return zm_error_set(err, ZM_EINVAL, "between 0 and %d threads, got %d",
                             ZM_SEARCH_MAX_THREADS, o->threads);
     if (o->allowed && (!o->allowed[start] || !o->allowed[goal]))
-        return zm_error_set(err, ZM_EINVAL, "route search: start or goal outside the allowed nodes");
+        return zm_error_set(err, ZM_EINVAL,
+                            "route search: start or goal outside the allowed nodes");
     int nthreads = o->threads > 1 ? o->threads : 1;
     label *L = malloc((size_t)nn * sizeof *L);
     double *hd = malloc((size_t)nn * sizeof *hd);
@@ -246,9 +251,8 @@ int zm_search_run(const zm_grid *g, int start, int goal, double t0_s, const zm_s
                 int jv = j + off[k][0];
                 double s, a1, a2;
                 if (jv < 0 || jv >= g->nlat ||
-                    zm_geo_inverse(g->lat0_deg + j * g->dlat_deg, 0,
-                                   g->lat0_deg + jv * g->dlat_deg, off[k][1] * g->dlon_deg, &s,
-                                   &a1, &a2, NULL))
+                    zm_geo_inverse(g->lat0_deg + j * g->dlat_deg, 0, g->lat0_deg + jv * g->dlat_deg,
+                                   off[k][1] * g->dlon_deg, &s, &a1, &a2, NULL))
                     continue;
                 lb[(size_t)j * noff + k] = w * s / o->max_sog_mps;
             }
@@ -316,8 +320,13 @@ int zm_search_run(const zm_grid *g, int start, int goal, double t0_s, const zm_s
         for (int k = 0; k < nc; k++) {
             cand *cd = &cands[k];
             out->edges_evaluated += cd->nev;
-            if ((rc = cd->rc))
+            if ((rc = cd->rc)) {
+                if (err) {
+                    *err = cd->err;
+                    err->code = rc;
+                }
                 goto done;
+            }
             int v = cd->v;
             for (int s = 0; s < cd->nev; s++) {
                 const zm_edge *e = &cd->e[s];
@@ -347,7 +356,8 @@ int zm_search_run(const zm_grid *g, int start, int goal, double t0_s, const zm_s
         }
     }
     if (!L[goal].done || !isfinite(L[goal].cost)) {
-        rc = zm_error_set(err, ZM_ENOTATTAINABLE, "no path reaches the goal: every path is blocked");
+        rc =
+            zm_error_set(err, ZM_ENOTATTAINABLE, "no path reaches the goal: every path is blocked");
         goto done;
     }
     {
