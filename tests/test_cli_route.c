@@ -94,3 +94,23 @@ Test(cli_route, via_rhumb_pareto_and_bad_values, .init = setup, .fini = teardown
         free(r);
     }
 }
+
+/* A voyage that the forecast's end stops (16 h left, 17.5 h needed at the
+ * service rating in calm water, though the bound of the speed over ground
+ * would arrive in time: the search runs and every route is blocked) says so,
+ * and names the end; it said "mostly by outside the forecast" before (and
+ * "mostly by land or coast" where the grid meets a coast). */
+Test(cli_route, forecast_end_is_named, .init = setup, .fini = teardown, .timeout = 120)
+{
+    char a[1024];
+    snprintf(a, sizeof a,
+             "route --ship ships/bulker-185.ship --forecast %s/calm.nc --from 42,-28 --to 42,-22 "
+             "--depart 2026-01-13T08:00Z --resolution 0.5 --no-land --quiet",
+             dir);
+    run *r = zm(a);
+    cr_assert_eq(r->code, 6, "%s", r->err);
+    cr_assert(strstr(r->err, "every route is blocked by the end of the forecast at "
+                             "2026-01-14T00:00Z: the ship does not arrive before it"),
+              "%s", r->err);
+    free(r);
+}

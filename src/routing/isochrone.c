@@ -59,15 +59,16 @@ typedef struct iso_ctx {
     int nsettings;
     zm_block_stats bs; /* what blocked legs, for the message when no front point is left */
     long legs, fallbacks;
-    zm_block last_block; /* verdict of the last leg that was blocked at every setting */
+    zm_block last_block;   /* verdict of the last leg that was blocked at every setting */
+    double forecast_end_s; /* the end of the forecast's time range */
 } iso_ctx;
 
-static int blocked_message(const zm_block_stats *b, int step, zm_error *err)
+static int blocked_message(const zm_block_stats *b, int step, double forecast_end_s, zm_error *err)
 {
     char detail[48], none[64];
     snprintf(detail, sizeof detail, " (isochrones, after %d steps)", step);
     snprintf(none, sizeof none, "isochrones: no front point is left after %d steps", step);
-    return zm_block_stats_message(b, detail, none, err);
+    return zm_block_stats_message(b, detail, none, forecast_end_s, err);
 }
 
 /* Reasons that a lower setting may cure; land, depth, the forecast's
@@ -112,7 +113,7 @@ static int leg_first_feasible(iso_ctx *c, const iso_node *p, double lat2, double
         if (!setting_dependent(r->block))
             break;
     }
-    zm_block_stats_note(&c->bs, r);
+    zm_block_stats_note(&c->bs, r, c->forecast_end_s);
     c->last_block = r->block;
     return ZM_OK;
 }
@@ -328,6 +329,7 @@ static int iso_segment(const zm_route_request *q, const zm_isochrone_opts *opts,
     c.q = q;
     c.ev = q->ev;
     c.nsettings = zm_leg_evaluator_nsettings(q->ev);
+    c.forecast_end_s = zm_block_forecast_end(q->ev);
     iso_node *nodes = NULL;
     int nn = 0, cap = 0;
     iso_cand *cand = calloc((size_t)nsec, sizeof *cand);
@@ -371,7 +373,7 @@ static int iso_segment(const zm_route_request *q, const zm_isochrone_opts *opts,
         if (best_node >= 0 && front_min_t >= best_t)
             break;
         if (f1 == f0) {
-            rc = best_node >= 0 ? ZM_OK : blocked_message(&c.bs, step, err);
+            rc = best_node >= 0 ? ZM_OK : blocked_message(&c.bs, step, c.forecast_end_s, err);
             break;
         }
         if (step >= o.max_steps) {

@@ -38,8 +38,9 @@ typedef struct edge_ctx {
     const zm_leg_evaluator *ev;
     const zm_grid *grid;
     int first_feasible, nsettings;
-    double lambda;      /* the search's weight (< 0: minimum time) */
-    double max_sog_mps; /* the search's speed bound (0: none) */
+    double lambda;         /* the search's weight (< 0: minimum time) */
+    double max_sog_mps;    /* the search's speed bound (0: none) */
+    double forecast_end_s; /* the end of the forecast's time range */
     wait_policy wait;
     edge_tls tls[ZM_SEARCH_MAX_THREADS];
 } edge_ctx;
@@ -219,7 +220,7 @@ static int grid_edge(void *ctx, int thread, int from, int to, double t_dep, int 
     tl->higher_weather_blocked &= r->block != ZM_BLOCK_NONE && zm_block_is_weather(r->block);
     out->blocked = r->block != ZM_BLOCK_NONE;
     if (out->blocked)
-        zm_block_stats_note(&tl->bs, r);
+        zm_block_stats_note(&tl->bs, r, c->forecast_end_s);
     out->t_arrive_s = r->leg.t_end_s;
     out->fuel_kg = r->leg.fuel_kg;
     if (!out->blocked && r->leg.t_end_s > r->leg.t_start_s)
@@ -467,6 +468,7 @@ static int grid_segment(const zm_route_request *q, double lambda, const zm_voyag
     memset(&ec, 0, sizeof ec);
     ec.ev = q->ev;
     ec.grid = &g;
+    ec.forecast_end_s = zm_block_forecast_end(q->ev);
     zm_search_opts o;
     memset(&o, 0, sizeof o);
     o.neighbourhood = q->neighbourhood ? q->neighbourhood : 16;
@@ -532,8 +534,9 @@ static int grid_segment(const zm_route_request *q, double lambda, const zm_voyag
     }
     free(mask);
     if (rc == ZM_ENOTATTAINABLE)
-        return zm_block_stats_message(
-            &bs, "", "no route reaches the destination within the search grid", err);
+        return zm_block_stats_message(&bs, "",
+                                      "no route reaches the destination within the search grid",
+                                      ec.forecast_end_s, err);
     if (rc)
         return rc;
     for (int k = 0; k + 1 < sr.nnodes && !rc; k++)
