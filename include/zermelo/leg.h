@@ -67,10 +67,10 @@ typedef struct zm_leg_config {
     int block_unsettled; /* 1: a piece whose course the response model cannot
                             settle is blocked (ZM_BLOCK_UNSETTLED) instead of
                             asked of the full solver (milliseconds each), which
-                            on the demo voyage finds no steady state, or one
-                            beyond the rudder, for 94 % of them (leg.c): what
-                            the route planner uses. 0: the full solver decides
-                            (the audit, which must sail the legs it is given) */
+                            finds no usable steady state for most of them
+                            (docs/benchmarks-routing.md): what the route
+                            planner uses. 0: the full solver decides (the
+                            audit, which must sail the legs it is given) */
     /* Builds the settings' response models (NULL: zm_response_build_set);
      * the command line passes one that reads and writes its file cache
      * (zermelo/response_cache.h), which the library layers below it do not
@@ -97,7 +97,7 @@ void zm_leg_evaluator_destroy(zm_leg_evaluator *ev);
 /* Accessors: the number of settings, the ship, and an upper bound of the
  * speed over ground any leg can reach (1.15 x the fastest setting's calm
  * speed plus the strongest current of the forecast, at most
- * ZM_CURRENT_MAX_MPS; see leg.c for the evidence behind 1.15). */
+ * ZM_CURRENT_MAX_MPS; docs/benchmarks-routing.md for the evidence behind 1.15). */
 int zm_leg_evaluator_nsettings(const zm_leg_evaluator *ev);
 const zm_leg_config *zm_leg_evaluator_config(const zm_leg_evaluator *ev); /* as created */
 const zm_ship *zm_leg_evaluator_ship(const zm_leg_evaluator *ev);

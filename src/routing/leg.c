@@ -165,13 +165,12 @@ double zm_leg_evaluator_max_sog(const zm_leg_evaluator *ev)
     double v = 0;
     for (int s = 0; s < ev->cfg.nsettings; s++)
         v = fmax(v, zm_response_calm_speed(ev->model[s]));
-    /* Through the water: the response tables stop at 1.12 x the calm speed;
-     * the full solver gives at most 1.075 x in a 35 m/s following gale with
-     * 8 m following seas (bulker-185, kvlcc2, kcs, holtrop-mennen-1982,
-     * `zermelo speed`), so 1.15 x bounds it. Over the ground, plus the
-     * strongest current anywhere in the forecast (the model accepts at
-     * most ZM_CURRENT_MAX_MPS). The router checks every edge against this
-     * bound and searches again without it if one ever exceeds it. */
+    /* Through the water: the response tables stop at 1.12 x the calm speed
+     * and the full solver stays below 1.15 x in a following gale (measured:
+     * docs/benchmarks-routing.md). Over the ground, plus the strongest
+     * current anywhere in the forecast (the model accepts at most
+     * ZM_CURRENT_MAX_MPS). The router checks every edge against this bound
+     * and searches again without it if one ever exceeds it. */
     return 1.15 * v + fmin(ev->max_current_mps, ZM_CURRENT_MAX_MPS);
 }
 
@@ -224,8 +223,8 @@ static int sail_piece(const zm_leg_evaluator *ev, int setting, const zm_sea_stat
     /* Beyond the lateral table the course needs more than the rudder's
      * maximum angle or a drift beyond the hull regressions' range (the
      * table spans 1.25 x both at every speed row, response.c): not a course
-     * to plan. On a sample of 201 such pieces of the demo voyage the full
-     * solver held none of them within both limits. */
+     * to plan (the full solver holds such pieces within both limits
+     * hardly ever: docs/benchmarks-routing.md). */
     if (p->outside & ZM_OUTSIDE_LATERAL) {
         *why = ZM_BLOCK_STEERING;
         return ZM_OK;
@@ -248,16 +247,14 @@ static int sail_piece(const zm_leg_evaluator *ev, int setting, const zm_sea_stat
         return ZM_OK;
     }
     /* The course did not settle and the model cannot settle the balance at
-     * the track's own heading either: in the demo voyage's storm (Hs 5-10 m
-     * on the beam or quarter) the full solver then holds the course within
-     * its rudder and 15 deg of drift for 2 of 40 such pieces of the 0.25 deg
-     * search (no steady state, or beyond those limits, for the others) after
-     * 5 to 25 ms each; asking it tripled that search (2 944 full-solver
-     * pieces against 516) without changing the route at 0.25 or 1 deg. Such a piece is
-     * blocked: as steering where the model's balance needs more rudder or
-     * drift than the tables hold, else as outside the model. The full
-     * solver still takes the pieces the model answers at the track heading
-     * but not along the track, and the other reasons (period, speed range). */
+     * the track's own heading either. Such a piece is blocked: as steering
+     * where the model's balance needs more rudder or drift than the tables
+     * hold, else as unsettled. The full solver, milliseconds each, would
+     * hold few of them within its rudder and drift limits, at several
+     * times the search's cost, without changing the route
+     * (docs/benchmarks-routing.md). The full solver still takes the pieces
+     * the model answers at the track heading but not along the track, and
+     * the other reasons (period, speed range). */
     if ((p->outside & ZM_OUTSIDE_NOCONV) &&
         !(p->outside & (ZM_OUTSIDE_PERIOD | ZM_OUTSIDE_SPEED))) {
         zm_response_point h;
@@ -269,16 +266,11 @@ static int sail_piece(const zm_leg_evaluator *ev, int setting, const zm_sea_stat
         }
         /* The model answers at the track's heading but settles no heading
          * that makes good the track: the crab angle such weather asks for
-         * takes the balance off the tables. On the 0.1 deg minimum-time
-         * search of the demo voyage (Hs 5-9 m on the beam or quarter, 7-10
-         * kn) the full solver, asked for 250 such pieces at 7.4 ms each
-         * (1.85 s of a 4.9 s search on one thread), found no steady state for
-         * 223 (its rudder beyond the 35 deg maximum), did not converge for 12,
-         * gave a rudder limit for 1 and held 14, at 32-34.6 deg of rudder and
-         * 10-12.6 deg of drift. Blocking them all leaves the routes unchanged, minimum
-         * time at 1, 0.25 and 0.1 deg and minimum fuel at 1 and 0.25 deg
-         * (same duration, fuel and legs), and the searches 1.5-2.7 x faster:
-         * the route planner's choice (block_unsettled). */
+         * takes the balance off the tables. The full solver finds no usable
+         * steady state for most such pieces, and blocking them all leaves
+         * the routes unchanged and the searches faster
+         * (docs/benchmarks-routing.md): the route planner's choice
+         * (block_unsettled); the audit asks the solver. */
         if (ev->cfg.block_unsettled) {
             *why = ZM_BLOCK_UNSETTLED;
             return ZM_OK;
