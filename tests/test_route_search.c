@@ -4,6 +4,7 @@
  * SPDX-License-Identifier: MIT */
 #include <criterion/criterion.h>
 #include <math.h>
+#include <stdio.h>
 #include <stdlib.h>
 #include <string.h>
 
@@ -203,4 +204,53 @@ Test(route_search, bad_arguments)
     cr_assert_eq(zm_search_run(&g, 0, 9, 0, &o, toy_edge, &t, &r, &err), ZM_EINVAL);
     o.nsettings = 0;
     cr_assert_eq(zm_search_run(&g, 0, 8, 0, &o, toy_edge, &t, &r, &err), ZM_EINVAL);
+}
+
+/* An edge that fails stops the search, and the caller reads the edge's own
+ * message (zm_edge.err), the same with any thread count: of the edges
+ * failing in one expansion, the first in relaxation order. An edge that
+ * writes no message is named by its nodes. */
+static int failing_edge(void *ctx, int thread, int from, int to, double t_dep, int setting,
+                        zm_edge *e)
+{
+    const int *with_message = ctx;
+    (void)thread;
+    (void)setting;
+    if (to >= 12 && to <= 14) { /* several neighbours of node 7 (grid 5 wide) fail */
+        if (*with_message)
+            return zm_error_set(e->err, ZM_ERANGE, "edge %d -> %d: made to fail", from, to);
+        return ZM_ERANGE;
+    }
+    e->blocked = 0;
+    e->t_arrive_s = t_dep + 100;
+    e->fuel_kg = 1;
+    return ZM_OK;
+}
+
+Test(route_search, failing_edge_message_is_handed_on)
+{
+    zm_grid g = {0, 0, 1, 1, 5, 5};
+    char first[ZM_ERROR_MSG_LEN] = "";
+    for (int with_message = 0; with_message <= 1; with_message++)
+        for (int th = 1; th <= 3; th += 2) {
+            zm_search_opts o;
+            memset(&o, 0, sizeof o);
+            o.neighbourhood = 8;
+            o.nsettings = 1;
+            o.lambda_kg_per_s = -1;
+            o.threads = th;
+            zm_search_result r;
+            zm_error err = {0};
+            int rc = zm_search_run(&g, 0, 24, 0, &o, failing_edge, &with_message, &r, &err);
+            cr_assert_eq(rc, ZM_ERANGE);
+            cr_assert_eq(err.code, ZM_ERANGE);
+            if (with_message)
+                cr_assert(strstr(err.msg, ": made to fail"), "%s", err.msg);
+            else
+                cr_assert(strstr(err.msg, " failed: value out of range"), "%s", err.msg);
+            if (th == 1)
+                snprintf(first, sizeof first, "%s", err.msg);
+            else
+                cr_assert_str_eq(err.msg, first);
+        }
 }

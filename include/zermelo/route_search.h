@@ -45,7 +45,7 @@ typedef struct zm_edge {
                           lower bound of the edge's cost reaches it and report blocked.
                           INFINITY: no such bound. Set only for a lower setting of an edge
                           whose higher setting was feasible, so that giving up cannot hide
-                          a wait (route.c waits only where every setting is blocked). */
+                          a wait (route_graph.c waits only where every setting is blocked). */
     double budget;     /* in: the cost at or beyond which the edge cannot improve the label
                           of its end node (INFINITY when that has none), for every setting:
                           the evaluator may skip a wait that cannot help */

@@ -201,7 +201,7 @@ static int build_voyage(iso_ctx *c, const iso_node *nodes, int last, int last_se
         const iso_node *a = &nodes[chain[k]];
         if (k + 1 < len && nodes[chain[k + 1]].wait) {
             /* waiting at a until the next node's time: the gap before the
-             * next leg that sails (route.c's convention) */
+             * next leg that sails (route_graph.c's convention) */
             wait += nodes[chain[k + 1]].t_s - t;
             wait_why = nodes[chain[k + 1]].why;
             t = nodes[chain[k + 1]].t_s;
@@ -263,6 +263,241 @@ static int build_voyage(iso_ctx *c, const iso_node *nodes, int last, int last_se
     return ZM_OK;
 }
 
+/* The parameters of q's isochrones: opts with the defaults of isochrone.h
+ * filled in (for a segment of length dist_m, a reference speed v_ref),
+ * copied to *used when non-NULL, then checked. */
+static int iso_options(const zm_route_request *q, const zm_isochrone_opts *opts, double dist_m,
+                       double v_ref, zm_isochrone_opts *o, zm_isochrone_opts *used, zm_error *err)
+{
+    memset(o, 0, sizeof *o);
+    if (opts)
+        *o = *opts;
+    double res_m = q->resolution_deg * 60 * NM_M;
+    if (!(o->time_step_s > 0))
+        o->time_step_s = 2 * res_m / v_ref;
+    if (!(o->sector_rad > 0))
+        o->sector_rad = fmin(fmax(res_m / dist_m, 0.05 * DEG), 5 * DEG);
+    if (!(o->cone_half_rad > 0))
+        o->cone_half_rad = 60 * DEG;
+    if (!(o->heading_spread_rad > 0))
+        o->heading_spread_rad = 30 * DEG;
+    if (!(o->heading_step_rad > 0))
+        o->heading_step_rad = 2 * DEG;
+    if (o->max_steps <= 0)
+        o->max_steps = (int)fmin(3 * dist_m / (v_ref * o->time_step_s) + 20, 100000);
+    if (used)
+        *used = *o;
+    if (!(o->time_step_s >= 60) || !(o->sector_rad < M_PI) || !(o->cone_half_rad <= M_PI) ||
+        !(o->heading_spread_rad <= M_PI) || !(o->heading_step_rad >= 0.01 * DEG))
+        return zm_error_set(err, ZM_EINVAL,
+                            "isochrones: time step must be >= 60 s, sector < 180 deg, cone and "
+                            "heading spread <= 180 deg, heading step >= 0.01 deg");
+    return ZM_OK;
+}
+
+/* The state of one segment's isochrones. */
+typedef struct iso_run {
+    const zm_route_request *q;
+    zm_isochrone_opts o;
+    iso_ctx c;
+    double v_ref, az0; /* reference speed; azimuth from the departure to the destination */
+    int nsec, nhead;   /* sectors of the cone; headings each side of a front point's course */
+    iso_node *nodes;   /* every front's points */
+    int nn, cap;
+    int f0, f1; /* the current front: nodes[f0 .. f1-1] */
+    iso_cand *cand;
+    double best_t; /* the best arrival so far, from best_node at best_setting */
+    int best_node, best_setting, step;
+    zm_route_stats *stats;
+} iso_run;
+
+/* Legs straight to the destination from the front points within reach
+ * (1.5 steps at their speed, or at the reference speed); the best arrival
+ * kept. *front_min_t: the front's earliest time. */
+static int try_arrivals(iso_run *R, double *front_min_t, zm_error *err)
+{
+    const zm_route_request *q = R->q;
+    *front_min_t = INFINITY;
+    for (int k = R->f0; k < R->f1; k++) {
+        const iso_node *p = &R->nodes[k];
+        *front_min_t = fmin(*front_min_t, p->t_s);
+        double d;
+        int rc = zm_geo_inverse(p->lat, p->lon, q->lat_to_deg, q->lon_to_deg, &d, NULL, NULL, err);
+        if (rc)
+            return rc;
+        if (d > 1.5 * fmax(p->sog_mps, R->v_ref) * R->o.time_step_s)
+            continue;
+        zm_leg_result r;
+        int s, ok;
+        if ((rc = leg_first_feasible(&R->c, p, q->lat_to_deg, q->lon_to_deg, &r, &s, &ok, err)))
+            return rc;
+        if (ok && r.leg.t_end_s < R->best_t) {
+            R->best_t = r.leg.t_end_s;
+            R->best_node = k;
+            R->best_setting = s;
+        }
+    }
+    return ZM_OK;
+}
+
+/* Offers the point x (reached at t_next, or waited there) to its sector of
+ * bearing from the departure: kept if it lies farther from the departure
+ * than the sector's point, extrapolated to t_next. Outside the cone it is
+ * dropped. */
+static int place_candidate(iso_run *R, const iso_node *x, double t_next, zm_error *err)
+{
+    const zm_route_request *q = R->q;
+    const zm_isochrone_opts *o = &R->o;
+    double r0, a0;
+    int rc = zm_geo_inverse(q->lat_from_deg, q->lon_from_deg, x->lat, x->lon, &r0, &a0, NULL, err);
+    if (rc)
+        return rc;
+    double rel = remainder(a0 - R->az0, 2 * M_PI);
+    if (fabs(rel) > o->cone_half_rad)
+        return ZM_OK;
+    int sec = (int)floor((rel + o->cone_half_rad) / o->sector_rad);
+    if (sec < 0)
+        sec = 0;
+    if (sec >= R->nsec)
+        sec = R->nsec - 1;
+    /* first-order correction of the time left to the nominal isochrone
+     * (none for a point that waited); ties: TIE_M */
+    double score = r0 + (x->wait ? 0 : x->sog_mps * (t_next - x->t_s));
+    iso_cand *cs = &R->cand[sec];
+    double rd = NAN;
+    int better = !cs->used || score > cs->score_m + TIE_M;
+    if (!better && cs->used && score >= cs->score_m - TIE_M) {
+        if ((rc = to_dest(q, x->lat, x->lon, &rd, err)) ||
+            (rc = to_dest(q, cs->n.lat, cs->n.lon, &cs->to_dest_m, err)))
+            return rc;
+        better = rd < cs->to_dest_m;
+    }
+    if (better) {
+        cs->n = *x;
+        cs->score_m = score;
+        cs->to_dest_m = rd;
+        cs->used = 1;
+    }
+    return ZM_OK;
+}
+
+/* Front point k fans out headings towards the next isochrone (t_next):
+ * from the departure over the whole cone; from a front point about its own
+ * course (a route bent by weather or a coast may keep turning), with the
+ * azimuth to the destination added when it lies outside the fan. Where no
+ * heading gets through and weather blocked one at least, the point may
+ * wait there for the step instead. */
+static int fan_out(iso_run *R, int k, double t_next, zm_error *err)
+{
+    const zm_route_request *q = R->q;
+    const zm_isochrone_opts *o = &R->o;
+    iso_node p = R->nodes[k];
+    R->stats->expansions++;
+    double dd, azd;
+    int rc = zm_geo_inverse(p.lat, p.lon, q->lat_to_deg, q->lon_to_deg, &dd, &azd, NULL, err);
+    if (rc)
+        return rc;
+    double t_target = fmax(t_next, p.t_s + 0.25 * o->time_step_s);
+    int depart = p.at_departure;
+    int nj = depart ? (int)floor(o->cone_half_rad / o->heading_step_rad) : R->nhead;
+    double centre = depart ? R->az0 : p.course_rad;
+    int home = fabs(remainder(azd - centre, 2 * M_PI)) >
+               nj * o->heading_step_rad + 0.5 * o->heading_step_rad;
+    int any_ok = 0, weather = 0; /* a heading got through; one was blocked by weather */
+    zm_block why = ZM_BLOCK_NONE;
+    for (int j = -nj; j <= nj + home + 1; j++) {
+        iso_node x;
+        int ok;
+        if (j > nj + home) {
+            /* No heading got through, and weather (which may pass) blocked
+             * one at least: the ship may wait here for the step, hove-to
+             * (as the grid search waits at a node), up to max_wait_s in
+             * one place; the point keeps its sector unless a point that
+             * sailed beats it. */
+            if (any_ok || !weather || !(q->max_wait_s > 0) ||
+                p.waited_s + (t_next - p.t_s) > q->max_wait_s + 1.0 || t_next <= p.t_s)
+                break;
+            x = p;
+            x.t_s = t_next;
+            x.wait = 1;
+            x.waited_s = p.waited_s + (t_next - p.t_s);
+            x.why = why;
+        } else {
+            double h = j > nj ? azd : centre + j * o->heading_step_rad;
+            if ((rc = sail_heading(&R->c, &p, h, t_target, p.sog_mps, &x, &ok, err)))
+                return rc;
+            if (!ok) {
+                if (zm_block_is_weather(R->c.last_block) && !weather)
+                    why = R->c.last_block; /* the first weather reason, for the leg */
+                weather |= zm_block_is_weather(R->c.last_block);
+                continue;
+            }
+            any_ok = 1;
+            x.wait = 0;
+            x.at_departure = 0;
+            x.waited_s = 0;
+            x.why = ZM_BLOCK_NONE;
+        }
+        x.parent = k;
+        if ((rc = place_candidate(R, &x, t_next, err)))
+            return rc;
+    }
+    return ZM_OK;
+}
+
+/* The next isochrone: every front point fans out (fan_out); in each sector
+ * of bearing from the departure the point farthest from the departure is
+ * kept, and the kept points are the new front. */
+static int next_front(iso_run *R, zm_error *err)
+{
+    R->step++;
+    double t_next = R->q->t_depart_s + R->step * R->o.time_step_s;
+    for (int s = 0; s < R->nsec; s++)
+        R->cand[s].used = 0;
+    int rc = ZM_OK;
+    for (int k = R->f0; k < R->f1 && !rc; k++)
+        rc = fan_out(R, k, t_next, err);
+    if (rc)
+        return rc;
+    int nf0 = R->nn;
+    for (int s = 0; s < R->nsec && !rc; s++)
+        if (R->cand[s].used)
+            rc = push_node(&R->nodes, &R->nn, &R->cap, &R->cand[s].n, err);
+    if (rc)
+        return rc;
+    R->f0 = nf0;
+    R->f1 = R->nn;
+    return ZM_OK;
+}
+
+/* The fronts from the departure until no later isochrone can arrive
+ * before the best arrival found, or none is left, or max_steps. */
+static int run_fronts(iso_run *R, zm_error *err)
+{
+    for (;;) {
+        double front_min_t;
+        int rc = try_arrivals(R, &front_min_t, err);
+        if (rc)
+            return rc;
+        /* No later isochrone can arrive before the best arrival found. */
+        if (R->best_node >= 0 && front_min_t >= R->best_t)
+            return ZM_OK;
+        if (R->f1 == R->f0)
+            return R->best_node >= 0 ? ZM_OK
+                                     : blocked_message(&R->c.bs, R->step, R->c.forecast_end_s, err);
+        if (R->step >= R->o.max_steps) {
+            if (R->best_node < 0)
+                return zm_error_set(err, ZM_ENOTATTAINABLE,
+                                    "isochrones: the destination was not reached in %d steps of "
+                                    "%.2f h (%d front points left)",
+                                    R->step, R->o.time_step_s / 3600, R->f1 - R->f0);
+            return ZM_OK;
+        }
+        if ((rc = next_front(R, err)))
+            return rc;
+    }
+}
+
 /* One segment: from q's departure to its destination (its via points
  * are the caller's). */
 static int iso_segment(const zm_route_request *q, const zm_isochrone_opts *opts,
@@ -281,225 +516,97 @@ static int iso_segment(const zm_route_request *q, const zm_isochrone_opts *opts,
         return zm_error_set(err, ZM_ERANGE, "positions must lie within 85 S-85 N");
     if (!isfinite(q->t_depart_s))
         return zm_error_set(err, ZM_EINVAL, "isochrones: departure time must be finite");
-    double S, az0, azf;
+    iso_run R;
+    memset(&R, 0, sizeof R);
+    R.q = q;
+    R.stats = stats;
+    double S, azf;
     int rc = zm_geo_inverse(q->lat_from_deg, q->lon_from_deg, q->lat_to_deg, q->lon_to_deg, &S,
-                            &az0, &azf, err);
+                            &R.az0, &azf, err);
     if (rc)
         return rc;
     if (!(S > 1.0))
         return zm_error_set(err, ZM_EINVAL,
                             "isochrones: departure and destination are the same point");
-
-    /* Parameters and their defaults (isochrone.h). */
-    zm_isochrone_opts o;
-    memset(&o, 0, sizeof o);
-    if (opts)
-        o = *opts;
     const zm_ship *ship = zm_leg_evaluator_ship(q->ev);
-    double v_ref = ship->service_speed_mps > 0
-                       ? ship->service_speed_mps
-                       : (zm_leg_evaluator_max_sog(q->ev) - ZM_CURRENT_MAX_MPS - 1.0) / 1.3;
-    double res_m = q->resolution_deg * 60 * NM_M;
-    if (!(o.time_step_s > 0))
-        o.time_step_s = 2 * res_m / v_ref;
-    if (!(o.sector_rad > 0))
-        o.sector_rad = fmin(fmax(res_m / S, 0.05 * DEG), 5 * DEG);
-    if (!(o.cone_half_rad > 0))
-        o.cone_half_rad = 60 * DEG;
-    if (!(o.heading_spread_rad > 0))
-        o.heading_spread_rad = 30 * DEG;
-    if (!(o.heading_step_rad > 0))
-        o.heading_step_rad = 2 * DEG;
-    if (o.max_steps <= 0)
-        o.max_steps = (int)fmin(3 * S / (v_ref * o.time_step_s) + 20, 100000);
-    if (used)
-        *used = o;
-    if (!(o.time_step_s >= 60) || !(o.sector_rad < M_PI) || !(o.cone_half_rad <= M_PI) ||
-        !(o.heading_spread_rad <= M_PI) || !(o.heading_step_rad >= 0.01 * DEG))
-        return zm_error_set(err, ZM_EINVAL,
-                            "isochrones: time step must be >= 60 s, sector < 180 deg, cone and "
-                            "heading spread <= 180 deg, heading step >= 0.01 deg");
-    int nsec = (int)ceil(2 * o.cone_half_rad / o.sector_rad);
-    int nhead = (int)floor(o.heading_spread_rad / o.heading_step_rad);
-    stats->nlon = nsec;
+    R.v_ref = ship->service_speed_mps > 0
+                  ? ship->service_speed_mps
+                  : (zm_leg_evaluator_max_sog(q->ev) - ZM_CURRENT_MAX_MPS - 1.0) / 1.3;
+    if ((rc = iso_options(q, opts, S, R.v_ref, &R.o, used, err)))
+        return rc;
+    R.nsec = (int)ceil(2 * R.o.cone_half_rad / R.o.sector_rad);
+    R.nhead = (int)floor(R.o.heading_spread_rad / R.o.heading_step_rad);
+    stats->nlon = R.nsec;
     stats->searches = 1;
-
-    iso_ctx c;
-    memset(&c, 0, sizeof c);
-    c.q = q;
-    c.ev = q->ev;
-    c.nsettings = zm_leg_evaluator_nsettings(q->ev);
-    c.forecast_end_s = zm_block_forecast_end(q->ev);
-    iso_node *nodes = NULL;
-    int nn = 0, cap = 0;
-    iso_cand *cand = calloc((size_t)nsec, sizeof *cand);
-    if (!cand)
+    R.c.q = q;
+    R.c.ev = q->ev;
+    R.c.nsettings = zm_leg_evaluator_nsettings(q->ev);
+    R.c.forecast_end_s = zm_block_forecast_end(q->ev);
+    R.cand = calloc((size_t)R.nsec, sizeof *R.cand);
+    if (!R.cand)
         return zm_error_set(err, ZM_ENOMEM, "isochrones: out of memory");
-    iso_node dep = {q->lat_from_deg, q->lon_from_deg, q->t_depart_s, v_ref, az0, -1, 0, 0, 1, 0,
+    iso_node dep = {q->lat_from_deg, q->lon_from_deg, q->t_depart_s, R.v_ref, R.az0, -1, 0, 0, 1, 0,
                     ZM_BLOCK_NONE};
-    if ((rc = push_node(&nodes, &nn, &cap, &dep, err))) {
-        free(cand);
+    if ((rc = push_node(&R.nodes, &R.nn, &R.cap, &dep, err))) {
+        free(R.cand);
         return rc;
     }
-    int f0 = 0, f1 = 1; /* the current front: nodes[f0 .. f1-1] */
-    double best_t = INFINITY;
-    int best_node = -1, best_setting = 0, step = 0;
-    for (;;) {
-        /* Legs straight to the destination from the front points within
-         * reach (1.5 steps at their speed, or at the reference speed). */
-        double front_min_t = INFINITY;
-        for (int k = f0; k < f1 && !rc; k++) {
-            const iso_node *p = &nodes[k];
-            front_min_t = fmin(front_min_t, p->t_s);
-            double d;
-            if ((rc = zm_geo_inverse(p->lat, p->lon, q->lat_to_deg, q->lon_to_deg, &d, NULL, NULL,
-                                     err)))
-                break;
-            if (d > 1.5 * fmax(p->sog_mps, v_ref) * o.time_step_s)
-                continue;
-            zm_leg_result r;
-            int s, ok;
-            if ((rc = leg_first_feasible(&c, p, q->lat_to_deg, q->lon_to_deg, &r, &s, &ok, err)))
-                break;
-            if (ok && r.leg.t_end_s < best_t) {
-                best_t = r.leg.t_end_s;
-                best_node = k;
-                best_setting = s;
-            }
-        }
-        if (rc)
-            break;
-        /* No later isochrone can arrive before the best arrival found. */
-        if (best_node >= 0 && front_min_t >= best_t)
-            break;
-        if (f1 == f0) {
-            rc = best_node >= 0 ? ZM_OK : blocked_message(&c.bs, step, c.forecast_end_s, err);
-            break;
-        }
-        if (step >= o.max_steps) {
-            if (best_node < 0)
-                rc = zm_error_set(err, ZM_ENOTATTAINABLE,
-                                  "isochrones: the destination was not reached in %d steps of "
-                                  "%.2f h (%d front points left)",
-                                  step, o.time_step_s / 3600, f1 - f0);
-            break;
-        }
-        /* The next isochrone: every front point fans out headings about its
-         * azimuth to the destination; in each sector of bearing from the
-         * departure the point farthest from the departure is kept. */
-        step++;
-        double t_next = q->t_depart_s + step * o.time_step_s;
-        for (int s = 0; s < nsec; s++)
-            cand[s].used = 0;
-        for (int k = f0; k < f1 && !rc; k++) {
-            iso_node p = nodes[k];
-            stats->expansions++;
-            double dd, azd;
-            if ((rc = zm_geo_inverse(p.lat, p.lon, q->lat_to_deg, q->lon_to_deg, &dd, &azd, NULL,
-                                     err)))
-                break;
-            double t_target = fmax(t_next, p.t_s + 0.25 * o.time_step_s);
-            /* The fan: from the departure over the whole cone; from a
-             * front point about its own course (a route bent by weather or
-             * a coast may keep turning), with the azimuth to the
-             * destination added when it lies outside the fan. */
-            int depart = p.at_departure;
-            int nj = depart ? (int)floor(o.cone_half_rad / o.heading_step_rad) : nhead;
-            double centre = depart ? az0 : p.course_rad;
-            int home = fabs(remainder(azd - centre, 2 * M_PI)) >
-                       nj * o.heading_step_rad + 0.5 * o.heading_step_rad;
-            int any_ok = 0, weather = 0; /* a heading got through; one was blocked by weather */
-            zm_block why = ZM_BLOCK_NONE;
-            for (int j = -nj; j <= nj + home + 1 && !rc; j++) {
-                iso_node x;
-                int ok;
-                if (j > nj + home) {
-                    /* No heading got through, and weather (which may pass)
-                     * blocked one at least: the ship may wait here for the
-                     * step, hove-to (as the grid search waits at a node),
-                     * up to max_wait_s in one place; the point keeps its
-                     * sector unless a point that sailed beats it. */
-                    if (any_ok || !weather || !(q->max_wait_s > 0) ||
-                        p.waited_s + (t_next - p.t_s) > q->max_wait_s + 1.0 || t_next <= p.t_s)
-                        break;
-                    x = p;
-                    x.t_s = t_next;
-                    x.wait = 1;
-                    x.waited_s = p.waited_s + (t_next - p.t_s);
-                    x.why = why;
-                } else {
-                    double h = j > nj ? azd : centre + j * o.heading_step_rad;
-                    if ((rc = sail_heading(&c, &p, h, t_target, p.sog_mps, &x, &ok, err)))
-                        break;
-                    if (!ok) {
-                        if (zm_block_is_weather(c.last_block) && !weather)
-                            why = c.last_block; /* the first weather reason, for the leg */
-                        weather |= zm_block_is_weather(c.last_block);
-                        continue;
-                    }
-                    any_ok = 1;
-                    x.wait = 0;
-                    x.at_departure = 0;
-                    x.waited_s = 0;
-                    x.why = ZM_BLOCK_NONE;
-                }
-                x.parent = k;
-                double r0, a0;
-                if ((rc = zm_geo_inverse(q->lat_from_deg, q->lon_from_deg, x.lat, x.lon, &r0, &a0,
-                                         NULL, err)))
-                    break;
-                double rel = remainder(a0 - az0, 2 * M_PI);
-                if (fabs(rel) > o.cone_half_rad)
-                    continue;
-                int sec = (int)floor((rel + o.cone_half_rad) / o.sector_rad);
-                if (sec < 0)
-                    sec = 0;
-                if (sec >= nsec)
-                    sec = nsec - 1;
-                /* first-order correction of the time left to the nominal
-                 * isochrone (none for a point that waited); ties: TIE_M */
-                double score = r0 + (x.wait ? 0 : x.sog_mps * (t_next - x.t_s));
-                iso_cand *cs = &cand[sec];
-                double rd = NAN;
-                int better = !cs->used || score > cs->score_m + TIE_M;
-                if (!better && cs->used && score >= cs->score_m - TIE_M) {
-                    if ((rc = to_dest(q, x.lat, x.lon, &rd, err)) ||
-                        (rc = to_dest(q, cs->n.lat, cs->n.lon, &cs->to_dest_m, err)))
-                        break;
-                    better = rd < cs->to_dest_m;
-                }
-                if (better) {
-                    cs->n = x;
-                    cs->score_m = score;
-                    cs->to_dest_m = rd;
-                    cs->used = 1;
-                }
-            }
-        }
-        if (rc)
-            break;
-        int nf0 = nn;
-        for (int s = 0; s < nsec && !rc; s++)
-            if (cand[s].used)
-                rc = push_node(&nodes, &nn, &cap, &cand[s].n, err);
-        if (rc)
-            break;
-        f0 = nf0;
-        f1 = nn;
-    }
-    free(cand);
-    stats->nlat = step;
-    stats->edges_evaluated = c.legs;
-    stats->solver_fallbacks = c.fallbacks;
-    if (!rc && best_node >= 0)
-        rc = build_voyage(&c, nodes, best_node, best_setting, v, err);
-    free(nodes);
+    R.f0 = 0;
+    R.f1 = 1;
+    R.best_t = INFINITY;
+    R.best_node = -1;
+    rc = run_fronts(&R, err);
+    free(R.cand);
+    stats->nlat = R.step;
+    stats->edges_evaluated = R.c.legs;
+    stats->solver_fallbacks = R.c.fallbacks;
+    if (!rc && R.best_node >= 0)
+        rc = build_voyage(&R.c, R.nodes, R.best_node, R.best_setting, v, err);
+    free(R.nodes);
     stats->wall_s = since(&t0);
     return rc;
 }
 
+/* The isochrones' segment planner (segments.h): one segment on its own
+ * isochrones, its legs, warnings and counts added to the voyage's. */
+typedef struct iso_plan {
+    const zm_isochrone_opts *opts;
+    zm_isochrone_opts *used; /* the first segment's parameters */
+    zm_route_stats *stats;
+} iso_plan;
+
+static int iso_plan_one(void *ctx, int k, const zm_route_request *sq, zm_voyage *v, zm_error *err)
+{
+    iso_plan *p = ctx;
+    zm_voyage s;
+    zm_route_stats ss;
+    int rc = iso_segment(sq, p->opts, k == 0 ? p->used : NULL, &s, &ss, err);
+    if (rc)
+        return rc;
+    zm_leg *legs = realloc(v->legs, (size_t)(v->nlegs + s.nlegs) * sizeof *legs);
+    if (!legs) {
+        zm_voyage_free(&s);
+        return zm_error_set(err, ZM_ENOMEM, "isochrones: out of memory");
+    }
+    v->legs = legs;
+    memcpy(v->legs + v->nlegs, s.legs, (size_t)s.nlegs * sizeof *legs);
+    v->nlegs += s.nlegs;
+    for (int w = 0; w < s.warnings.count; w++)
+        zm_warn(&v->warnings, "%s", s.warnings.text[w]);
+    zm_voyage_free(&s);
+    zm_route_stats *st = p->stats;
+    st->expansions += ss.expansions;
+    st->edges_evaluated += ss.edges_evaluated;
+    st->solver_fallbacks += ss.solver_fallbacks;
+    st->nlat += ss.nlat;
+    st->nlon = ss.nlon > st->nlon ? ss.nlon : st->nlon;
+    st->searches++;
+    return ZM_OK;
+}
+
 /* The waypoints in turn, each segment leaving when the previous arrives
- * (as the grid search's plan, route.c). */
+ * (the grid search's loop, segments.h); without via points the one
+ * segment's voyage and counts as they are. */
 int zm_route_isochrone(const zm_route_request *q, const zm_isochrone_opts *opts,
                        zm_isochrone_opts *used, zm_voyage *v, zm_route_stats *stats, zm_error *err)
 {
@@ -511,46 +618,9 @@ int zm_route_isochrone(const zm_route_request *q, const zm_isochrone_opts *opts,
     struct timespec t0;
     clock_gettime(CLOCK_MONOTONIC, &t0);
     memset(stats, 0, sizeof *stats);
-    memset(v, 0, sizeof *v);
-    snprintf(v->name, sizeof v->name, "minimum time (isochrones)");
-    int rc = ZM_OK;
-    double plat = q->lat_from_deg, plon = q->lon_from_deg;
-    for (int k = 0; k <= q->nvia && !rc; k++) {
-        zm_route_request sq = zm_segment_request(
-            q, k, plat, plon, v->nlegs ? v->legs[v->nlegs - 1].t_end_s : q->t_depart_s);
-        zm_voyage s;
-        zm_route_stats ss;
-        rc = iso_segment(&sq, opts, k == 0 ? used : NULL, &s, &ss, err);
-        if (rc) {
-            zm_segment_error(q, k, &sq, rc, err);
-            break;
-        }
-        zm_leg *legs = realloc(v->legs, (size_t)(v->nlegs + s.nlegs) * sizeof *legs);
-        if (!legs) {
-            zm_voyage_free(&s);
-            rc = zm_error_set(err, ZM_ENOMEM, "isochrones: out of memory");
-            break;
-        }
-        v->legs = legs;
-        memcpy(v->legs + v->nlegs, s.legs, (size_t)s.nlegs * sizeof *legs);
-        v->nlegs += s.nlegs;
-        for (int w = 0; w < s.warnings.count; w++)
-            zm_warn(&v->warnings, "%s", s.warnings.text[w]);
-        zm_voyage_free(&s);
-        stats->expansions += ss.expansions;
-        stats->edges_evaluated += ss.edges_evaluated;
-        stats->solver_fallbacks += ss.solver_fallbacks;
-        stats->nlat += ss.nlat;
-        stats->nlon = ss.nlon > stats->nlon ? ss.nlon : stats->nlon;
-        stats->searches++;
-        plat = sq.lat_to_deg;
-        plon = sq.lon_to_deg;
-    }
-    if (rc) {
-        zm_voyage_free(v);
-        return rc;
-    }
-    zm_voyage_totals(v, zm_leg_evaluator_ship(q->ev)->engine.co2_per_fuel);
-    stats->wall_s = since(&t0);
-    return ZM_OK;
+    iso_plan p = {opts, used, stats};
+    int rc = zm_route_segments(q, "minimum time (isochrones)", iso_plan_one, &p, v, err);
+    if (!rc)
+        stats->wall_s = since(&t0);
+    return rc;
 }

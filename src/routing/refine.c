@@ -471,6 +471,129 @@ out:
     return rc;
 }
 
+/* A route that waits out weather keeps its waits: refining it would need
+ * the waits as variables too (not done), so it is left as it is, with a
+ * warning and the stats of an unchanged route. Returns 1 when v waits. */
+static int keeps_waits(const zm_refine_opts *o, zm_voyage *v, zm_refine_stats *st)
+{
+    for (int k = 0; k < v->nlegs; k++)
+        if (v->legs[k].wait_s > 0) {
+            zm_warn(&v->warnings,
+                    "not refined: the route waits out weather (leg %d waits %.0f h), "
+                    "and refinement does not move waits",
+                    k + 1, v->legs[k].wait_s / 3600);
+            double d = v->t_arrive_s - v->t_depart_s;
+            st->fuel_before_kg = st->fuel_after_kg = v->fuel_kg;
+            st->duration_before_s = st->duration_after_s = d;
+            st->legs_before = st->legs_after = v->nlegs;
+            st->before = st->after =
+                o->objective == ZM_REFINE_TIME ? d : v->fuel_kg + o->lambda_kg_per_s * d;
+            return 1;
+        }
+    return 0;
+}
+
+/* The voyage as planned: contiguous legs, each at one setting (set[k]),
+ * their lengths (len) and the nodes (nla, nlo: nlegs + 1). */
+static int read_voyage(const zm_leg_evaluator *ev, const zm_voyage *v, int *set, double *len,
+                       double *nla, double *nlo, zm_error *err)
+{
+    int nl = v->nlegs, rc = ZM_OK;
+    for (int k = 0; k < nl && !rc; k++) {
+        const zm_leg *l = &v->legs[k];
+        if (k && (l->t_start_s != v->legs[k - 1].t_end_s ||
+                  l->lat_start_deg != v->legs[k - 1].lat_end_deg ||
+                  l->lon_start_deg != v->legs[k - 1].lon_end_deg))
+            return zm_error_set(err, ZM_EINVAL,
+                                "route refinement: leg %d does not start where and when leg %d "
+                                "ends",
+                                k + 1, k);
+        rc = leg_setting(ev, l, k ? set[k - 1] : 0, k, &set[k], err);
+        len[k] = l->distance_m;
+        nla[k] = l->lat_start_deg;
+        nlo[k] = l->lon_start_deg;
+    }
+    if (rc)
+        return rc;
+    nla[nl] = v->legs[nl - 1].lat_end_deg;
+    nlo[nl] = v->legs[nl - 1].lon_end_deg;
+    return ZM_OK;
+}
+
+/* Turning points: the ends, every change of setting, and the nodes that
+ * Douglas-Peucker keeps within tol_m in each run of one setting. The merged
+ * route must sail: a blocked merged leg is split back into its nodes, until
+ * the starting route is feasible (at worst the original). */
+static int merge_turning_points(problem *p, const zm_voyage *v, const int *set, const double *nla,
+                                const double *nlo, double tol_m, char *keep, zm_error *err)
+{
+    int nl = v->nlegs, rc;
+    keep[0] = keep[nl] = 1;
+    for (int k = 1; k < nl; k++)
+        keep[k] = set[k] != set[k - 1];
+    for (int a = 0, b = 1; b <= nl; b++)
+        if (keep[b]) {
+            simplify(nla, nlo, a, b, tol_m, keep);
+            a = b;
+        }
+    for (;;) {
+        if ((rc = set_turning_points(p, v, set, keep)) || (rc = build_pieces(p, NULL)))
+            return rc;
+        int blocked;
+        if ((rc = sail(p, &blocked)))
+            return rc;
+        if (blocked < 0)
+            return ZM_OK;
+        /* the merged leg holding the blocked piece: restore its nodes */
+        int j = p->pc[blocked].leg, leg_start = p->node[j], leg_end = p->node[j + 1];
+        if (leg_end - leg_start < 2)
+            return zm_error_set(err, ZM_EINVAL,
+                                "route refinement: leg %d of the voyage is blocked when sailed "
+                                "again",
+                                leg_start + 1);
+        for (int k = leg_start + 1; k < leg_end; k++)
+            keep[k] = 1;
+    }
+}
+
+/* The refined route's legs (the pieces sailed, p->res) replace v's, each
+ * below the top setting saying why, as the router says it. */
+static int adopt_pieces(const problem *p, const zm_leg_evaluator *ev, zm_voyage *v, zm_error *err)
+{
+    zm_leg *legs = malloc((size_t)p->npc * sizeof *legs);
+    if (!legs)
+        return zm_error_set(err, ZM_ENOMEM, "route refinement: out of memory");
+    memcpy(legs, p->res, (size_t)p->npc * sizeof *legs);
+    for (int k = 0; k < p->npc; k++) {
+        if (p->pc[k].setting == 0)
+            continue;
+        zm_leg_result top;
+        const zm_leg_request lq = {.lat1_deg = p->pc[k].lat1,
+                                   .lon1_deg = p->pc[k].lon1,
+                                   .lat2_deg = p->pc[k].lat2,
+                                   .lon2_deg = p->pc[k].lon2,
+                                   .t_depart_s = legs[k].t_start_s,
+                                   .setting = 0};
+        int rc = zm_leg_evaluate(ev, &lq, &top, err);
+        if (rc) {
+            zm_error_prefix(err, "route refinement: ");
+            free(legs);
+            return rc;
+        }
+        if (top.block != ZM_BLOCK_NONE)
+            snprintf(legs[k].reduced_because, sizeof legs[k].reduced_because,
+                     "%.70s at the higher setting",
+                     top.block == ZM_BLOCK_SEAKEEPING && top.leg.safety_detail[0]
+                         ? top.leg.safety_detail
+                         : zm_block_name(top.block));
+    }
+    free(v->legs);
+    v->legs = legs;
+    v->nlegs = p->npc;
+    zm_voyage_totals(v, zm_leg_evaluator_ship(ev)->engine.co2_per_fuel);
+    return ZM_OK;
+}
+
 int zm_route_refine(const zm_leg_evaluator *ev, const zm_refine_opts *o, zm_voyage *v,
                     zm_refine_stats *st_out, zm_error *err)
 {
@@ -502,48 +625,14 @@ int zm_route_refine(const zm_leg_evaluator *ev, const zm_refine_opts *o, zm_voya
     double *nlo = malloc((size_t)(nl + 1) * sizeof *nlo);
     char *keep = calloc((size_t)nl + 1, 1);
     double *x = NULL;
-    zm_leg *legs = NULL;
     if (!set || !len || !nla || !nlo || !keep) {
         rc = zm_error_set(err, ZM_ENOMEM, "route refinement: out of memory");
         goto out;
     }
-    /* A route that waits out weather keeps its waits: refining it would
-     * need the waits as variables too (not done), so it is left as it is. */
-    for (int k = 0; k < nl; k++)
-        if (v->legs[k].wait_s > 0) {
-            zm_warn(&v->warnings,
-                    "not refined: the route waits out weather (leg %d waits %.0f h), "
-                    "and refinement does not move waits",
-                    k + 1, v->legs[k].wait_s / 3600);
-            double d = v->t_arrive_s - v->t_depart_s;
-            st.fuel_before_kg = st.fuel_after_kg = v->fuel_kg;
-            st.duration_before_s = st.duration_after_s = d;
-            st.legs_before = st.legs_after = nl;
-            st.before = st.after =
-                o->objective == ZM_REFINE_TIME ? d : v->fuel_kg + o->lambda_kg_per_s * d;
-            goto out;
-        }
-    /* The voyage as planned: contiguous legs, each at one setting. */
-    for (int k = 0; k < nl && !rc; k++) {
-        const zm_leg *l = &v->legs[k];
-        if (k && (l->t_start_s != v->legs[k - 1].t_end_s ||
-                  l->lat_start_deg != v->legs[k - 1].lat_end_deg ||
-                  l->lon_start_deg != v->legs[k - 1].lon_end_deg)) {
-            rc = zm_error_set(err, ZM_EINVAL,
-                              "route refinement: leg %d does not start where and when leg %d "
-                              "ends",
-                              k + 1, k);
-            break;
-        }
-        rc = leg_setting(ev, l, k ? set[k - 1] : 0, k, &set[k], err);
-        len[k] = l->distance_m;
-        nla[k] = l->lat_start_deg;
-        nlo[k] = l->lon_start_deg;
-    }
-    if (rc)
+    if (keeps_waits(o, v, &st))
         goto out;
-    nla[nl] = v->legs[nl - 1].lat_end_deg;
-    nlo[nl] = v->legs[nl - 1].lon_end_deg;
+    if ((rc = read_voyage(ev, v, set, len, nla, nlo, err)))
+        goto out;
     double fuel0 = v->fuel_kg, dur0 = v->t_arrive_s - v->t_depart_s;
     st.fuel_before_kg = st.fuel_after_kg = fuel0;
     st.duration_before_s = st.duration_after_s = dur0;
@@ -558,39 +647,8 @@ int zm_route_refine(const zm_leg_evaluator *ev, const zm_refine_opts *o, zm_voya
     p.big = 1e6 * (fabs(f_orig) + 1);
     p.dur_ref = fmax(dur0, 1);
     double tol = o->simplify_m > 0 ? o->simplify_m : 0.5 * median;
-
-    /* Turning points: the ends, every change of setting, and the nodes that
-     * Douglas-Peucker keeps within each run of one setting. */
-    keep[0] = keep[nl] = 1;
-    for (int k = 1; k < nl; k++)
-        keep[k] = set[k] != set[k - 1];
-    for (int a = 0, b = 1; b <= nl; b++)
-        if (keep[b]) {
-            simplify(nla, nlo, a, b, tol, keep);
-            a = b;
-        }
-    /* The merged route must sail: a blocked merged leg is split back into its
-     * nodes, until the starting route is feasible (at worst the original). */
-    for (;;) {
-        if ((rc = set_turning_points(&p, v, set, keep)) || (rc = build_pieces(&p, NULL)))
-            goto out;
-        int blocked;
-        if ((rc = sail(&p, &blocked)))
-            goto out;
-        if (blocked < 0)
-            break;
-        /* the merged leg holding the blocked piece: restore its nodes */
-        int j = p.pc[blocked].leg, leg_start = p.node[j], leg_end = p.node[j + 1];
-        if (leg_end - leg_start < 2) {
-            rc = zm_error_set(err, ZM_EINVAL,
-                              "route refinement: leg %d of the voyage is blocked when sailed "
-                              "again",
-                              leg_start + 1);
-            goto out;
-        }
-        for (int k = leg_start + 1; k < leg_end; k++)
-            keep[k] = 1;
-    }
+    if ((rc = merge_turning_points(&p, v, set, nla, nlo, tol, keep, err)))
+        goto out;
     p.nturn = p.np - 2;
     p.var_settings = o->objective == ZM_REFINE_FUEL && !o->fixed_settings;
     p.nvar = p.nturn + (p.var_settings ? p.np - 1 : 0);
@@ -604,7 +662,6 @@ int zm_route_refine(const zm_leg_evaluator *ev, const zm_refine_opts *o, zm_voya
         if ((rc = optimise(&p, o, x, &st)))
             goto out;
     }
-    /* Never worse: the best candidate sailed again, from scratch. */
     /* Never worse: the best candidate sailed again, from scratch. */
     p.nprev = 0;
     int blocked;
@@ -623,39 +680,8 @@ int zm_route_refine(const zm_leg_evaluator *ev, const zm_refine_opts *o, zm_voya
                 p.nturn, st.evaluations);
         goto out;
     }
-    legs = malloc((size_t)p.npc * sizeof *legs);
-    if (!legs) {
-        rc = zm_error_set(err, ZM_ENOMEM, "route refinement: out of memory");
+    if ((rc = adopt_pieces(&p, ev, v, err)))
         goto out;
-    }
-    memcpy(legs, p.res, (size_t)p.npc * sizeof *legs);
-    /* why a leg below the top setting is reduced, as the router says it */
-    for (int k = 0; k < p.npc; k++) {
-        if (p.pc[k].setting == 0)
-            continue;
-        zm_leg_result top;
-        const zm_leg_request lq = {.lat1_deg = p.pc[k].lat1,
-                                   .lon1_deg = p.pc[k].lon1,
-                                   .lat2_deg = p.pc[k].lat2,
-                                   .lon2_deg = p.pc[k].lon2,
-                                   .t_depart_s = legs[k].t_start_s,
-                                   .setting = 0};
-        if ((rc = zm_leg_evaluate(ev, &lq, &top, err))) {
-            zm_error_prefix(err, "route refinement: ");
-            goto out;
-        }
-        if (top.block != ZM_BLOCK_NONE)
-            snprintf(legs[k].reduced_because, sizeof legs[k].reduced_because,
-                     "%.70s at the higher setting",
-                     top.block == ZM_BLOCK_SEAKEEPING && top.leg.safety_detail[0]
-                         ? top.leg.safety_detail
-                         : zm_block_name(top.block));
-    }
-    free(v->legs);
-    v->legs = legs;
-    v->nlegs = p.npc;
-    legs = NULL;
-    zm_voyage_totals(v, zm_leg_evaluator_ship(ev)->engine.co2_per_fuel);
     st.improved = 1;
     st.after = f1;
     st.duration_after_s = dur1;
@@ -678,7 +704,6 @@ out:
     st.wall_s = since(&t_start);
     if (st_out)
         *st_out = st;
-    free(legs);
     free(x);
     free(set);
     free(len);

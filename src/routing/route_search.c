@@ -205,12 +205,11 @@ static void pool_stop(pool *p)
         pthread_join(p->th[k], NULL);
 }
 
-int zm_search_run(const zm_grid *g, int start, int goal, double t0_s, const zm_search_opts *o,
-                  zm_edge_fn edge, void *ctx, zm_search_result *out, zm_error *err)
+/* The arguments of a search: ZM_OK, or ZM_EINVAL naming the first that is
+ * impossible. */
+static int check_search(const zm_grid *g, int start, int goal, const zm_search_opts *o, int noff,
+                        zm_error *err)
 {
-    memset(out, 0, sizeof *out);
-    const int(*off)[2];
-    int noff = zm_search_offsets(o->neighbourhood, &off);
     if (!noff)
         return zm_error_set(err, ZM_EINVAL, "neighbourhood must be 8, 16 or 32, got %d",
                             o->neighbourhood);
@@ -228,57 +227,196 @@ int zm_search_run(const zm_grid *g, int start, int goal, double t0_s, const zm_s
     if (o->allowed && (!o->allowed[start] || !o->allowed[goal]))
         return zm_error_set(err, ZM_EINVAL,
                             "route search: start or goal outside the allowed nodes");
+    return ZM_OK;
+}
+
+/* The state of one search. */
+typedef struct search {
+    const zm_grid *g;
+    const zm_search_opts *o;
+    int goal;
+    const int (*off)[2];
+    int noff;
+    label *L;
+    double *hd; /* heuristic's distances (heuristic) */
+    double *lb; /* lower bound of each edge's cost by grid row and direction */
+    zm_heap h;
+    cand cands[32];
+    pool pl;
+    int helpers;
+    zm_edge_fn edge;
+    void *ctx;
+} search;
+
+/* Lower bound of each edge's cost, by grid row and direction (the geodesic
+ * between two nodes depends only on their latitudes and longitude
+ * difference): its length at the fastest speed over ground, the bound A*
+ * uses; the fuel counts as 0. An edge whose bound cannot improve its end
+ * node's label is not evaluated (0: no bound). */
+static void edge_bounds(search *S)
+{
+    const zm_grid *g = S->g;
+    const zm_search_opts *o = S->o;
+    if (!(o->max_sog_mps > 0))
+        return;
+    double w = o->lambda_kg_per_s >= 0 ? o->lambda_kg_per_s : 1;
+    for (int j = 0; j < g->nlat; j++)
+        for (int k = 0; k < S->noff; k++) {
+            int jv = j + S->off[k][0];
+            double s, a1, a2;
+            if (jv < 0 || jv >= g->nlat ||
+                zm_geo_inverse(g->lat0_deg + j * g->dlat_deg, 0, g->lat0_deg + jv * g->dlat_deg,
+                               S->off[k][1] * g->dlon_deg, &s, &a1, &a2, NULL))
+                continue;
+            S->lb[(size_t)j * S->noff + k] = w * s / o->max_sog_mps;
+        }
+}
+
+/* The edges leaving the settled node u: the neighbours that may improve,
+ * evaluated (in parallel where there are helpers), then relaxed in
+ * neighbour order, so that the result does not depend on the thread count.
+ * An edge's error stops the search with its message (the first in that
+ * order). */
+static int expand(search *S, int u, zm_search_result *out, zm_error *err)
+{
+    const zm_grid *g = S->g;
+    const zm_search_opts *o = S->o;
+    label *L = S->L;
+    cand *cands = S->cands;
+    int ju = u / g->nlon, iu = u % g->nlon, nc = 0;
+    for (int k = 0; k < S->noff; k++) {
+        int jv = ju + S->off[k][0], iv = iu + S->off[k][1];
+        if (jv < 0 || jv >= g->nlat || iv < 0 || iv >= g->nlon)
+            continue;
+        int v = zm_grid_id(g, jv, iv);
+        if (L[v].done || (o->allowed && !o->allowed[v]))
+            continue;
+        if (L[u].cost + S->lb[(size_t)ju * S->noff + k] >= L[v].cost) {
+            out->edges_pruned++;
+            continue;
+        }
+        cands[nc].budget = L[v].cost - L[u].cost; /* INFINITY when unlabelled */
+        cands[nc++].v = v;
+    }
+    double t_u = L[u].time_s;
+    if (S->helpers > 0 && nc > 1) {
+        pool_run(&S->pl, cands, nc, u, t_u, o, S->edge, S->ctx);
+    } else {
+        for (int k = 0; k < nc; k++)
+            eval_cand(&cands[k], 0, u, t_u, cands[k].budget, o, S->edge, S->ctx);
+    }
+    for (int k = 0; k < nc; k++) {
+        cand *cd = &cands[k];
+        out->edges_evaluated += cd->nev;
+        if (cd->rc) {
+            if (err) {
+                *err = cd->err;
+                err->code = cd->rc;
+            }
+            return cd->rc;
+        }
+        int v = cd->v;
+        for (int s = 0; s < cd->nev; s++) {
+            const zm_edge *e = &cd->e[s];
+            if (e->blocked)
+                continue;
+            double dt = e->t_arrive_s - t_u;
+            if (!(dt >= 0) || !isfinite(e->fuel_kg))
+                return zm_error_set(err, ZM_EINVAL,
+                                    "edge %d -> %d: arrival before departure or fuel not finite", u,
+                                    v);
+            double c =
+                L[u].cost + (o->lambda_kg_per_s >= 0 ? e->fuel_kg + o->lambda_kg_per_s * dt : dt);
+            if (c < L[v].cost) {
+                L[v].cost = c;
+                L[v].time_s = e->t_arrive_s;
+                L[v].fuel_kg = L[u].fuel_kg + e->fuel_kg;
+                L[v].pred = u;
+                L[v].setting = s;
+                if (zm_heap_push(&S->h, c + heuristic(g, v, S->goal, o, S->hd), v))
+                    return zm_error_set(err, ZM_ENOMEM, "route search: out of memory");
+            }
+        }
+    }
+    return ZM_OK;
+}
+
+/* The path from start to the settled goal, by the predecessors. */
+static int trace_path(const label *L, int start, int goal, zm_search_result *out, zm_error *err)
+{
+    int n = 1;
+    for (int v = goal; v != start; v = L[v].pred)
+        n++;
+    out->nnodes = n;
+    out->nodes = malloc((size_t)n * sizeof *out->nodes);
+    out->settings = malloc((size_t)n * sizeof *out->settings);
+    out->times_s = malloc((size_t)n * sizeof *out->times_s);
+    if (!out->nodes || !out->settings || !out->times_s) {
+        zm_search_result_free(out);
+        return zm_error_set(err, ZM_ENOMEM, "route search: out of memory");
+    }
+    int k = n - 1;
+    for (int v = goal;; v = L[v].pred, k--) {
+        out->nodes[k] = v;
+        out->times_s[k] = L[v].time_s;
+        if (k > 0)
+            out->settings[k - 1] = L[v].setting;
+        if (v == start)
+            break;
+    }
+    out->settings[n - 1] = -1;
+    out->fuel_kg = L[goal].fuel_kg;
+    out->cost = L[goal].cost;
+    return ZM_OK;
+}
+
+int zm_search_run(const zm_grid *g, int start, int goal, double t0_s, const zm_search_opts *o,
+                  zm_edge_fn edge, void *ctx, zm_search_result *out, zm_error *err)
+{
+    memset(out, 0, sizeof *out);
+    search S;
+    S.g = g;
+    S.o = o;
+    S.goal = goal;
+    S.edge = edge;
+    S.ctx = ctx;
+    S.noff = zm_search_offsets(o->neighbourhood, &S.off);
+    int rc = check_search(g, start, goal, o, S.noff, err);
+    if (rc)
+        return rc;
+    long nn = (long)g->nlat * g->nlon;
     int nthreads = o->threads > 1 ? o->threads : 1;
-    label *L = malloc((size_t)nn * sizeof *L);
-    double *hd = malloc((size_t)nn * sizeof *hd);
-    /* Lower bound of each edge's cost, by grid row and direction (the
-     * geodesic between two nodes depends only on their latitudes and
-     * longitude difference): its length at the fastest speed over ground,
-     * the bound A* uses; the fuel counts as 0. An edge whose bound cannot
-     * improve its end node's label is not evaluated (0: no bound). */
-    double *lb = calloc((size_t)g->nlat * (size_t)noff, sizeof *lb);
-    zm_heap h = {NULL, 0, 0};
-    if (!L || !hd || !lb) {
+    S.L = malloc((size_t)nn * sizeof *S.L);
+    S.hd = malloc((size_t)nn * sizeof *S.hd);
+    S.lb = calloc((size_t)g->nlat * (size_t)S.noff, sizeof *S.lb);
+    S.h = (zm_heap){NULL, 0, 0};
+    label *L = S.L;
+    if (!L || !S.hd || !S.lb) {
         free(L);
-        free(hd);
-        free(lb);
+        free(S.hd);
+        free(S.lb);
         return zm_error_set(err, ZM_ENOMEM, "route search: out of memory for %ld nodes", nn);
     }
-    if (o->max_sog_mps > 0) {
-        double w = o->lambda_kg_per_s >= 0 ? o->lambda_kg_per_s : 1;
-        for (int j = 0; j < g->nlat; j++)
-            for (int k = 0; k < noff; k++) {
-                int jv = j + off[k][0];
-                double s, a1, a2;
-                if (jv < 0 || jv >= g->nlat ||
-                    zm_geo_inverse(g->lat0_deg + j * g->dlat_deg, 0, g->lat0_deg + jv * g->dlat_deg,
-                                   off[k][1] * g->dlon_deg, &s, &a1, &a2, NULL))
-                    continue;
-                lb[(size_t)j * noff + k] = w * s / o->max_sog_mps;
-            }
-    }
+    edge_bounds(&S);
     for (long k = 0; k < nn; k++) {
         L[k].cost = INFINITY;
         L[k].pred = -1;
         L[k].done = 0;
-        hd[k] = NAN;
+        S.hd[k] = NAN;
     }
     L[start].cost = 0;
     L[start].time_s = t0_s;
     L[start].fuel_kg = 0;
     L[start].setting = 0;
-    int rc = ZM_OK;
     long max_exp = o->max_expansions > 0 ? o->max_expansions : 4 * nn;
-    cand cands[32];
-    pool pl;
     helper_arg hargs[ZM_SEARCH_MAX_THREADS];
-    int helpers = nthreads > 1 ? pool_start(&pl, nthreads, hargs) : 0;
-    if (zm_heap_push(&h, heuristic(g, start, goal, o, hd), start)) {
+    S.helpers = nthreads > 1 ? pool_start(&S.pl, nthreads, hargs) : 0;
+    if (zm_heap_push(&S.h, heuristic(g, start, goal, o, S.hd), start)) {
         rc = zm_error_set(err, ZM_ENOMEM, "route search: out of memory");
         goto done;
     }
-    while (h.n > 0) {
-        zm_heap_item it = zm_heap_pop(&h);
+    while (S.h.n > 0) {
+        zm_heap_item it = zm_heap_pop(&S.h);
         int u = it.node;
         if (L[u].done)
             continue;
@@ -286,7 +424,7 @@ int zm_search_run(const zm_grid *g, int start, int goal, double t0_s, const zm_s
         if (u == goal)
             break;
         if (o->progress && (out->expansions & 4095) == 4095) {
-            double d0 = hd[start], du = hd[u];
+            double d0 = S.hd[start], du = S.hd[u];
             o->progress(o->progress_ctx, out->expansions,
                         isnan(d0) || isnan(du) || !(d0 > 0) ? 0 : fmin(fmax(1 - du / d0, 0), 1));
         }
@@ -294,105 +432,21 @@ int zm_search_run(const zm_grid *g, int start, int goal, double t0_s, const zm_s
             rc = zm_error_set(err, ZM_ENOCONV, "route search: more than %ld expansions", max_exp);
             goto done;
         }
-        int ju = u / g->nlon, iu = u % g->nlon, nc = 0;
-        for (int k = 0; k < noff; k++) {
-            int jv = ju + off[k][0], iv = iu + off[k][1];
-            if (jv < 0 || jv >= g->nlat || iv < 0 || iv >= g->nlon)
-                continue;
-            int v = zm_grid_id(g, jv, iv);
-            if (L[v].done || (o->allowed && !o->allowed[v]))
-                continue;
-            if (L[u].cost + lb[(size_t)ju * noff + k] >= L[v].cost) {
-                out->edges_pruned++;
-                continue;
-            }
-            cands[nc].budget = L[v].cost - L[u].cost; /* INFINITY when unlabelled */
-            cands[nc++].v = v;
-        }
-        double t_u = L[u].time_s;
-        if (helpers > 0 && nc > 1) {
-            pool_run(&pl, cands, nc, u, t_u, o, edge, ctx);
-        } else {
-            for (int k = 0; k < nc; k++)
-                eval_cand(&cands[k], 0, u, t_u, cands[k].budget, o, edge, ctx);
-        }
-        /* relax in neighbour order: the same result for any thread count */
-        for (int k = 0; k < nc; k++) {
-            cand *cd = &cands[k];
-            out->edges_evaluated += cd->nev;
-            if ((rc = cd->rc)) {
-                if (err) {
-                    *err = cd->err;
-                    err->code = rc;
-                }
-                goto done;
-            }
-            int v = cd->v;
-            for (int s = 0; s < cd->nev; s++) {
-                const zm_edge *e = &cd->e[s];
-                if (e->blocked)
-                    continue;
-                double dt = e->t_arrive_s - t_u;
-                if (!(dt >= 0) || !isfinite(e->fuel_kg)) {
-                    rc = zm_error_set(err, ZM_EINVAL,
-                                      "edge %d -> %d: arrival before departure or fuel not finite",
-                                      u, v);
-                    goto done;
-                }
-                double c = L[u].cost +
-                           (o->lambda_kg_per_s >= 0 ? e->fuel_kg + o->lambda_kg_per_s * dt : dt);
-                if (c < L[v].cost) {
-                    L[v].cost = c;
-                    L[v].time_s = e->t_arrive_s;
-                    L[v].fuel_kg = L[u].fuel_kg + e->fuel_kg;
-                    L[v].pred = u;
-                    L[v].setting = s;
-                    if (zm_heap_push(&h, c + heuristic(g, v, goal, o, hd), v)) {
-                        rc = zm_error_set(err, ZM_ENOMEM, "route search: out of memory");
-                        goto done;
-                    }
-                }
-            }
-        }
+        if ((rc = expand(&S, u, out, err)))
+            goto done;
     }
-    if (!L[goal].done || !isfinite(L[goal].cost)) {
+    if (!L[goal].done || !isfinite(L[goal].cost))
         rc =
             zm_error_set(err, ZM_ENOTATTAINABLE, "no path reaches the goal: every path is blocked");
-        goto done;
-    }
-    {
-        int n = 1;
-        for (int v = goal; v != start; v = L[v].pred)
-            n++;
-        out->nnodes = n;
-        out->nodes = malloc((size_t)n * sizeof *out->nodes);
-        out->settings = malloc((size_t)n * sizeof *out->settings);
-        out->times_s = malloc((size_t)n * sizeof *out->times_s);
-        if (!out->nodes || !out->settings || !out->times_s) {
-            zm_search_result_free(out);
-            rc = zm_error_set(err, ZM_ENOMEM, "route search: out of memory");
-            goto done;
-        }
-        int k = n - 1;
-        for (int v = goal;; v = L[v].pred, k--) {
-            out->nodes[k] = v;
-            out->times_s[k] = L[v].time_s;
-            if (k > 0)
-                out->settings[k - 1] = L[v].setting;
-            if (v == start)
-                break;
-        }
-        out->settings[n - 1] = -1;
-        out->fuel_kg = L[goal].fuel_kg;
-        out->cost = L[goal].cost;
-    }
+    else
+        rc = trace_path(L, start, goal, out, err);
 done:
-    if (helpers > 0)
-        pool_stop(&pl);
-    free(h.a);
+    if (S.helpers > 0)
+        pool_stop(&S.pl);
+    free(S.h.a);
     free(L);
-    free(hd);
-    free(lb);
+    free(S.hd);
+    free(S.lb);
     return rc;
 }
 

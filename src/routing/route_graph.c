@@ -1,0 +1,590 @@
+/* The grid search's side of the router: the graph adapter (each edge
+ * sailed through the leg evaluator, waiting out weather where every
+ * setting is blocked), the corridor of a fine search, the legs of the path
+ * found, and minimum time through the waypoints.
+ * SPDX-License-Identifier: MIT */
+#include "route_plan.h"
+
+#include <math.h>
+#include <stdio.h>
+#include <stdlib.h>
+#include <string.h>
+#include <time.h>
+
+#include "zermelo/route_search.h"
+#include "blocks.h"
+#include "segments.h"
+
+/* Per-thread counters of the edge callback (merged after the search; the
+ * merge is order-independent, so the message does not depend on threads). */
+typedef struct edge_tls {
+    zm_block_stats bs; /* what blocked its edges */
+    long fallbacks;
+    double max_sog_mps;         /* fastest edge seen (A* bound check) */
+    int higher_weather_blocked; /* the edge's higher settings were all blocked by weather */
+    long given_up;              /* lower settings stopped at the edge's bound (max_cost) */
+    /* the last edge's geometry: the search asks for each edge's settings
+     * one after another in one thread (route_search.c eval_cand) */
+    int have_geo;
+    zm_leg_geometry geo;
+    char pad[64];
+} edge_tls;
+
+typedef struct edge_ctx {
+    const zm_leg_evaluator *ev;
+    const zm_grid *grid;
+    int first_feasible, nsettings;
+    double lambda;         /* the search's weight (< 0: minimum time) */
+    double max_sog_mps;    /* the search's speed bound (0: none) */
+    double forecast_end_s; /* the end of the forecast's time range */
+    zm_wait_policy wait;
+    edge_tls tls[ZM_SEARCH_MAX_THREADS];
+} edge_ctx;
+
+/* A question to judge_leg: one leg (its geometry) from a departure time,
+ * the settings to try, the bounds and the waiting allowed. */
+typedef struct leg_question {
+    const zm_leg_evaluator *ev;
+    const zm_wait_policy *wait;     /* NULL or max_s 0: no waiting */
+    const zm_leg_geometry *geo;     /* the leg (zm_leg_geometry_init) */
+    double t_s;                     /* departure before any wait [s, Unix time] */
+    int s_first;                    /* without delay: settings s_first..s_hi, fastest first */
+    int s_lo, s_hi;                 /* after a wait: settings s_lo..s_hi */
+    int flags;                      /* the leg evaluator's flags without delay */
+    const zm_leg_bound *bound;      /* the bound without delay (NULL: none) */
+    const zm_leg_bound *wait_bound; /* the search's budget for a wait (NULL: none) */
+} leg_question;
+
+/* judge_leg's answer: the leg sailed (r.leg.t_start_s after the wait), at
+ * which setting, after how long a wait [s]. */
+typedef struct leg_verdict {
+    zm_leg_result r;
+    int setting;
+    double wait_s;
+} leg_verdict;
+
+/* Waiting out weather: where a leg is blocked by weather at every setting
+ * it may take, the ship waits at the leg's start (hove-to, burning the
+ * evaluator's idle fuel rate) in steps of wait->step_s, up to wait->max_s,
+ * and leaves at the first time a setting gets through. Settings tried at
+ * each time: s_lo..s_hi, fastest first; when nothing gets through the
+ * verdict is the blocked leg at the first time. Without delay only
+ * s_first..s_hi are tried (the caller knows the others are blocked then),
+ * with flags. One function for the search and for the legs it reports, so
+ * that the two agree. Adds the solver fallbacks to *fallbacks. */
+static int judge_leg(const leg_question *lq, leg_verdict *out, long *fallbacks, zm_error *err)
+{
+    const zm_leg_evaluator *ev = lq->ev;
+    const zm_wait_policy *w = lq->wait;
+    const zm_leg_bound *wait_bound = lq->wait_bound;
+    zm_leg_result first, *r = &out->r;
+    out->wait_s = 0;
+    int nwait = w && w->step_s > 0 ? (int)floor(w->max_s / w->step_s + 1e-9) : 0;
+    double travel_s = -1; /* a lower bound of the leg's time after a wait (-1: not yet) */
+    for (int k = 0; k <= nwait; k++) {
+        double d = k > 0 ? k * w->step_s : 0;
+        /* A wait whose lower bound of cost (the wait at the idle fuel rate,
+         * the leg at the bound of the speed over ground, no fuel) reaches
+         * the search's budget cannot improve the end node; longer ones
+         * neither (exact). */
+        if (k > 0 && wait_bound && isfinite(wait_bound->max_cost) && wait_bound->max_sog_mps > 0) {
+            if (travel_s < 0)
+                travel_s = lq->geo->distance_m / wait_bound->max_sog_mps;
+            double lam = wait_bound->lambda_kg_per_s;
+            double lb = lam >= 0 ? zm_leg_evaluator_idle_fuel_rate(ev) * d + lam * (d + travel_s)
+                                 : d + travel_s;
+            if (lb >= wait_bound->max_cost)
+                break;
+        }
+        int weather = 1;
+        for (int s = k ? lq->s_lo : lq->s_first; s <= lq->s_hi; s++) {
+            /* the retries after a wait use the response model only: in the
+             * heavy weather that made the ship wait the full solver would be
+             * asked for thousands of pieces; where the model's tables end
+             * the ship keeps waiting (conservative) */
+            const zm_leg_request req = {.t_depart_s = lq->t_s + d,
+                                        .setting = s,
+                                        .flags = k ? ZM_LEG_MODEL_ONLY : lq->flags,
+                                        .bound = k ? NULL : lq->bound,
+                                        .geometry = lq->geo};
+            int rc = zm_leg_evaluate(ev, &req, r, err);
+            if (rc)
+                return rc;
+            *fallbacks += r->solver_fallbacks;
+            if (r->given_up) { /* the caller's bound: neither blocked nor a leg */
+                out->setting = s;
+                return ZM_OK;
+            }
+            if (k == 0 && s == lq->s_first)
+                first = *r;
+            if (r->block == ZM_BLOCK_NONE) {
+                out->setting = s;
+                out->wait_s = d;
+                if (d > 0) {
+                    r->leg.wait_fuel_kg = d * zm_leg_evaluator_idle_fuel_rate(ev);
+                    r->leg.fuel_kg += r->leg.wait_fuel_kg;
+                }
+                return ZM_OK;
+            }
+            weather &= zm_block_is_weather(r->block);
+        }
+        if (!weather)
+            break;
+    }
+    *r = first;
+    out->setting = lq->s_first;
+    return ZM_OK;
+}
+
+/* Minimum fuel offers the lower settings only where the response model
+ * answers: a setting the model cannot judge on an edge (heavy weather, low
+ * power: the full solver would take milliseconds for each of thousands of
+ * pieces) is left out there, which can only cost optimality, never a
+ * deadline or a limit. The highest setting, and minimum time, use the
+ * full solver where the model is outside. */
+static int setting_flags(int first_feasible, int setting)
+{
+    return !first_feasible && setting > 0 ? ZM_LEG_MODEL_ONLY : 0;
+}
+
+static int grid_edge(void *ctx, int thread, int from, int to, double t_dep, int setting,
+                     zm_edge *out)
+{
+    edge_ctx *c = ctx;
+    edge_tls *tl = &c->tls[thread];
+    zm_error *err = out->err;
+    /* Settings come fastest first, each edge's in one thread (route_search.c
+     * eval_cand). Every setting is sailed when the ship leaves the node;
+     * when the lowest one is blocked by weather as every higher one was,
+     * the wait (judge_leg) tries them all again, fastest first, at later
+     * times. Minimum time stops at the first feasible setting, so reaching
+     * the lowest means the higher ones were blocked; minimum fuel tries them
+     * all and the flag says whether all were blocked by weather. */
+    int last = setting == c->nsettings - 1;
+    if (setting == 0)
+        tl->higher_weather_blocked = 1;
+    const double la1 = zm_grid_lat(c->grid, from), lo1 = zm_grid_lon(c->grid, from);
+    const double la2 = zm_grid_lat(c->grid, to), lo2 = zm_grid_lon(c->grid, to);
+    /* a lower setting of minimum fuel may stop once it cannot beat the best
+     * setting found on the edge (route_search.c sets max_cost) */
+    zm_leg_bound bound = {c->lambda, out->max_cost, c->max_sog_mps};
+    zm_leg_bound wait_bound = {c->lambda, out->budget, c->max_sog_mps};
+    zm_leg_geometry *geo = &tl->geo;
+    if (!(tl->have_geo && geo->lat1_deg == la1 && geo->lon1_deg == lo1 && geo->lat2_deg == la2 &&
+          geo->lon2_deg == lo2)) {
+        tl->have_geo = 0;
+        int rc = zm_leg_geometry_init(c->ev, la1, lo1, la2, lo2, geo, err);
+        if (rc) {
+            zm_error_prefix(err, "route search: ");
+            return rc;
+        }
+        tl->have_geo = 1;
+    }
+    leg_question lq = {.ev = c->ev,
+                       .wait = NULL,
+                       .geo = geo,
+                       .t_s = t_dep,
+                       .s_first = setting,
+                       .s_lo = setting,
+                       .s_hi = setting,
+                       .flags = setting_flags(c->first_feasible, setting),
+                       .bound = isfinite(out->max_cost) ? &bound : NULL,
+                       .wait_bound = NULL};
+    leg_verdict lv;
+    const zm_leg_result *r = &lv.r;
+    int rc = judge_leg(&lq, &lv, &tl->fallbacks, err);
+    if (!rc && r->given_up) {
+        tl->higher_weather_blocked = 0;
+        tl->given_up++;
+        out->blocked = 1;
+        out->t_arrive_s = r->leg.t_end_s;
+        out->fuel_kg = r->leg.fuel_kg;
+        return ZM_OK;
+    }
+    if (!rc && last && tl->higher_weather_blocked && r->block != ZM_BLOCK_NONE &&
+        zm_block_is_weather(r->block) && c->wait.max_s > 0) {
+        lq.wait = &c->wait;
+        lq.s_lo = 0;
+        lq.bound = NULL;
+        lq.wait_bound = &wait_bound;
+        rc = judge_leg(&lq, &lv, &tl->fallbacks, err);
+    }
+    if (rc) {
+        zm_error_prefix(err, "route search: ");
+        return rc;
+    }
+    tl->higher_weather_blocked &= r->block != ZM_BLOCK_NONE && zm_block_is_weather(r->block);
+    out->blocked = r->block != ZM_BLOCK_NONE;
+    if (out->blocked)
+        zm_block_stats_note(&tl->bs, r, c->forecast_end_s);
+    out->t_arrive_s = r->leg.t_end_s;
+    out->fuel_kg = r->leg.fuel_kg;
+    if (!out->blocked && r->leg.t_end_s > r->leg.t_start_s)
+        tl->max_sog_mps =
+            fmax(tl->max_sog_mps, r->leg.distance_m / (r->leg.t_end_s - r->leg.t_start_s));
+    return ZM_OK;
+}
+
+int zm_route_threads(int requested)
+{
+    if (requested > 0)
+        return requested < ZM_SEARCH_MAX_THREADS ? requested : ZM_SEARCH_MAX_THREADS;
+    return 1;
+}
+
+int zm_route_append_leg(const zm_leg_evaluator *ev, const zm_wait_policy *w, int cascade,
+                        const zm_leg_request *leg, int first_setting, zm_voyage *v, zm_error *err)
+{
+    const int nominal = leg->setting;
+    const double t = leg->t_depart_s;
+    int ns = zm_leg_evaluator_nsettings(ev), rc;
+    zm_leg_result top;
+    long fb = 0;
+    int s0 = first_setting > nominal ? first_setting : nominal;
+    zm_leg_geometry g;
+    if ((rc = zm_leg_geometry_init(ev, leg->lat1_deg, leg->lon1_deg, leg->lat2_deg, leg->lon2_deg,
+                                   &g, err)))
+        return rc;
+    const zm_leg_request tq = {.t_depart_s = t, .setting = nominal, .geometry = &g};
+    if ((rc = zm_leg_evaluate(ev, &tq, &top, err)))
+        return rc;
+    /* without waiting first */
+    leg_question lq = {.ev = ev,
+                       .wait = NULL,
+                       .geo = &g,
+                       .t_s = t,
+                       .s_first = s0,
+                       .s_lo = s0,
+                       .s_hi = cascade ? ns - 1 : s0,
+                       .flags = setting_flags(cascade, s0)};
+    leg_verdict lv;
+    rc = judge_leg(&lq, &lv, &fb, err);
+    /* the search waits only where its lowest setting is blocked by weather
+     * (after every higher one was): then all settings again, fastest first */
+    if (!rc && lv.r.block != ZM_BLOCK_NONE && zm_block_is_weather(lv.r.block) && w &&
+        w->max_s > 0 && (cascade || s0 == ns - 1)) {
+        lq.wait = w;
+        lq.s_first = ns - 1;
+        lq.s_lo = nominal;
+        lq.s_hi = ns - 1;
+        lq.flags = setting_flags(cascade, ns - 1);
+        rc = judge_leg(&lq, &lv, &fb, err);
+    }
+    if (rc)
+        return rc;
+    zm_leg_result r = lv.r;
+    int used = lv.setting;
+    double wait = lv.wait_s;
+    if (r.block != ZM_BLOCK_NONE) {
+        /* the reason at the nominal setting, where the ship would sail:
+         * the lower settings (slower, with less rudder flow) often block
+         * earlier on the leg and for reasons of their own */
+        if (top.block != ZM_BLOCK_NONE)
+            r = top;
+        char p0[40], when[32];
+        zm_format_utc_minute(when, sizeof when, r.block_time_s);
+        return zm_error_set(
+            err, ZM_ENOTATTAINABLE, "%s%s%s at %s at %s%s", zm_block_name(r.block),
+            r.block == ZM_BLOCK_SEAKEEPING && r.leg.safety_detail[0] ? ": " : "",
+            r.block == ZM_BLOCK_SEAKEEPING ? r.leg.safety_detail : "",
+            zm_format_position(p0, sizeof p0, r.block_lat_deg, r.block_lon_deg), when,
+            w && w->max_s > 0 && zm_block_is_weather(r.block) ? ", and waiting does not help" : "");
+    }
+    zm_leg *legs = realloc(v->legs, (size_t)(v->nlegs + 1) * sizeof *legs);
+    if (!legs)
+        return zm_error_set(err, ZM_ENOMEM, "route: out of memory");
+    v->legs = legs;
+    zm_leg *out = &v->legs[v->nlegs++];
+    *out = r.leg;
+    out->wait_s = wait;
+    const char *why = top.block == ZM_BLOCK_SEAKEEPING && top.leg.safety_detail[0]
+                          ? top.leg.safety_detail
+                          : zm_block_name(top.block);
+    if (wait > 0)
+        snprintf(out->reduced_because, sizeof out->reduced_because, "waited %.0f h: %.60s",
+                 wait / 3600, why);
+    else if (used > nominal && top.block != ZM_BLOCK_NONE)
+        snprintf(out->reduced_because, sizeof out->reduced_because, "%.70s at the higher setting",
+                 why);
+    return ZM_OK;
+}
+
+/* Marks the nodes of g within half_deg (of latitude; longitude scaled by
+ * 1/cos) of the polyline through the coarse legs[0..n-1]. */
+static void corridor_mask(const zm_grid *g, const zm_leg *legs, int n, double half_deg,
+                          unsigned char *mask)
+{
+    double step = 0.5 * fmin(g->dlat_deg, g->dlon_deg);
+    for (int k = 0; k < n; k++) {
+        double la1 = legs[k].lat_start_deg, lo1 = legs[k].lon_start_deg;
+        double la2 = legs[k].lat_end_deg, lo2 = legs[k].lon_end_deg;
+        int m = (int)ceil(fmax(fabs(la2 - la1), fabs(lo2 - lo1)) / step) + 1;
+        for (int i = 0; i <= m; i++) {
+            double f = (double)i / m, la = la1 + f * (la2 - la1), lo = lo1 + f * (lo2 - lo1);
+            double hw = half_deg / fmax(cos(la * M_PI / 180), 0.1);
+            int j0 = (int)floor((la - half_deg - g->lat0_deg) / g->dlat_deg);
+            int j1 = (int)ceil((la + half_deg - g->lat0_deg) / g->dlat_deg);
+            int i0 = (int)floor((lo - hw - g->lon0_deg) / g->dlon_deg);
+            int i1 = (int)ceil((lo + hw - g->lon0_deg) / g->dlon_deg);
+            for (int j = j0 < 0 ? 0 : j0; j <= j1 && j < g->nlat; j++)
+                for (int ii = i0 < 0 ? 0 : i0; ii <= i1 && ii < g->nlon; ii++)
+                    mask[zm_grid_id(g, j, ii)] = 1;
+        }
+    }
+}
+
+/* The resolution of the coarse pass of a fine search, and the corridor's
+ * half-width around the coarse route: a fine grid (finer than 0.25 deg) is
+ * first searched at 4 x its spacing (at most 0.5 deg), then only within
+ * max(1 deg, 2 coarse cells) of that route. */
+
+static int grid_segment(const zm_route_request *q, double lambda, const zm_voyage *coarse,
+                        zm_voyage *v, zm_route_stats *stats, zm_error *err);
+
+/* One segment of the voyage between consecutive waypoints (q's from and
+ * to, leaving at q->t_depart_s) on its own grid, searched coarse first and
+ * then in a corridor where the grid is fine: appends its legs to v. */
+static int plan_segment(const zm_route_request *q, double lambda, zm_voyage *v,
+                        zm_route_stats *stats, zm_error *err)
+{
+    if (q->corridor_route && q->corridor_route->nlegs > 0) {
+        zm_route_request fq = *q;
+        fq.corridor_deg = q->corridor_deg > 0 ? q->corridor_deg : 2.0;
+        int before = v->nlegs;
+        int rc = grid_segment(&fq, lambda, q->corridor_route, v, stats, err);
+        /* A weight of minimum fuel whose route the corridor blocks counts
+         * as late (lambda_search moves up): a slow route blocked there
+         * (weather it cannot take, the forecast's end) is blocked on the
+         * whole grid too, at several times the cost of the corridor
+         * (docs/benchmarks-routing.md). */
+        if (rc == ZM_ENOTATTAINABLE && lambda < 0) {
+            zm_error_clear(err);
+            v->nlegs = before;
+            stats->corridor_fallbacks++;
+            fq.corridor_route = NULL;
+            rc = plan_segment(&fq, lambda, v, stats, err);
+        }
+        return rc;
+    }
+    int use = q->corridor_deg >= 0 && q->resolution_deg < ZM_CORRIDOR_BELOW_DEG;
+    if (!use)
+        return grid_segment(q, lambda, NULL, v, stats, err);
+    zm_route_request cq = *q;
+    cq.resolution_deg = fmin(4 * q->resolution_deg, 0.5);
+    zm_voyage coarse;
+    memset(&coarse, 0, sizeof coarse);
+    int rc = grid_segment(&cq, lambda, NULL, &coarse, stats, err);
+    if (rc == ZM_OK) {
+        zm_route_request fq = *q;
+        fq.corridor_deg = q->corridor_deg > 0 ? q->corridor_deg : fmax(1.0, 2 * cq.resolution_deg);
+        int before = v->nlegs;
+        rc = grid_segment(&fq, lambda, &coarse, v, stats, err);
+        if (rc == ZM_ENOTATTAINABLE) {
+            /* the corridor may miss a narrow passage the coarse grid cannot see */
+            zm_error_clear(err);
+            v->nlegs = before;
+            stats->corridor_fallbacks++;
+            rc = grid_segment(q, lambda, NULL, v, stats, err);
+        }
+    } else if (rc == ZM_ENOTATTAINABLE) {
+        zm_error_clear(err);
+        stats->corridor_fallbacks++;
+        rc = grid_segment(q, lambda, NULL, v, stats, err);
+    }
+    zm_voyage_free(&coarse);
+    return rc;
+}
+
+typedef struct progress_relay {
+    const zm_route_request *q;
+    char what[48];
+} progress_relay;
+
+static void relay_progress(void *ctx, long expansions, double fraction)
+{
+    const progress_relay *p = ctx;
+    (void)expansions;
+    p->q->progress(p->q->progress_user, p->what, fraction);
+}
+
+static int grid_segment(const zm_route_request *q, double lambda, const zm_voyage *coarse,
+                        zm_voyage *v, zm_route_stats *stats, zm_error *err)
+{
+    if (!(q->resolution_deg > 0.005 && q->resolution_deg <= 5))
+        return zm_error_set(err, ZM_EINVAL, "grid resolution must lie in (0.005, 5] deg, got %g",
+                            q->resolution_deg);
+    if (fabs(q->lat_from_deg) > 85 || fabs(q->lat_to_deg) > 85)
+        return zm_error_set(err, ZM_ERANGE, "positions must lie within 85 S-85 N");
+    /* Bounding box of the geodesic, longitudes unrolled from the start. */
+    enum { NP = 65 };
+    double la[NP], lo[NP];
+    int rc = zm_geo_points(q->lat_from_deg, q->lon_from_deg, q->lat_to_deg, q->lon_to_deg, NP, la,
+                           lo, err);
+    if (rc)
+        return rc;
+    double la0 = la[0], la1 = la[0], lo0 = lo[0], lo1 = lo[0];
+    for (int k = 1; k < NP; k++) {
+        la0 = fmin(la0, la[k]);
+        la1 = fmax(la1, la[k]);
+        lo0 = fmin(lo0, lo[k]);
+        lo1 = fmax(lo1, lo[k]);
+    }
+    double span = fmax(la1 - la0, lo1 - lo0);
+    double margin = q->margin_deg > 0 ? q->margin_deg : fmax(2.0, 0.15 * span);
+    double res = q->resolution_deg;
+    /* Both the departure and the destination are nodes: the spacing is the
+     * requested resolution adjusted (by less than half a cell over the
+     * span) to divide the span between them into whole cells. */
+    double lon_to = lo[NP - 1];
+    double dla = q->lat_to_deg - q->lat_from_deg, dlo = lon_to - q->lon_from_deg;
+    int cj = (int)lround(fabs(dla) / res), cii = (int)lround(fabs(dlo) / res);
+    zm_grid g;
+    g.dlat_deg = cj > 0 ? fabs(dla) / cj : res;
+    g.dlon_deg = cii > 0 ? fabs(dlo) / cii : res;
+    double lat_lo = fmax(la0 - margin, -85), lat_hi = fmin(la1 + margin, 85);
+    double lon_lo = lo0 - margin, lon_hi = lo1 + margin;
+    int jn = (int)ceil((q->lat_from_deg - lat_lo) / g.dlat_deg);
+    int in = (int)ceil((q->lon_from_deg - lon_lo) / g.dlon_deg);
+    g.lat0_deg = q->lat_from_deg - jn * g.dlat_deg;
+    g.lon0_deg = q->lon_from_deg - in * g.dlon_deg;
+    g.nlat = (int)ceil((lat_hi - g.lat0_deg) / g.dlat_deg) + 1;
+    g.nlon = (int)ceil((lon_hi - g.lon0_deg) / g.dlon_deg) + 1;
+    stats->nlat = g.nlat;
+    stats->nlon = g.nlon;
+    stats->searches++;
+    int start = zm_grid_id(&g, jn, in);
+    int jg = jn + (dla >= 0 ? cj : -cj), ig = in + (dlo >= 0 ? cii : -cii);
+    if (jg < 0 || jg >= g.nlat || ig < 0 || ig >= g.nlon)
+        return zm_error_set(err, ZM_EINVAL, "destination outside the generated grid");
+    int goal = zm_grid_id(&g, jg, ig);
+
+    edge_ctx ec;
+    memset(&ec, 0, sizeof ec);
+    ec.ev = q->ev;
+    ec.grid = &g;
+    ec.forecast_end_s = zm_block_forecast_end(q->ev);
+    zm_search_opts o;
+    memset(&o, 0, sizeof o);
+    o.neighbourhood = q->neighbourhood ? q->neighbourhood : 16;
+    o.nsettings = zm_leg_evaluator_nsettings(q->ev);
+    o.lambda_kg_per_s = lambda;
+    /* minimum time: a lower setting only where a higher one is blocked */
+    o.first_feasible = lambda < 0;
+    ec.first_feasible = o.first_feasible;
+    ec.nsettings = o.nsettings;
+    ec.wait.step_s = q->wait_step_s > 0 ? q->wait_step_s : 3 * 3600.0;
+    ec.wait.max_s = q->max_wait_s;
+    o.max_sog_mps = q->max_sog_mps > 0 ? q->max_sog_mps : zm_leg_evaluator_max_sog(q->ev);
+    ec.lambda = lambda;
+    ec.max_sog_mps = o.max_sog_mps;
+    o.threads = zm_route_threads(q->threads);
+    progress_relay pr;
+    if (q->progress) {
+        pr.q = q;
+        snprintf(pr.what, sizeof pr.what, "%.2f deg grid%s", q->resolution_deg,
+                 coarse ? " (corridor)" : "");
+        o.progress = relay_progress;
+        o.progress_ctx = &pr;
+        q->progress(q->progress_user, pr.what, 0);
+    }
+    unsigned char *mask = NULL;
+    if (coarse) {
+        mask = calloc((size_t)g.nlat * (size_t)g.nlon, 1);
+        if (!mask)
+            return zm_error_set(err, ZM_ENOMEM, "route: out of memory for the corridor");
+        corridor_mask(&g, coarse->legs, coarse->nlegs, q->corridor_deg, mask);
+        mask[start] = mask[goal] = 1;
+        long nm = 0;
+        for (long k = 0; k < (long)g.nlat * g.nlon; k++)
+            nm += mask[k];
+        stats->corridor_nodes += nm;
+        o.allowed = mask;
+    }
+    zm_search_result sr;
+    zm_block_stats bs;
+    for (;;) {
+        rc = zm_search_run(&g, start, goal, q->t_depart_s, &o, grid_edge, &ec, &sr, err);
+        memset(&bs, 0, sizeof bs);
+        double fastest = 0;
+        for (int k = 0; k < ZM_SEARCH_MAX_THREADS; k++) {
+            zm_block_stats_merge(&bs, &ec.tls[k].bs);
+            stats->solver_fallbacks += ec.tls[k].fallbacks;
+            stats->edges_given_up += ec.tls[k].given_up;
+            fastest = fmax(fastest, ec.tls[k].max_sog_mps);
+        }
+        stats->expansions += sr.expansions;
+        stats->edges_evaluated += sr.edges_evaluated;
+        stats->edges_pruned += sr.edges_pruned;
+        /* A* is exact only if no edge is faster than its bound: should one
+         * be (never seen: zm_leg_evaluator_max_sog), search again as Dijkstra. */
+        if (!(o.max_sog_mps > 0 && fastest > o.max_sog_mps))
+            break;
+        stats->bound_reruns++;
+        if (rc == ZM_OK)
+            zm_search_result_free(&sr);
+        zm_error_clear(err);
+        memset(ec.tls, 0, sizeof ec.tls);
+        o.max_sog_mps = ec.max_sog_mps = 0;
+    }
+    free(mask);
+    if (rc == ZM_ENOTATTAINABLE)
+        return zm_block_stats_message(&bs, "",
+                                      "no route reaches the destination within the search grid",
+                                      ec.forecast_end_s, err);
+    if (rc)
+        return rc;
+    for (int k = 0; k + 1 < sr.nnodes && !rc; k++) {
+        const zm_leg_request leg = {.lat1_deg = zm_grid_lat(&g, sr.nodes[k]),
+                                    .lon1_deg = zm_grid_lon(&g, sr.nodes[k]),
+                                    .lat2_deg = zm_grid_lat(&g, sr.nodes[k + 1]),
+                                    .lon2_deg = zm_grid_lon(&g, sr.nodes[k + 1]),
+                                    .t_depart_s = k ? v->legs[v->nlegs - 1].t_end_s : q->t_depart_s,
+                                    .setting = 0};
+        rc = zm_route_append_leg(q->ev, &ec.wait, o.first_feasible, &leg, sr.settings[k], v, err);
+    }
+    zm_search_result_free(&sr);
+    return rc;
+}
+
+/* The grid search's segment planner (segments.h): one segment of the
+ * voyage at the weight ctx points to. */
+typedef struct plan_ctx {
+    double lambda;
+    zm_route_stats *stats;
+} plan_ctx;
+
+static int plan_one(void *ctx, int k, const zm_route_request *segment, zm_voyage *v, zm_error *err)
+{
+    const plan_ctx *p = ctx;
+    (void)k;
+    return plan_segment(segment, p->lambda, v, p->stats, err);
+}
+
+/* One search per segment between the waypoints (departure, the --via
+ * points, destination), each leaving when the previous arrives, all with
+ * the same cost (time, or fuel + lambda time). Adds its counts to stats. */
+int zm_route_plan(const zm_route_request *q, double lambda, const char *name, zm_voyage *v,
+                  zm_route_stats *stats, zm_error *err)
+{
+    plan_ctx p = {lambda, stats};
+    return zm_route_segments(q, name, plan_one, &p, v, err);
+}
+
+double zm_route_since(const struct timespec *t0)
+{
+    struct timespec t1;
+    clock_gettime(CLOCK_MONOTONIC, &t1);
+    return (double)(t1.tv_sec - t0->tv_sec) + 1e-9 * (double)(t1.tv_nsec - t0->tv_nsec);
+}
+
+int zm_route_min_time(const zm_route_request *q, zm_voyage *v, zm_route_stats *stats, zm_error *err)
+{
+    struct timespec t0;
+    clock_gettime(CLOCK_MONOTONIC, &t0);
+    memset(stats, 0, sizeof *stats);
+    int rc = zm_route_plan(q, -1, "minimum time", v, stats, err);
+    if (!rc)
+        zm_route_keep_best_baseline(q, 0, v);
+    stats->wall_s = zm_route_since(&t0);
+    return rc;
+}
