@@ -114,3 +114,34 @@ Test(cli_route, forecast_end_is_named, .init = setup, .fini = teardown, .timeout
               "%s", r->err);
     free(r);
 }
+
+/* A sea state the speed model refuses (a 35 s swell everywhere, beyond its
+ * 30 s range of T1): the first edge's error, with the leg (where, when, at
+ * which setting) and the piece where it failed, reaches the user. Before,
+ * the search dropped the edge's message: "zermelo route: value out of
+ * range". */
+Test(cli_route, failing_edge_message_is_printed, .init = setup, .fini = teardown, .timeout = 120)
+{
+    char a[1024];
+    snprintf(a, sizeof a,
+             "synth --scenario uniform-current --hs 1 --t1 35 --wave-from 0 --region "
+             "38,46,-32,-18 --res 0.5 --hours 96 --out %s/swell.nc",
+             dir);
+    run *r = zm(a);
+    cr_assert_eq(r->code, 0, "%s", r->err);
+    free(r);
+    snprintf(a, sizeof a,
+             "route --ship ships/bulker-185.ship --forecast %s/swell.nc --from 42,-28 --to 42,-22 "
+             "--depart 2026-01-10T06:00Z --resolution 0.5 --no-land --quiet",
+             dir);
+    r = zm(a);
+    cr_assert_eq(r->code, 4, "%s", r->err);
+    cr_assert(strstr(r->err, "zermelo route: route search: leg 42.00 N 28.00 W -> ") == r->err,
+              "%s", r->err);
+    cr_assert(strstr(r->err, " leaving 2026-01-10T06:00Z at setting 1 of 5 (power "), "%s",
+              r->err);
+    cr_assert(strstr(r->err, "kW), piece at 42.00 N "), "%s", r->err);
+    cr_assert(strstr(r->err, ": mean wave period T1 35 s is outside the model's range 0-30 s"),
+              "%s", r->err);
+    free(r);
+}
