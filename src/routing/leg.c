@@ -10,6 +10,7 @@
 #include <string.h>
 
 #include "zermelo/speed.h"
+#include "blocks.h"
 
 struct zm_leg_evaluator {
     zm_leg_config cfg;
@@ -164,13 +165,12 @@ double zm_leg_evaluator_max_sog(const zm_leg_evaluator *ev)
     double v = 0;
     for (int s = 0; s < ev->cfg.nsettings; s++)
         v = fmax(v, zm_response_calm_speed(ev->model[s]));
-    /* Through the water: the response tables stop at 1.12 x the calm speed;
-     * the full solver gives at most 1.075 x in a 35 m/s following gale with
-     * 8 m following seas (bulker-185, kvlcc2, kcs, holtrop-mennen-1982,
-     * `zermelo speed`), so 1.15 x bounds it. Over the ground, plus the
-     * strongest current anywhere in the forecast (the model accepts at
-     * most ZM_CURRENT_MAX_MPS). The router checks every edge against this
-     * bound and searches again without it if one ever exceeds it. */
+    /* Through the water: the response tables stop at 1.12 x the calm speed
+     * and the full solver stays below 1.15 x in a following gale (measured:
+     * docs/benchmarks-routing.md). Over the ground, plus the strongest
+     * current anywhere in the forecast (the model accepts at most
+     * ZM_CURRENT_MAX_MPS). The router checks every edge against this bound
+     * and searches again without it if one ever exceeds it. */
     return 1.15 * v + fmin(ev->max_current_mps, ZM_CURRENT_MAX_MPS);
 }
 
@@ -223,8 +223,8 @@ static int sail_piece(const zm_leg_evaluator *ev, int setting, const zm_sea_stat
     /* Beyond the lateral table the course needs more than the rudder's
      * maximum angle or a drift beyond the hull regressions' range (the
      * table spans 1.25 x both at every speed row, response.c): not a course
-     * to plan. On a sample of 201 such pieces of the demo voyage the full
-     * solver held none of them within both limits. */
+     * to plan (the full solver holds such pieces within both limits
+     * hardly ever: docs/benchmarks-routing.md). */
     if (p->outside & ZM_OUTSIDE_LATERAL) {
         *why = ZM_BLOCK_STEERING;
         return ZM_OK;
@@ -247,16 +247,14 @@ static int sail_piece(const zm_leg_evaluator *ev, int setting, const zm_sea_stat
         return ZM_OK;
     }
     /* The course did not settle and the model cannot settle the balance at
-     * the track's own heading either: in the demo voyage's storm (Hs 5-10 m
-     * on the beam or quarter) the full solver then holds the course within
-     * its rudder and 15 deg of drift for 2 of 40 such pieces of the 0.25 deg
-     * search (no steady state, or beyond those limits, for the others) after
-     * 5 to 25 ms each; asking it tripled that search (2 944 full-solver
-     * pieces against 516) without changing the route at 0.25 or 1 deg. Such a piece is
-     * blocked: as steering where the model's balance needs more rudder or
-     * drift than the tables hold, else as outside the model. The full
-     * solver still takes the pieces the model answers at the track heading
-     * but not along the track, and the other reasons (period, speed range). */
+     * the track's own heading either. Such a piece is blocked: as steering
+     * where the model's balance needs more rudder or drift than the tables
+     * hold, else as unsettled. The full solver, milliseconds each, would
+     * hold few of them within its rudder and drift limits, at several
+     * times the search's cost, without changing the route
+     * (docs/benchmarks-routing.md). The full solver still takes the pieces
+     * the model answers at the track heading but not along the track, and
+     * the other reasons (period, speed range). */
     if ((p->outside & ZM_OUTSIDE_NOCONV) &&
         !(p->outside & (ZM_OUTSIDE_PERIOD | ZM_OUTSIDE_SPEED))) {
         zm_response_point h;
@@ -268,16 +266,11 @@ static int sail_piece(const zm_leg_evaluator *ev, int setting, const zm_sea_stat
         }
         /* The model answers at the track's heading but settles no heading
          * that makes good the track: the crab angle such weather asks for
-         * takes the balance off the tables. On the 0.1 deg minimum-time
-         * search of the demo voyage (Hs 5-9 m on the beam or quarter, 7-10
-         * kn) the full solver, asked for 250 such pieces at 7.4 ms each
-         * (1.85 s of a 4.9 s search on one thread), found no steady state for
-         * 223 (its rudder beyond the 35 deg maximum), did not converge for 12,
-         * gave a rudder limit for 1 and held 14, at 32-34.6 deg of rudder and
-         * 10-12.6 deg of drift. Blocking them all leaves the routes unchanged, minimum
-         * time at 1, 0.25 and 0.1 deg and minimum fuel at 1 and 0.25 deg
-         * (same duration, fuel and legs), and the searches 1.5-2.7 x faster:
-         * the route planner's choice (block_unsettled). */
+         * takes the balance off the tables. The full solver finds no usable
+         * steady state for most such pieces, and blocking them all leaves
+         * the routes unchanged and the searches faster
+         * (docs/benchmarks-routing.md): the route planner's choice
+         * (block_unsettled); the audit asks the solver. */
         if (ev->cfg.block_unsettled) {
             *why = ZM_BLOCK_UNSETTLED;
             return ZM_OK;
@@ -326,20 +319,6 @@ static int sail_piece(const zm_leg_evaluator *ev, int setting, const zm_sea_stat
     p->power_w = r.power_w;
     p->fuel_kg_s = r.fuel_kg_s;
     return ZM_OK;
-}
-
-int zm_leg_evaluate(const zm_leg_evaluator *ev, double lat1, double lon1, double lat2, double lon2,
-                    double t_depart_s, int setting, zm_leg_result *res, zm_error *err)
-{
-    return zm_leg_evaluate_ex(ev, lat1, lon1, lat2, lon2, t_depart_s, setting, 0, res, err);
-}
-
-int zm_leg_evaluate_ex(const zm_leg_evaluator *ev, double lat1, double lon1, double lat2,
-                       double lon2, double t_depart_s, int setting, int flags, zm_leg_result *res,
-                       zm_error *err)
-{
-    return zm_leg_evaluate_bounded(ev, lat1, lon1, lat2, lon2, t_depart_s, setting, flags, NULL,
-                                   res, err);
 }
 
 int zm_leg_geometry_init(const zm_leg_evaluator *ev, double lat1, double lon1, double lat2,
@@ -397,29 +376,76 @@ int zm_leg_geometry_init(const zm_leg_evaluator *ev, double lat1, double lon1, d
     return ZM_OK;
 }
 
-int zm_leg_evaluate_bounded(const zm_leg_evaluator *ev, double lat1, double lon1, double lat2,
-                            double lon2, double t_depart_s, int setting, int flags,
-                            const zm_leg_bound *bound, zm_leg_result *res, zm_error *err)
+/* The engine setting as a user reads it: "setting 2 of 5 (power 6096 kW)". */
+static void describe_setting(const zm_leg_evaluator *ev, int setting, char *buf, size_t n)
+{
+    const zm_engine_setting *e = &ev->cfg.settings[setting];
+    static const char *const name[] = {"revolutions", "power", "SFOC", "fuel rate", "speed"};
+    static const char *const unit[] = {"rpm", "kW", "g/kWh", "t/h", "kn"};
+    /* from the SI value to the unit above: rev/s, W, kg/J, kg/s, m/s */
+    static const double scale[] = {60.0, 1e-3, 3.6e9, 3.6, 3600.0 / 1852.0};
+    int m = (int)e->mode;
+    if (m < 0 || m > (int)ZM_MODE_SPEED)
+        snprintf(buf, n, "setting %d of %d", setting + 1, ev->cfg.nsettings);
+    else
+        snprintf(buf, n, "setting %d of %d (%s %.4g %s)", setting + 1, ev->cfg.nsettings, name[m],
+                 e->value * scale[m], unit[m]);
+}
+
+/* err (code rc) prefixed with the leg and, when piece_lat is finite, the
+ * piece where it failed, so that the user sees where and when; returns rc. */
+static int leg_failed(const zm_leg_evaluator *ev, const zm_leg_geometry *g, double t_depart_s,
+                      int setting, double piece_lat, double piece_lon, double piece_t, int rc,
+                      zm_error *err)
+{
+    if (!err)
+        return rc;
+    char a[40], b[40], when[32], set[96], piece[96] = "";
+    describe_setting(ev, setting, set, sizeof set);
+    if (isfinite(piece_lat)) {
+        char pp[40], pt[32];
+        snprintf(piece, sizeof piece, ", piece at %s at %s",
+                 zm_format_position(pp, sizeof pp, piece_lat, piece_lon),
+                 zm_format_utc_minute(pt, sizeof pt, piece_t));
+    }
+    err->code = rc;
+    zm_error_prefix(err, "leg %s -> %s leaving %s at %s%s: ",
+                    zm_format_position(a, sizeof a, g->lat1_deg, g->lon1_deg),
+                    zm_format_position(b, sizeof b, g->lat2_deg, g->lon2_deg),
+                    zm_format_utc_minute(when, sizeof when, t_depart_s), set, piece);
+    return rc;
+}
+
+static int sail_leg(const zm_leg_evaluator *ev, const zm_leg_geometry *g, const zm_leg_request *q,
+                    zm_leg_result *res, zm_error *err);
+
+int zm_leg_evaluate(const zm_leg_evaluator *ev, const zm_leg_request *q, zm_leg_result *res,
+                    zm_error *err)
 {
     const zm_leg_config *cfg = &ev->cfg;
-    if (setting < 0 || setting >= cfg->nsettings) {
+    if (q->geometry)
+        return sail_leg(ev, q->geometry, q, res, err);
+    if (q->setting < 0 || q->setting >= cfg->nsettings) {
         memset(res, 0, sizeof *res);
-        return zm_error_set(err, ZM_EINVAL, "engine setting %d out of range 0-%d", setting,
+        return zm_error_set(err, ZM_EINVAL, "engine setting %d out of range 0-%d", q->setting,
                             cfg->nsettings - 1);
     }
     zm_leg_geometry g;
-    int rc = zm_leg_geometry_init(ev, lat1, lon1, lat2, lon2, &g, err);
+    int rc = zm_leg_geometry_init(ev, q->lat1_deg, q->lon1_deg, q->lat2_deg, q->lon2_deg, &g, err);
     if (rc) {
         memset(res, 0, sizeof *res);
-        return rc;
+        return leg_failed(ev, &g, q->t_depart_s, q->setting, (double)NAN, 0, 0, rc, err);
     }
-    return zm_leg_evaluate_geometry(ev, &g, t_depart_s, setting, flags, bound, res, err);
+    return sail_leg(ev, &g, q, res, err);
 }
 
-int zm_leg_evaluate_geometry(const zm_leg_evaluator *ev, const zm_leg_geometry *g,
-                             double t_depart_s, int setting, int flags, const zm_leg_bound *bound,
-                             zm_leg_result *res, zm_error *err)
+/* The leg of q on geometry g (zm_leg_evaluate). */
+static int sail_leg(const zm_leg_evaluator *ev, const zm_leg_geometry *g, const zm_leg_request *q,
+                    zm_leg_result *res, zm_error *err)
 {
+    const double t_depart_s = q->t_depart_s;
+    const int setting = q->setting, flags = q->flags;
+    const zm_leg_bound *bound = q->bound;
     memset(res, 0, sizeof *res);
     const zm_leg_config *cfg = &ev->cfg;
     if (setting < 0 || setting >= cfg->nsettings)
@@ -450,7 +476,7 @@ int zm_leg_evaluate_geometry(const zm_leg_evaluator *ev, const zm_leg_geometry *
             azim = g->mid_cog_rad[k];
         } else if ((rc = zm_geo_direct(lat1, lon1, azi1, (k + 0.5) * piece, &latm, &lonm, &azim,
                                        err))) {
-            return rc;
+            return leg_failed(ev, g, t_depart_s, setting, (double)NAN, 0, 0, rc, err);
         }
         double tm = t + 0.5 * piece / fmax(sog_guess, 0.5);
         zm_sample smp;
@@ -473,7 +499,7 @@ int zm_leg_evaluate_geometry(const zm_leg_evaluator *ev, const zm_leg_geometry *
         int fb;
         zm_block why;
         if ((rc = sail_piece(ev, setting, sea, azim, flags, &p, &fb, &why, err)))
-            return rc;
+            return leg_failed(ev, g, t_depart_s, setting, latm, lonm, tm, rc, err);
         if (why != ZM_BLOCK_NONE)
             return blocked(res, why, latm, lonm, tm);
         res->solver_fallbacks += fb;
