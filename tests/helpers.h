@@ -1,15 +1,19 @@
 /* Helpers shared by the test files: running the zermelo program as a user
- * runs it, and loading a bundled ship. Header-only (static inline) because
+ * runs it, loading a bundled ship, reading and writing whole files, and
+ * temporary folders; the router tests' in-memory forecasts. Header-only (static inline) because
  * the Makefile links every tests/test_*.c into one runner.
  * SPDX-License-Identifier: MIT */
 #ifndef ZERMELO_TEST_HELPERS_H
 #define ZERMELO_TEST_HELPERS_H
 
 #include <criterion/criterion.h>
+#include <dirent.h>
+#include <errno.h>
 #include <math.h>
 #include <stdio.h>
 #include <stdlib.h>
 #include <string.h>
+#include <sys/stat.h>
 #include <sys/wait.h>
 #include <unistd.h>
 
@@ -57,6 +61,84 @@ static inline run *zm(const char *args)
     remove(errfile);
     return r;
 }
+
+/* ---- files and temporary folders ---------------------------------------- */
+
+/* The whole of file `path` as a NUL-terminated string (the caller frees
+ * it); the test fails if the file cannot be read. */
+static inline char *read_text(const char *path)
+{
+    FILE *f = fopen(path, "rb");
+    cr_assert(f, "cannot open %s", path);
+    fseek(f, 0, SEEK_END);
+    long n = ftell(f);
+    fseek(f, 0, SEEK_SET);
+    char *s = malloc((size_t)n + 1);
+    cr_assert(s);
+    cr_assert_eq(fread(s, 1, (size_t)n, f), (size_t)n);
+    s[n] = '\0';
+    fclose(f);
+    return s;
+}
+
+/* Writes `text` as the whole of file `path` (created or replaced). */
+static inline void write_text(const char *path, const char *text)
+{
+    FILE *f = fopen(path, "wb");
+    cr_assert(f, "cannot write %s", path);
+    fputs(text, f);
+    fclose(f);
+}
+
+/* The number of entries of folder `dir`, "." and ".." not counted. */
+static inline int count_entries(const char *dir)
+{
+    DIR *d = opendir(dir);
+    cr_assert(d, "opendir %s", dir);
+    int n = 0;
+    struct dirent *e;
+    while ((e = readdir(d)))
+        if (strcmp(e->d_name, ".") && strcmp(e->d_name, ".."))
+            n++;
+    closedir(d);
+    return n;
+}
+
+/* A new empty folder /tmp/zm-TAG-XXXXXX of this test's own (safe when
+ * several test runs share /tmp); its name in dir[len]. */
+static inline void temp_dir_make(char *dir, size_t len, const char *tag)
+{
+    snprintf(dir, len, "/tmp/zm-%s-XXXXXX", tag);
+    cr_assert(mkdtemp(dir), "mkdtemp %s", dir);
+}
+
+/* Removes folder `dir` and everything in it (as rm -rf); 0 on success, or
+ * if it is already gone. */
+static inline int temp_dir_remove(const char *dir)
+{
+    DIR *d = opendir(dir);
+    if (!d)
+        return errno == ENOENT ? 0 : -1;
+    int rc = 0;
+    struct dirent *e;
+    char p[1024];
+    while ((e = readdir(d))) {
+        if (!strcmp(e->d_name, ".") || !strcmp(e->d_name, ".."))
+            continue;
+        int n = snprintf(p, sizeof p, "%s/%s", dir, e->d_name);
+        struct stat st;
+        if (n < 0 || (size_t)n >= sizeof p)
+            rc = -1;
+        else if (lstat(p, &st) == 0 && S_ISDIR(st.st_mode))
+            rc |= temp_dir_remove(p);
+        else
+            rc |= remove(p);
+    }
+    closedir(d);
+    return rmdir(dir) | rc;
+}
+
+/* ---- ships ----------------------------------------------------------------- */
 
 /* A ship of ships/ by file name; the test fails if it does not load. */
 static inline zm_ship *load_ship(const char *name)

@@ -34,21 +34,6 @@ static void make_storm(void)
     cr_assert_eq(rename(tmp, STORM), 0);
 }
 
-static char *slurp(const char *path)
-{
-    FILE *f = fopen(path, "rb");
-    cr_assert(f, "cannot open %s", path);
-    fseek(f, 0, SEEK_END);
-    long n = ftell(f);
-    fseek(f, 0, SEEK_SET);
-    char *s = malloc((size_t)n + 1);
-    cr_assert(s);
-    cr_assert_eq(fread(s, 1, (size_t)n, f), (size_t)n);
-    s[n] = '\0';
-    fclose(f);
-    return s;
-}
-
 /* The number after "key": at or after `from` in json (NAN if absent). */
 static double num_after(const char *from, const char *key)
 {
@@ -107,7 +92,7 @@ Test(audit, replay_of_a_planned_route, .timeout = 300)
         }
     }
     free(r);
-    char *a = slurp(DIR "/audit.json");
+    char *a = read_text(DIR "/audit.json");
     for (const char *p = strstr(a, "\"exceedances\": "); (p = strstr(p, "\"criterion\": "));
          p++) {
         const char *u = strstr(p, "\"unit\": ");
@@ -134,7 +119,7 @@ Test(audit, replay_of_a_planned_route, .timeout = 300)
     cr_assert(fabs(a_fuel_rep - fuel) <= 0.005 * fuel, "reported fuel %g vs %g", a_fuel_rep, fuel);
     cr_assert_eq((int)num_after(tot, "legs_audited"), (int)num_after(tot, "legs"));
     /* every exceedance lies on a leg the route marked (RTZ safety) */
-    char *rtz = slurp(DIR "/route.rtz");
+    char *rtz = read_text(DIR "/route.rtz");
     int nexc = 0;
     for (const char *p = strstr(a, "\"exceedances\": "); (p = strstr(p, "\"criterion\": "));
          p++) {
@@ -159,7 +144,7 @@ Test(audit, replay_of_a_planned_route, .timeout = 300)
     free(rtz);
     free(a);
     /* the CSV report has a header and one row per leg */
-    char *csv = slurp(DIR "/audit.csv");
+    char *csv = read_text(DIR "/audit.csv");
     int rows = 0;
     for (const char *p = csv; (p = strchr(p, '\n')); p++)
         rows++;
@@ -239,7 +224,7 @@ Test(audit, bad_tracks_named_and_skipped, .timeout = 300)
         cr_assert(strstr(r->err, "warning") && strstr(r->err, cases[k].file), "%s: '%s'",
                   cases[k].file, r->err);
         free(r);
-        char *j = slurp(DIR "/skip.json");
+        char *j = read_text(DIR "/skip.json");
         const char *tot = section(j, "totals");
         cr_assert_eq((int)num_after(tot, "legs"), cases[k].legs_skip, "%s: %g legs",
                      cases[k].file, num_after(tot, "legs"));
@@ -383,7 +368,7 @@ Test(audit, calibration_recovers_known_factors, .timeout = 300)
     cr_assert_eq(r->code, 0, "%s\n%s", r->out, r->err);
     cr_log_info("%s", strstr(r->out, "calibration"));
     free(r);
-    char *j = slurp(DIR "/cal.json");
+    char *j = read_text(DIR "/cal.json");
     const char *c = section(j, "calibration");
     const char *names[3] = {"calm_resistance_factor", "wind_factor", "wave_factor"};
     const double want[3] = {1.15, 1.4, 0.8};

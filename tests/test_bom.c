@@ -14,15 +14,12 @@ static char dir[64];
 
 static void setup(void)
 {
-    snprintf(dir, sizeof dir, "/tmp/zm-bom-XXXXXX");
-    cr_assert(mkdtemp(dir));
+    temp_dir_make(dir, sizeof dir, "bom");
 }
 
 static void teardown(void)
 {
-    char c[128];
-    snprintf(c, sizeof c, "rm -rf '%s'", dir);
-    cr_assert_eq(system(c), 0);
+    cr_assert_eq(temp_dir_remove(dir), 0);
 }
 
 static const char *put(const char *name, const char *text)
@@ -31,10 +28,7 @@ static const char *put(const char *name, const char *text)
     static int k;
     char *p = path[k++ % 4];
     snprintf(p, 160, "%s/%s", dir, name);
-    FILE *f = fopen(p, "w");
-    cr_assert(f);
-    fputs(text, f);
-    fclose(f);
+    write_text(p, text);
     return p;
 }
 

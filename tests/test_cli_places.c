@@ -36,15 +36,12 @@ static void synth(const char *name, const char *region)
 
 static void setup(void)
 {
-    snprintf(dir, sizeof dir, "/tmp/zm-cliplaces-XXXXXX");
-    cr_assert(mkdtemp(dir));
+    temp_dir_make(dir, sizeof dir, "cliplaces");
 }
 
 static void teardown(void)
 {
-    char c[128];
-    snprintf(c, sizeof c, "rm -rf '%s'", dir);
-    cr_assert_eq(system(c), 0);
+    cr_assert_eq(temp_dir_remove(dir), 0);
 }
 
 static run *route(const char *fc, const char *more)
@@ -128,19 +125,6 @@ Test(cli_places, outside_the_forecast_before_the_search, .init = setup, .fini = 
                              "the waypoints, 26"),
               "%s", r->err);
     free(r);
-}
-
-static int count_entries(const char *d)
-{
-    DIR *p = opendir(d);
-    cr_assert(p);
-    int n = 0;
-    struct dirent *e;
-    while ((e = readdir(p)))
-        if (strcmp(e->d_name, ".") && strcmp(e->d_name, ".."))
-            n++;
-    closedir(p);
-    return n;
 }
 
 Test(cli_places, outputs_checked_first_and_written_all_or_nothing, .init = setup,

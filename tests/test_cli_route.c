@@ -12,8 +12,7 @@ static char dir[64];
 
 static void setup(void)
 {
-    snprintf(dir, sizeof dir, "/tmp/zm-cliroute-XXXXXX");
-    cr_assert(mkdtemp(dir));
+    temp_dir_make(dir, sizeof dir, "cliroute");
     char a[256];
     snprintf(a, sizeof a,
              "synth --scenario calm --region 38,46,-32,-18 --res 0.5 --hours 96 --out %s/calm.nc",
@@ -25,9 +24,7 @@ static void setup(void)
 
 static void teardown(void)
 {
-    char c[128];
-    snprintf(c, sizeof c, "rm -rf '%s'", dir);
-    cr_assert_eq(system(c), 0);
+    cr_assert_eq(temp_dir_remove(dir), 0);
 }
 
 static run *route(const char *more)

@@ -16,14 +16,6 @@ static void make_tmpd(void) { (void)mkdir(TMPD, 0755); }
 
 TestSuite(cli_small, .init = make_tmpd);
 
-static void write_file(const char *path, const char *text)
-{
-    FILE *f = fopen(path, "w");
-    cr_assert(f, "cannot write %s", path);
-    fputs(text, f);
-    fclose(f);
-}
-
 /* --wind-with-waves takes the wind's direction from the waves (README's
  * table example): no --wind-from needed, and the same table as giving the
  * waves' direction as --wind-from. */
@@ -137,7 +129,7 @@ Test(cli_small, cannot_open_says_why)
  * "hs", not "\xEF\xBB\xBFhs". */
 Test(cli_small, vars_file_with_bom)
 {
-    write_file(TMPD "bom.vars", "\xEF\xBB\xBFhs = VHM0\nt1 = VTM01\n");
+    write_text(TMPD "bom.vars", "\xEF\xBB\xBFhs = VHM0\nt1 = VTM01\n");
     run *s = zm("synth --scenario calm --region 40,42,-30,-28 --res 1 --hours 6 --out "
                 "build-test-tmp/bom.nc");
     cr_assert_eq(s->code, 0, "%s", s->err);
@@ -182,7 +174,7 @@ Test(cli_small, resistance_only_ship_file)
     char *keep = strstr(text, "\n[seakeeping]");
     cr_assert(cut && keep && keep > cut);
     memmove(cut, keep, strlen(keep) + 1);
-    write_file(TMPD "resistance-only.ship", text);
+    write_text(TMPD "resistance-only.ship", text);
     run *r = zm("resistance --ship build-test-tmp/resistance-only.ship --speed 25 --json");
     cr_assert_eq(r->code, 0, "exit %d: %s", r->code, r->err);
     run *full = zm("resistance --ship ships/holtrop-mennen-1982.ship --speed 25 --json");
@@ -212,7 +204,7 @@ Test(cli_small, fujiwara_range_warning)
     char *b = strstr(text, "beam_m = 32.0");
     cr_assert(b);
     memcpy(b, "beam_m = 63.0", 13);
-    write_file(TMPD "wide.ship", text);
+    write_text(TMPD "wide.ship", text);
     run *r = zm("speed --ship build-test-tmp/wide.ship --heading 0");
     cr_assert(strstr(r->err, "wide.ship: condition design: B/L_OA = 0.300") &&
                   strstr(r->err, "Fujiwara"),

@@ -17,15 +17,12 @@ static char dir[64];
 
 static void setup(void)
 {
-    snprintf(dir, sizeof dir, "/tmp/zm-t1hs-XXXXXX");
-    cr_assert(mkdtemp(dir));
+    temp_dir_make(dir, sizeof dir, "t1hs");
 }
 
 static void teardown(void)
 {
-    char c[128];
-    snprintf(c, sizeof c, "rm -rf '%s'", dir);
-    cr_assert_eq(system(c), 0);
+    cr_assert_eq(temp_dir_remove(dir), 0);
 }
 
 TestSuite(cli_t1_from_hs, .init = setup, .fini = teardown);

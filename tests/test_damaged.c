@@ -36,15 +36,12 @@ static char dir[64];
 
 static void mkdir_tmp(void)
 {
-    snprintf(dir, sizeof dir, "/tmp/zm-damaged-XXXXXX");
-    cr_assert(mkdtemp(dir) != NULL);
+    temp_dir_make(dir, sizeof dir, "damaged");
 }
 
 static void rm_tmp(void)
 {
-    char cmd[128];
-    snprintf(cmd, sizeof cmd, "rm -rf '%s'", dir);
-    if (system(cmd) != 0)
+    if (temp_dir_remove(dir) != 0)
         cr_log_info("could not remove %s", dir);
 }
 

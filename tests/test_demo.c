@@ -15,15 +15,12 @@ static char dir[64];
 
 static void setup(void)
 {
-    snprintf(dir, sizeof dir, "/tmp/zm-demo-XXXXXX");
-    cr_assert(mkdtemp(dir));
+    temp_dir_make(dir, sizeof dir, "demo");
 }
 
 static void teardown(void)
 {
-    char c[128];
-    snprintf(c, sizeof c, "rm -rf '%s'", dir);
-    cr_assert_eq(system(c), 0);
+    cr_assert_eq(temp_dir_remove(dir), 0);
 }
 
 /* The number after "key": in the route object named `name` of compare's

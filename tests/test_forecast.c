@@ -733,8 +733,8 @@ static void write_bytes(const char *path, const void *b, size_t n)
 
 Test(forecast, sniff_tells_grib_from_netcdf)
 {
-    char dir[] = "/tmp/zm_fc_sniff_XXXXXX";
-    cr_assert_not_null(mkdtemp(dir));
+    char dir[64];
+    temp_dir_make(dir, sizeof dir, "fc_sniff");
     char p[128];
     zm_error err = {0};
     snprintf(p, sizeof p, "%s/a.grb", dir);
@@ -802,8 +802,8 @@ static const char *const ramp = "0.5, 0.6, 0.7, 0.8, 0.9, 1.0, 1.1, 1.2, 1.3, 1.
 
 Test(forecast, open_merges_files_first_wins_with_warning)
 {
-    char dir[] = "/tmp/zm_fc_merge_XXXXXX";
-    cr_assert_not_null(mkdtemp(dir));
+    char dir[64];
+    temp_dir_make(dir, sizeof dir, "fc_merge");
     char v1[600], d1[600], v2[600], d2[600];
     snprintf(v1, sizeof v1,
              "  float VHM0(time, latitude, longitude) ; VHM0:units = \"m\" ;\n"

@@ -9,11 +9,12 @@
 #include <unistd.h>
 
 #include "zermelo/zermelo.h"
+#include "helpers.h"
 
 Test(forecast_merge, files_split_in_time_are_joined)
 {
-    char dir[] = "/tmp/zm-merge-XXXXXX";
-    cr_assert_not_null(mkdtemp(dir));
+    char dir[64];
+    temp_dir_make(dir, sizeof dir, "merge");
     char p1[128], p2[128], p3[128];
     snprintf(p1, sizeof p1, "%s/day1.nc", dir);
     snprintf(p2, sizeof p2, "%s/day2.nc", dir);

@@ -10,6 +10,7 @@
 #include <unistd.h>
 
 #include "../src/weather/weather_internal.h"
+#include "helpers.h"
 
 #define PI 3.14159265358979323846
 #define DATA ZM_SOURCE_DIR "/../shared/data/"
@@ -23,16 +24,13 @@ static int nmade;
 
 static void setup_dir(void)
 {
-    snprintf(tmpdir, sizeof tmpdir, "/tmp/zm-grib-XXXXXX");
-    cr_assert(mkdtemp(tmpdir) != NULL, "mkdtemp failed");
+    temp_dir_make(tmpdir, sizeof tmpdir, "grib");
     nmade = 0;
 }
 
 static void cleanup_dir(void)
 {
-    for (int k = 0; k < nmade; k++)
-        unlink(made[k]);
-    rmdir(tmpdir);
+    temp_dir_remove(tmpdir);
 }
 
 static const char *tmp_file(const char *name)

@@ -18,6 +18,7 @@
 #include "../src/weather/cftime.h"
 #include "../src/weather/units.h"
 #include "../src/weather/weather_internal.h"
+#include "helpers.h"
 
 #define PI 3.14159265358979323846
 #define DATA_DIR ZM_SOURCE_DIR "/../shared/data"
@@ -34,8 +35,7 @@ typedef struct tmpnc {
 /* ncgen -k KIND (classic, nc6 = 64-bit offset, nc4) into a fresh directory. */
 static void make_nc(tmpnc *t, const char *name, const char *kind)
 {
-    snprintf(t->dir, sizeof t->dir, "/tmp/zm_ncread_XXXXXX");
-    cr_assert(mkdtemp(t->dir) != NULL, "mkdtemp failed");
+    temp_dir_make(t->dir, sizeof t->dir, "ncread");
     snprintf(t->path, sizeof t->path, "%s/%s.nc", t->dir, name);
     char cmd[512];
     snprintf(cmd, sizeof cmd, "ncgen -k %s -o '%s' '%s/%s.cdl'", kind, t->path, CDL_DIR, name);
@@ -780,8 +780,8 @@ static int write_filtered(const char *path)
 
 Test(ncread, reject_missing_filter)
 {
-    char dir[64] = "/tmp/zm_ncread_XXXXXX", path[128];
-    cr_assert(mkdtemp(dir) != NULL);
+    char dir[64], path[128];
+    temp_dir_make(dir, sizeof dir, "ncread");
     snprintf(path, sizeof path, "%s/zstd.nc", dir);
     pid_t pid = fork();
     cr_assert(pid >= 0);
@@ -810,8 +810,8 @@ Test(ncread, reject_missing_filter)
  * A 2 x 2 degree region must come back as about 26 x 26 x nt values. */
 Test(ncread, region_bounds_memory)
 {
-    char dir[64] = "/tmp/zm_ncread_XXXXXX", path[128];
-    cr_assert(mkdtemp(dir) != NULL);
+    char dir[64], path[128];
+    temp_dir_make(dir, sizeof dir, "ncread");
     snprintf(path, sizeof path, "%s/global.nc", dir);
     int nc, dt, dy, dx, vt, vy, vx, vh;
     const size_t NT = 80, NY = 2041, NX = 4320;

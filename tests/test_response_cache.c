@@ -23,15 +23,12 @@ static char dir[64];
 
 static void setup(void)
 {
-    snprintf(dir, sizeof dir, "/tmp/zm-rcache-XXXXXX");
-    cr_assert(mkdtemp(dir));
+    temp_dir_make(dir, sizeof dir, "rcache");
 }
 
 static void teardown(void)
 {
-    char c[128];
-    snprintf(c, sizeof c, "rm -rf '%s'", dir);
-    cr_assert_eq(system(c), 0);
+    cr_assert_eq(temp_dir_remove(dir), 0);
 }
 
 /* Deterministic generator (so a failure can be reproduced). */
@@ -80,18 +77,6 @@ static void two_settings(const zm_ship *s, zm_engine_setting set[2])
     set[0] = zm_speed_default_setting(s);
     set[1] = set[0];
     set[1].value *= 0.6;
-}
-
-static int count_files(const char *d)
-{
-    DIR *dp = opendir(d);
-    cr_assert(dp);
-    int n = 0;
-    struct dirent *e;
-    while ((e = readdir(dp)))
-        n += e->d_name[0] != '.' || (strcmp(e->d_name, ".") && strcmp(e->d_name, ".."));
-    closedir(dp);
-    return n;
 }
 
 static long file_size(const char *p)
@@ -148,7 +133,7 @@ Test(response_cache, read_back_evaluates_bit_for_bit, .init = setup, .fini = tea
         ZM_OK, "%s", err.msg);
     cr_assert(!info.from_cache && info.saved, "%s", info.note);
     cr_assert_str_empty(info.note);
-    cr_assert_eq(count_files(dir), 1, "one file, no temporary left");
+    cr_assert_eq(count_entries(dir), 1, "one file, no temporary left");
     cr_assert(strstr(info.path, dir) && strstr(info.path, "/response-") &&
               strstr(info.path, ".zmr"));
     cr_assert_eq(
@@ -360,7 +345,7 @@ Test(response_cache, bad_files_are_rejected_naming_the_file, .init = setup, .fin
     cr_assert_eq(setrlimit(RLIMIT_FSIZE, &old), 0);
     cr_assert_eq(rc, ZM_EIO, "a write past the limit succeeded");
     cr_assert(strstr(err.msg, target), "%s", err.msg);
-    cr_assert_eq(count_files(path), 1, "a temporary was left behind");
+    cr_assert_eq(count_entries(path), 1, "a temporary was left behind");
     cr_assert_eq(file_size(target), len);
     cr_assert_eq(zm_response_cache_load(target, s, c, &set, 1, &r, &err), ZM_OK, "%s", err.msg);
     zm_response_destroy(r);
@@ -523,7 +508,7 @@ Test(response_cache, cli_route_same_from_the_cache, .init = setup, .fini = teard
         else
             cr_assert_str_eq(json_of(r->out), first, "run %d's route differs from the first", k);
         free(r);
-        cr_assert_eq(count_files(cache), 1);
+        cr_assert_eq(count_entries(cache), 1);
     }
 }
 

@@ -18,6 +18,7 @@
 
 #include "zermelo/route_io.h"
 #include "zermelo/voyage.h"
+#include "helpers.h"
 
 #define KNOT GSL_CONST_MKSA_KNOT
 #define RTZ_DIR ZM_SOURCE_DIR "/../shared/reference/rtz"
@@ -134,30 +135,6 @@ static char *capture(int (*w)(FILE *, const zm_voyage *, zm_error *), const zm_v
     return buf;
 }
 
-static char *read_text(const char *path)
-{
-    FILE *f = fopen(path, "rb");
-    if (!f)
-        return NULL;
-    fseek(f, 0, SEEK_END);
-    long n = ftell(f);
-    fseek(f, 0, SEEK_SET);
-    char *s = malloc((size_t)n + 1);
-    cr_assert(s);
-    cr_assert_eq(fread(s, 1, (size_t)n, f), (size_t)n);
-    s[n] = '\0';
-    fclose(f);
-    return s;
-}
-
-static void write_text(const char *path, const char *text)
-{
-    FILE *f = fopen(path, "wb");
-    cr_assert(f, "cannot create %s", path);
-    fputs(text, f);
-    fclose(f);
-}
-
 static int count(const char *hay, const char *needle)
 {
     int k = 0;
@@ -166,44 +143,16 @@ static int count(const char *hay, const char *needle)
     return k;
 }
 
-static int count_entries(const char *dir)
-{
-    DIR *d = opendir(dir);
-    cr_assert(d, "opendir %s", dir);
-    int k = 0;
-    struct dirent *e;
-    while ((e = readdir(d)))
-        if (strcmp(e->d_name, ".") && strcmp(e->d_name, ".."))
-            k++;
-    closedir(d);
-    return k;
-}
-
 static char tmpdir[64];
 
 static void make_tmpdir(void)
 {
-    snprintf(tmpdir, sizeof tmpdir, "/tmp/zm-route-XXXXXX");
-    cr_assert(mkdtemp(tmpdir));
+    temp_dir_make(tmpdir, sizeof tmpdir, "route");
 }
 
 static void remove_tmpdir(void)
 {
-    DIR *d = opendir(tmpdir);
-    if (!d)
-        return;
-    struct dirent *e;
-    char p[400];
-    while ((e = readdir(d))) {
-        if (!strcmp(e->d_name, ".") || !strcmp(e->d_name, ".."))
-            continue;
-        snprintf(p, sizeof p, "%s/%s", tmpdir, e->d_name);
-        chmod(p, 0700);
-        if (rmdir(p) != 0)
-            unlink(p);
-    }
-    closedir(d);
-    rmdir(tmpdir);
+    temp_dir_remove(tmpdir);
 }
 
 static int have_xmllint(void)

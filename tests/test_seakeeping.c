@@ -581,8 +581,8 @@ static void write_rao_csv(const char *path, double U, double w0, double dw, int 
  * a sea beyond its frequencies, and bad tables are refused naming the item. */
 Test(seakeeping, rao_table_csv)
 {
-    char dir[] = "/tmp/zm-rao-XXXXXX", path[128];
-    cr_assert(mkdtemp(dir));
+    char dir[64], path[128];
+    temp_dir_make(dir, sizeof dir, "rao");
     snprintf(path, sizeof path, "%s/full.csv", dir);
     write_rao_csv(path, 6.0, 0.1, 0.02, 196, 180);
     zm_rao_table *t = NULL;
@@ -654,8 +654,8 @@ Test(seakeeping, rao_table_csv)
  * naming the axis or point. */
 Test(seakeeping, rao_table_from_arrays)
 {
-    char dir[] = "/tmp/zm-rao-XXXXXX", path[128];
-    cr_assert(mkdtemp(dir));
+    char dir[64], path[128];
+    temp_dir_make(dir, sizeof dir, "rao");
     snprintf(path, sizeof path, "%s/small.csv", dir);
     FILE *f = fopen(path, "w");
     cr_assert(f);

@@ -16,6 +16,7 @@
 #include <unistd.h>
 
 #include "zermelo/ship.h"
+#include "helpers.h"
 
 #define FIX ZM_SOURCE_DIR "/tests/fixtures/ships/"
 
@@ -30,29 +31,6 @@ static int near(double got, double want)
 #define assert_unset(x) cr_assert(!zm_is_set(x), "%s = %g, want ZM_UNSET", #x, (double)(x))
 
 /* ------------------------------------------------------------ helpers */
-
-static char *read_text(const char *path)
-{
-    FILE *f = fopen(path, "rb");
-    cr_assert(f, "cannot open %s", path);
-    fseek(f, 0, SEEK_END);
-    long n = ftell(f);
-    fseek(f, 0, SEEK_SET);
-    char *s = malloc((size_t)n + 1);
-    cr_assert(s);
-    cr_assert_eq(fread(s, 1, (size_t)n, f), (size_t)n);
-    s[n] = '\0';
-    fclose(f);
-    return s;
-}
-
-static void write_text(const char *path, const char *text)
-{
-    FILE *f = fopen(path, "wb");
-    cr_assert(f, "cannot write %s", path);
-    fputs(text, f);
-    fclose(f);
-}
 
 /* text with the first `old` replaced by `new_` (old must occur). */
 static char *replace(const char *text, const char *old, const char *new_)
@@ -95,8 +73,7 @@ static const char *const TABLES[] = {"valid-resistance.csv", "valid-wind.csv", "
 /* A fresh folder under /tmp with copies of the fixture tables. */
 static void make_dir(char dir[64])
 {
-    snprintf(dir, 64, "/tmp/zm-shipfile-XXXXXX");
-    cr_assert(mkdtemp(dir), "mkdtemp");
+    temp_dir_make(dir, 64, "shipfile");
     for (size_t i = 0; i < sizeof TABLES / sizeof TABLES[0]; i++) {
         char src[512], dst[128];
         snprintf(src, sizeof src, FIX "%s", TABLES[i]);
@@ -109,19 +86,7 @@ static void make_dir(char dir[64])
 
 static void remove_dir(const char *dir)
 {
-    DIR *d = opendir(dir);
-    if (!d)
-        return;
-    struct dirent *de;
-    while ((de = readdir(d))) {
-        if (de->d_name[0] == '.')
-            continue;
-        char p[512];
-        snprintf(p, sizeof p, "%s/%s", dir, de->d_name);
-        unlink(p);
-    }
-    closedir(d);
-    rmdir(dir);
+    temp_dir_remove(dir);
 }
 
 /* Writes text as dir/name and loads it. */

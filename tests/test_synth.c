@@ -12,6 +12,7 @@
 #include <sys/stat.h>
 #include <unistd.h>
 
+#include "helpers.h"
 #include "zermelo/forecast.h"
 #include "zermelo/synth.h"
 
@@ -22,39 +23,13 @@ static char tmpdir[64];
 
 static void mk_tmpdir(void)
 {
-    snprintf(tmpdir, sizeof tmpdir, "/tmp/zm-synth-XXXXXX");
-    cr_assert(mkdtemp(tmpdir), "mkdtemp");
+    temp_dir_make(tmpdir, sizeof tmpdir, "synth");
 }
 
 /* Removes the test folder and everything in it (plain files only). */
 static void rm_tmpdir(void)
 {
-    DIR *d = opendir(tmpdir);
-    if (!d)
-        return;
-    struct dirent *e;
-    char p[400];
-    while ((e = readdir(d)))
-        if (strcmp(e->d_name, ".") && strcmp(e->d_name, "..")) {
-            snprintf(p, sizeof p, "%s/%s", tmpdir, e->d_name);
-            if (remove(p) != 0)
-                rmdir(p);
-        }
-    closedir(d);
-    rmdir(tmpdir);
-}
-
-static int count_entries(const char *dir)
-{
-    DIR *d = opendir(dir);
-    cr_assert(d);
-    int n = 0;
-    struct dirent *e;
-    while ((e = readdir(d)))
-        if (strcmp(e->d_name, ".") && strcmp(e->d_name, ".."))
-            n++;
-    closedir(d);
-    return n;
+    temp_dir_remove(tmpdir);
 }
 
 static void path_in(char *buf, size_t len, const char *name)
