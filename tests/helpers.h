@@ -19,6 +19,11 @@
 
 #include "zermelo/zermelo.h"
 
+/* The RTZ 1.2 schema (IEC 61174:2015 route exchange format) in the
+ * sibling reference folder, which tests read when it is present (they
+ * skip the schema check when it is not). */
+#define ZM_RTZ_XSD ZM_SOURCE_DIR "/../shared/reference/rtz/RTZ_Schema_version_1_2.xsd"
+
 typedef struct run {
     int code;
     char out[65536];

@@ -163,7 +163,8 @@ Test(cli, forecast_vars_file)
 }
 
 /* zermelo route on a small synthetic forecast: JSON keys, route files
- * (RTZ valid against the shared schema when xmllint and ../shared exist),
+ * (RTZ valid against the IEC 61174 RTZ 1.2 schema when xmllint and the
+ * schema are present),
  * and the exit codes of bad requests. */
 Test(cli, route_json_files_and_errors, .timeout = 120)
 {
@@ -188,8 +189,7 @@ Test(cli, route_json_files_and_errors, .timeout = 120)
     cr_assert(f, "CSV written");
     fclose(f);
     char xsd[512];
-    snprintf(xsd, sizeof xsd, "%s/../shared/reference/rtz/RTZ_Schema_version_1_2.xsd",
-             ZM_SOURCE_DIR);
+    snprintf(xsd, sizeof xsd, "%s", ZM_RTZ_XSD);
     if (access(xsd, R_OK) == 0 && system("command -v xmllint >/dev/null 2>&1") == 0) {
         char cmd[1024];
         snprintf(cmd, sizeof cmd, "xmllint --noout --schema '%s' " TMPD "zm-cli-route.rtz 2>/dev/null",

@@ -23,7 +23,7 @@ static double sfoc_gkwh(const zm_engine *e, double load)
 }
 
 /* EPA ShipPowerModel calcLoadBSFC examples [PUB] and [CALC] extras
- * (physics.md 7.2), printed with 4 and 3 decimals: half a unit of the last
+ * (Jalkanen et al. 2012 SFOC curve), printed with 4 and 3 decimals: half a unit of the last
  * printed digit as tolerance. */
 Test(engine, sfoc_epa_examples)
 {
@@ -37,9 +37,9 @@ Test(engine, sfoc_epa_examples)
     cr_assert(fabs(sfoc_gkwh(&e, 1.0) - 179.375) < 5e-4, "%.6f", sfoc_gkwh(&e, 1.0));
 }
 
-/* Minimum of the Jalkanen curve at L = 0.710/0.910 = 0.7802 (physics.md 7.2
- * gives 0.780), value C - B^2/(4A) = 1.00302 SFOC_base (physics.md's
- * "0.999" is a slip: the quadratic's vertex is above 1). */
+/* Minimum of the Jalkanen curve at L = 0.710/0.910 = 0.7802 (often quoted
+ * as 0.780), value C - B^2/(4A) = 1.00302 SFOC_base (a closed form; a
+ * "0.999" sometimes quoted is a slip: the quadratic's vertex is above 1). */
 Test(engine, sfoc_minimum)
 {
     zm_engine e = make_engine();
@@ -53,7 +53,11 @@ Test(engine, sfoc_minimum)
     }
 }
 
-/* Fuel rate = SFOC P: 179.375 g/kWh x 9363 kW = 1679.488 kg/h at MCR. */
+/* Fuel rate = SFOC P at MCR, an independent hand calculation: SFOC(1) =
+ * 175 (0.455 - 0.71 + 1.28) = 179.375 g/kWh (the EPA example's value at
+ * full load [PUB], sfoc_epa_examples), times 9363 kW = 1679.488125 kg/h
+ * exactly in decimal; 1e-9 kg/h is the rounding of the unit conversions
+ * (g/kWh to kg/J and back) in double. */
 Test(engine, fuel_rate)
 {
     zm_engine e = make_engine();
@@ -251,7 +255,7 @@ Test(engine, load_diagram_invariants)
 }
 
 /* EPA ShipPowerModel calcShipPwrProp(seq(10, 14, 1), 15, 9363, n = 3,
- * serviceMargin = 0) [PUB] (physics.md 7.2), printed with 3 decimals. Its
+ * serviceMargin = 0) [PUB] (US EPA ShipPowerModel R package documentation, 2022), printed with 3 decimals. Its
  * values equal MCR (0.94 V/V_s)^3, i.e. EPA takes the MCR speed as the
  * service speed / 0.94 (inferred from the numbers: all five agree to 4e-4 kW);
  * on line 1 the revolutions follow the speed, n/n_A = 0.94 V/V_s. */

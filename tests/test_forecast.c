@@ -536,7 +536,7 @@ static double moment(zm_spectrum_kind kind, int n)
     return r;
 }
 
-/* physics.md 3.1: for the ITTC two-parameter spectrum in T1, Tz = 0.921 T1
+/* ITTC (1978) two-parameter spectrum in T1 (ITTC 7.5-02-07-01.1): Tz = 0.921 T1
  * and Tp = 1.296 T1 [PUB]; Tm-1,0/T1 from the moments [CALC]. Integrating
  * the library's spectrum (Hs 2.385 m, T1 7.3 s) with GSL: */
 Test(forecast, t1_ratios_from_the_spectrum_moments)
@@ -588,7 +588,7 @@ static double derived_t1(zm_field_role src, double value, const char *needle)
 
 Test(forecast, t1_derived_from_each_period)
 {
-    /* physics.md 3.1: Tp = 1.296 T1 -> Tp 10.368 s is T1 8 s */
+    /* ITTC (1978) spectrum: Tp = 1.296 T1 -> Tp 10.368 s is T1 8 s */
     cr_assert_float_eq(derived_t1(ZM_ROLE_TP, 10.368, "Tp -> T1"), 8.0, STOL);
     /* Tz = 0.921 T1 -> T1 = 7.368/0.921 = 8.0 */
     cr_assert_float_eq(derived_t1(ZM_ROLE_TM02, 7.368, "Tm02 -> T1"), 8.0, STOL);

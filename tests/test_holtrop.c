@@ -10,7 +10,7 @@
 
 #define KN GSL_CONST_MKSA_KNOT
 
-/* Holtrop & Mennen (1982) numerical example, as in physics.md §1.3 [PUB]. */
+/* Holtrop & Mennen (1982) numerical example (ISP 29, sec. 5) [PUB]. */
 static zm_hull hm82_ship(void)
 {
     zm_hull h = {
@@ -59,7 +59,8 @@ static zm_hull h84_ship(void)
     return h;
 }
 
-/* Sea water as in the brief and physics.md: nu 1.18831e-6 reproduces C_F. */
+/* Sea water 15 C (ITTC 7.5-02-01-03): nu 1.18831e-6 reproduces the
+ * example's C_F = 0.001390. */
 static const zm_water SEA = {1025.0, 1.18831e-6};
 
 static void near(const char *what, double got, double want, double tol)
@@ -80,7 +81,7 @@ static zm_resistance run(const zm_hull *h, zm_resistance_method m, double speed_
 /* ------------------------------------------------------------ 1982 example */
 
 /* Every speed-independent intermediate printed in Holtrop & Mennen (1982) §5
- * [PUB, physics.md §1.3]; tolerance = half a unit in the last printed digit
+ * [PUB]; tolerance = half a unit in the last printed digit
  * unless stated. */
 Test(holtrop, hm1982_hull_terms)
 {
@@ -132,7 +133,7 @@ Test(holtrop, hm1982_speed_terms_25kn)
  * 1+k1 = 1.156 (R_F(1+k1) 0.40 kN below ours) and an R_W 0.27 kN (0.05 %)
  * above the formulas evaluated unrounded (its rounded c1..lambda give
  * 557.00). Its R_A = 221.98 kN is 1/2 rho V^2 (S + S_APP) C_A: 1.41 kN above
- * the same with S alone (physics.md §1.2 calls that an inconsistency), 0.09 kN
+ * the same with S alone (an inconsistency of the printed example), 0.09 kN
  * from ours with the unrounded C_A. */
 Test(holtrop, hm1982_forces_25kn)
 {
@@ -153,8 +154,9 @@ Test(holtrop, hm1982_forces_25kn)
      * R_W and C_A explain (0.40 + 0.27 + 0.09 kN, above): 0.8 kN, 10 kW. */
     near("R_T [kN]", r.total_n / 1e3, 1793.26, 0.8);
     near("P_E [kW]", r.effective_power_w / 1e3, 23063.0, 10.0);
-    /* Regression values [CALC]: unrounded sums (physics.md §1.3's 1791.98 kN
-     * and 23047 kW had R_A on S alone; + 1.50 kN with S + S_APP). */
+    /* [CALC] values (an independent transcription of the 1982 formulas, not
+     * this code): unrounded sums (that transcription's 1791.98 kN and 23047 kW
+     * had R_A on S alone; + 1.50 kN with S + S_APP). */
     near("R_T [kN] (CALC)", r.total_n / 1e3, 1793.48, 0.05);
     near("P_E [kW] (CALC)", r.effective_power_w / 1e3, 23066.0, 1.0);
     double sum = r.form_factor * r.friction_n + r.appendages_n + r.wave_n + r.bulb_n +
@@ -162,8 +164,8 @@ Test(holtrop, hm1982_forces_25kn)
     near("R_T = sum of components [N]", r.total_n, sum, 1e-6 * sum);
 }
 
-/* Other speeds, 1982 formulas [CALC, physics.md §1.3, there 514.1 and 948.7
- * kN with R_A on S alone; here on S + S_APP]; 0.05 kN = rounding. */
+/* Other speeds, 1982 formulas [CALC: 514.1 and 948.7
+ * kN in an independent transcription with R_A on S alone; here on S + S_APP]; 0.05 kN = rounding. */
 Test(holtrop, hm1982_other_speeds)
 {
     zm_hull h = hm82_ship();
@@ -171,8 +173,8 @@ Test(holtrop, hm1982_other_speeds)
     near("R_T(20 kn) [kN]", run(&h, ZM_RES_HOLTROP1982, 20.0 * KN).total_n / 1e3, 949.6, 0.05);
 }
 
-/* The 1982 ship with the 1984 formulas [CALC, physics.md §1.3: 1813.8 kN and
- * 23 328 kW there with R_A on S alone, + 1.50 kN with S + S_APP]. */
+/* The 1982 ship with the 1984 formulas [CALC: 1813.8 kN and
+ * 23 328 kW in an independent transcription with R_A on S alone, + 1.50 kN with S + S_APP]. */
 Test(holtrop, h1984_on_hm1982_ship)
 {
     zm_hull h = hm82_ship();
@@ -246,7 +248,7 @@ Test(holtrop, h1984_wave_branches_join)
 }
 
 /* US EPA ShipPowerModel calcHMFormFactor examples (1984 formula, lcb = 0,
- * C_stern = 0) [PUB, physics.md §1.5]; printed to 7 digits. */
+ * C_stern = 0) [PUB, ShipPowerModel R package documentation, 2022]; printed to 7 digits. */
 Test(holtrop, epa_form_factors)
 {
     double k;
@@ -486,8 +488,8 @@ static zm_interaction interaction(const zm_hull *h, zm_resistance_method m,
     return ia;
 }
 
-/* The 1982 ship at 25 kn, D = 8 m, A_E/A_0 = 0.7 [CALC, physics.md §4.2/§1.3;
- * the 1982 paper's own printed w, t, eta_R were not found]. The [CALC] w =
+/* The 1982 ship at 25 kn, D = 8 m, A_E/A_0 = 0.7 [CALC: an independent transcription
+ * of Holtrop & Mennen 1982 sec. 3 and Holtrop 1984; the 1982 paper's own printed w, t, eta_R were not found]. The [CALC] w =
  * 0.2580 matches C_V with the bare-hull 1+k1; with the appendage-weighted
  * 1+k of HM82 (used here) w = 0.25814, hence 2e-4. */
 Test(holtrop, interaction_single_screw)

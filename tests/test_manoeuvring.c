@@ -1,5 +1,6 @@
 /* Tests of the MMG straight-course hull, wake and rudder model against the
- * KVLCC2 data of Yasukawa & Yoshimura (2015) (physics.md 5.2 [PUB]).
+ * KVLCC2 data of Yasukawa & Yoshimura (2015), J. Mar. Sci.
+ * Technol. 20, tables 1-4 [PUB].
  * SPDX-License-Identifier: MIT */
 #include <criterion/criterion.h>
 #include <malloc.h>
@@ -21,7 +22,7 @@ static int rel_close(double got, double want, double tol)
     return fabs(got - want) <= tol * fabs(want);
 }
 
-/* KVLCC2 full scale, physics.md 5.2 [PUB]. */
+/* KVLCC2 full scale, Yasukawa & Yoshimura (2015) table 1 [PUB]. */
 static zm_hull kvlcc2(void)
 {
     zm_hull h;
@@ -50,7 +51,7 @@ static zm_hull kvlcc2_l7(void)
     return h;
 }
 
-/* KVLCC2 interaction coefficients, physics.md 5.2 [PUB]; gamma_r set to one
+/* KVLCC2 interaction coefficients, Yasukawa & Yoshimura (2015) table 4 [PUB]; gamma_r set to one
  * value only where a test needs symmetry. */
 static zm_rudder kvlcc2_l7_rudder(void)
 {
@@ -127,7 +128,7 @@ Test(manoeuvring, derivative_regressions_kvlcc2)
     cr_assert(rel_close(e.xvvvv, 0.11960261418269236, TRANSCRIPTION_TOL), "xvvvv %.12g",
               e.xvvvv);
 
-    /* Against the published KVLCC2 set (physics.md 5.2 [PUB]). Linear terms:
+    /* Against the published KVLCC2 set (Yasukawa & Yoshimura 2015 [PUB]). Linear terms:
      * within 35 %, the scatter of Kijima-type regressions about their data
      * (Y'v comes out 30 % high, N'v 5 % low). Nonlinear terms: regressions of
      * the curvature of a force curve scatter far more, and KVLCC2 (C_B 0.81)
@@ -157,8 +158,8 @@ Test(manoeuvring, derivative_estimate_keeps_given_fields)
 /* Wake in drift (Yasukawa & Yoshimura 2015; KVLCC2 C1 = 2.0, and C2 the
  * mean 1.35 of KVLCC2's 1.6 / 1.1, used for both signs: see manoeuvring.c).
  * Hand value with w_P0 = 0.40 at beta_P = +-10 deg: 1 - 0.6 [1 + (1 -
- * exp(-2 * 0.174533)) 0.35] = 0.338123. The bracket error of physics.md 5.1
- * (1 - exp(..)(C2 - 1)) would give 0.548 instead. */
+ * exp(-2 * 0.174533)) 0.35] = 0.338123. The bracket error of some
+ * transcriptions of Yasukawa & Yoshimura (2015) eq. 16, (1 - exp(..)(C2 - 1)), would give 0.548 instead. */
 Test(manoeuvring, wake_in_drift)
 {
     const double u = 7.0;
@@ -198,7 +199,7 @@ Test(manoeuvring, fujii_and_eta_kvlcc2)
 }
 
 /* Rudder forces, KVLCC2 L7 at its test speed 1.179 m/s, n = 17.95 rps,
- * w_P0 = 0.40, K_T = 0.2931 - 0.2753 J - 0.1359 J^2 (physics.md 5.2):
+ * w_P0 = 0.40, K_T = 0.2931 - 0.2753 J - 0.1359 J^2 (Yasukawa & Yoshimura 2015):
  * J = 0.182451, K_T = 0.238347. Expected values are a hand evaluation of
  * the MMG rudder equations with the KVLCC2 coefficients and Fujii's
  * f_alpha = 3.0363 at Lambda = H_R^2/A_R (transcription check). The
@@ -317,7 +318,7 @@ Test(manoeuvring, rudder_twin_screw_and_edge_cases)
 }
 
 /* Defaults for unset coefficients (manoeuvring.c): hand values for KVLCC2
- * and their distance from the measured set (physics.md 5.2): 1 - t_R =
+ * and their distance from the measured set (Yasukawa & Yoshimura 2015): 1 - t_R =
  * 0.28 C_B + 0.55 gives 0.223 (measured 0.387: the regression is loose);
  * a_H 0.355 (0.312), eps 0.974 (1.09), x'_H -0.45 (-0.464). */
 Test(manoeuvring, coefficient_defaults)
@@ -428,7 +429,7 @@ static double now_s(void)
 #endif
 
 /* Budget of the solver's inner loop: at most 200 ns per call of each
- * function (physics.md's performance brief), taken as the best of 5 runs of
+ * function (the project's performance budget), taken as the best of 5 runs of
  * 2e5 calls to keep other load on the machine out; 20 times more under the
  * sanitizers. No heap use: the allocator's in-use bytes do not change. */
 Test(manoeuvring, performance_and_no_allocation)

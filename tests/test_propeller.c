@@ -30,7 +30,7 @@ static int has_warning(const zm_warnings *w, const char *needle)
 }
 
 /* Kuiper, "The Wageningen Propeller Series", MARIN 92-001, p. 111 (B2-30,
- * P/D 0.7) [PUB], as quoted in physics.md 4.1. */
+ * P/D 0.7) [PUB]. */
 Test(propeller, kuiper_b2_30_kt)
 {
     const double kt[] = {0.242746, 0.219225, 0.193314, 0.165273, 0.135360, 0.103833, 0.070951};
@@ -67,7 +67,8 @@ Test(propeller, kuiper_b3_40)
     }
 }
 
-/* B4-70, P/D 1.0: physics.md 4.1 [CALC], printed with 5 (K_T), 6 (K_Q) and
+/* B4-70, P/D 1.0: [CALC] (an independent transcription of Oosterveld &
+ * van Oossanen 1975 tables 1-2), printed with 5 (K_T), 6 (K_Q) and
  * 4 (eta0) decimals, hence half a unit of the last digit as tolerance. */
 Test(propeller, b4_70_calc)
 {
@@ -85,7 +86,8 @@ Test(propeller, b4_70_calc)
     }
 }
 
-/* physics.md 4.1 convention check [CALC]: with x = log10(Rn) - 0.301 of the
+/* Oosterveld & van Oossanen (1975) Reynolds correction, convention check
+ * [CALC]: with x = log10(Rn) - 0.301 of the
  * real Rn, dK_T = -1.3e-5 and dK_Q = -2.5e-6 at Rn = 2e6 (J 0.6, P/D 1,
  * A 0.6, Z 4), given to 2 digits (tolerance half a unit of the second). The
  * wrong log10(Rn/1e6) convention would give dK_T = -2.1e-3 there. */
@@ -119,7 +121,7 @@ Test(propeller, reynolds_correction_full_scale)
 
 /* Rn = c_0.75 sqrt(V_A^2 + (0.75 pi n D)^2)/nu, c_0.75 = 2.073 (A_E/A_0) D/Z
  * (Oosterveld & van Oossanen 1975), evaluated by hand for D 6.5 m, A 0.55,
- * Z 4, V_A 6 m/s, n 1.6 rev/s, nu 1.18831e-6 (physics.md sea water): 3.93345e7. */
+ * Z 4, V_A 6 m/s, n 1.6 rev/s, nu 1.18831e-6 (ITTC sea water 15 C): 3.93345e7. */
 Test(propeller, reynolds_number_formula)
 {
     zm_propeller p = {.diameter_m = 6.5, .pitch_ratio = 0.8, .area_ratio = 0.55, .blades = 4};

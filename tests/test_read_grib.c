@@ -538,7 +538,7 @@ Test(read_grib, grib2_region_and_window_equal_slice, .init = setup_dir, .fini = 
               err.msg);
 }
 
-/* met.no WAM style (formats.md 1.1, 1.9): GRIB1, centre 88, local table 128
+/* met.no WAM style (MET Norway's WAM GRIB files; ECMWF local table 128): GRIB1, centre 88, local table 128
  * params 100 (Hs) and 107 (direction), S->N scanning, lon 358 -> 6 across 0,
  * land bitmap. */
 Test(read_grib, grib1_metno_local_table, .init = setup_dir, .fini = cleanup_dir)
@@ -651,8 +651,8 @@ Test(read_grib, grib2_start_180_and_i_negative, .init = setup_dir, .fini = clean
     free_fields(e, ne);
 }
 
-/* Wind at 80 m only: converted with the 1/7 power law (ISO 15016:2015,
- * physics.md 2.1), factor (10/80)^(1/7) = 0.742997 [CALC], with a warning;
+/* Wind at 80 m only: converted with the 1/7 power law (ISO 15016:2015
+ * Annex C), factor (10/80)^(1/7) = 0.742997 [a closed form], with a warning;
  * with 10 m present as well, 10 m is taken and nothing is converted. */
 Test(read_grib, wind_height_power_law, .init = setup_dir, .fini = cleanup_dir)
 {

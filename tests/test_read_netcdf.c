@@ -1,7 +1,7 @@
 /* Tests of the NetCDF forecast reader (src/weather/read_netcdf.c), its CF
  * time parser and unit wrapper: real files in ../shared/data, CDL fixtures
  * (tests/fixtures/cdl, turned into .nc by ncgen at test time) for each layout
- * of formats.md and for each input the reader must refuse.
+ * of the products' documentation (CMEMS, ERA5, GFS, HYCOM, WW3) and for each input the reader must refuse.
  * SPDX-License-Identifier: MIT */
 #include <criterion/criterion.h>
 #include <dlfcn.h>
@@ -338,7 +338,7 @@ Test(ncread, era5_legacy)
     const zm_field *hs = role(f, n, ZM_ROLE_HS), *tm = role(f, n, ZM_ROLE_TM10);
     const zm_field *d = role(f, n, ZM_ROLE_WAVE_FROM), *u = role(f, n, ZM_ROLE_WIND_U);
     cr_assert(hs && tm && d && u);
-    /* ECMWF mwp is the inverse-moment period Tm-1,0 (formats.md 1.4). */
+    /* ECMWF mwp is the inverse-moment period Tm-1,0 (ECMWF parameter database, param 140232). */
     cr_assert_str_eq(tm->variable, "mwp");
     cr_assert_null(role(f, n, ZM_ROLE_T1));
     cr_assert_eq(hs->nlat, 5);
@@ -573,7 +573,7 @@ Test(ncread, gfs_winds_several_heights)
     const zm_field *u = role(f, n, ZM_ROLE_WIND_U), *v = role(f, n, ZM_ROLE_WIND_V);
     cr_assert(u && v);
     /* No 10 m level: the 20 m wind times (10/20)^(1/7) = 0.905723664
-     * (ISO 15016:2015 1/7 power law, physics.md 2.1), with a warning. */
+     * (ISO 15016:2015 Annex C 1/7 power law), with a warning. */
     const double fac = pow(0.5, 1.0 / 7.0);
     cr_assert_float_eq(fac, 0.905723664, 1e-9);
     cr_assert_float_eq(at(u, 0, 1, 2), 5.12 * fac, FTOL(5.0));
@@ -719,8 +719,8 @@ Test(ncread, reject_not_netcdf)
     cr_assert(strstr(e.msg, "hycom.cdl"), "%s", e.msg);
 }
 
-/* A variable compressed with a filter this netCDF lacks (formats.md 0.7: no
- * zstd in Debian's netCDF). To write one, a forked child registers a
+/* A variable compressed with a filter this netCDF lacks (no zstd in Debian
+ * 12's netCDF-C 4.9.0). To write one, a forked child registers a
  * pass-through HDF5 filter under zstd's id 32015 (HDF5 registered-filter
  * list), defines it on VHM0 and writes the file; the parent, where no such
  * filter exists, must refuse the variable naming the filter. HDF5 is reached
@@ -805,7 +805,7 @@ Test(ncread, reject_missing_filter)
 /* ---- bounded memory ----------------------------------------------------- */
 
 /* A global 1/12-degree, ten-day, 3-hourly VHM0 (4320 x 2041 x 80 floats =
- * 2.8 GB if read whole; formats.md 1.2 grid) written as netCDF-4 with
+ * 2.8 GB if read whole; the CMEMS GLOBAL_ANALYSISFORECAST_WAV_001_027 grid) written as netCDF-4 with
  * chunks that are never written except one patch, so the file stays small.
  * A 2 x 2 degree region must come back as about 26 x 26 x nt values. */
 Test(ncread, region_bounds_memory)

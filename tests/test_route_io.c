@@ -21,8 +21,7 @@
 #include "helpers.h"
 
 #define KNOT GSL_CONST_MKSA_KNOT
-#define RTZ_DIR ZM_SOURCE_DIR "/../shared/reference/rtz"
-#define RTZ_XSD RTZ_DIR "/RTZ_Schema_version_1_2.xsd"
+#define RTZ_XSD ZM_RTZ_XSD
 
 /* 2026-01-14T00:00:00Z (Python calendar.timegm((2026, 1, 14, 0, 0, 0))). */
 #define T0 1768348800.0

@@ -16,7 +16,7 @@
 #define KN 0.514444444444444
 #define DEG (M_PI / 180)
 
-/* physics.md 6.1 test ship: L 150 m, B 25 m, T 8 m, C_B 0.65 (box-like). */
+/* The test ship of the closed-form checks (Jensen, Mansour & Olsen 2004): L 150 m, B 25 m, T 8 m, C_B 0.65 (box-like). */
 static zm_hull ship150(void)
 {
     zm_hull h;
@@ -61,7 +61,8 @@ static zm_seakeeping_config config150(void)
     return c;
 }
 
-/* physics.md 6.1 table [CALC, NetSSE heaveCF/pitchCF transcription],
+/* [CALC: an independent transcription of Jensen, Mansour & Olsen (2004)
+ * sec. 2, checked against NetSSE heaveCF/pitchCF],
  * 15 kn head seas. Tolerance 6e-4 relative + 1e-4 absolute: the table
  * prints four decimals. */
 Test(seakeeping, jmo_table_head_seas)
@@ -83,7 +84,7 @@ Test(seakeeping, jmo_table_head_seas)
     }
 }
 
-/* physics.md 6.1 statistics [CALC]: ITTC Hs 4 m, T1 8 s, head seas, 15 kn:
+/* Statistics [CALC, the same transcription]: ITTC Hs 4 m, T1 8 s, head seas, 15 kn:
  * significant heave 0.694 m, pitch 1.78 deg, RMS acceleration at FP
  * 0.760 m/s^2 (there assuming heave and pitch in quadrature; our phase of the
  * closed form puts them exactly in quadrature for the uniform box, so the
@@ -147,12 +148,12 @@ Test(seakeeping, rao_limits)
     cr_assert(fabs(m.roll_period_s - 15.5287) < 1e-4, "T_N %g", m.roll_period_s);
 }
 
-/* Roll of the physics.md 6.1 test ship (GM 1.5 m, C_WP 0.75, kappa_r =
+/* Roll of that test ship (GM 1.5 m, C_WP 0.75, kappa_r =
  * C_WP/2, 5 % viscous, T_N 15.5287 s by the IMO formula) [CALC: an
  * independent Python transcription of JMO (2004) sec. 4 with the damping fit
  * in w^ = w sqrt(B/2g), written for this test from the equations in rao.c's
- * comments, g 9.81]. physics.md 6.1 gives no roll values; its roll
- * transcription (from NetSSE rollCF) puts the dimensional encounter
+ * comments, g 9.81]. No published roll values were found; a roll
+ * transcription from NetSSE rollCF puts the dimensional encounter
  * frequency into the fit, which gave e.g. 0.2213 deg/m at 0.30 rad/s and
  * 3.9168 at 0.50 rad/s beam-on at rest (7.53 at omega_n): this test follows
  * the dimensionally consistent reading, see b44_section in rao.c.
@@ -294,7 +295,8 @@ Test(seakeeping, statistics_closed_form)
     cr_assert(a.deck_wetness_prob == 0 && a.slamming_per_h == 0 && a.roll_sig_rad == 0);
 }
 
-/* NORDFORSK (1987), physics.md 6.3 [PUB]. Merchant at L = 150 m:
+/* NORDFORSK (1987) criteria [PUB], as reproduced by Tello, Ribeiro e
+ * Silva & Guedes Soares (2011). Merchant at L = 150 m:
  * acc FP 0.275 - 0.225*50/230 = 0.226087 g, slamming 0.03 - 0.02*50/200 = 0.025. */
 Test(seakeeping, nordforsk_levels)
 {
@@ -422,8 +424,9 @@ Test(seakeeping, response_table_matches_full)
  * 150-180 m: ships/s175.ship (ITTC S-175, 175 m; the ship of the paper's
  * safety diagram could not be identified, see that file), merchant criteria
  * for L 175 m, speeds fixed (as the diagram's speed axis). Heading 0 = into
- * the waves. Values from this code at the time of writing, to show the
- * margins the statuses rest on:
+ * the waves. The statuses are the test; the numbers below are a regression
+ * guard (values of this code at commit 1520fa6, no independent source),
+ * to show the margins the statuses rest on:
  * - Danger, head seas at 20 kn: deck wetness P = 0.18 per wave against its
  *   0.05 limit (the freeboard of 8.4 m at the FP is exceeded by the relative
  *   bow motion in the 150-180 m waves of a 13 s peak period, lambda ~ L) and
@@ -488,7 +491,8 @@ Test(seakeeping, prestat_example_sea_s175)
     zm_ship_destroy(s);
 }
 
-/* The KCS (230 m) in the same sea, kept as a regression of a larger ship:
+/* The KCS (230 m) in the same sea, a regression guard of a larger ship
+ * (statuses of this code at commit 1520fa6, no independent source):
  * - Following seas (heading 180 deg) at 10 kn: safe.
  * - Head seas at 20 kn: warning, from the vertical acceleration at the FP
  *   (above 0.8 of its 0.148 g limit) and deck wetness.
@@ -562,7 +566,7 @@ static void write_rao_csv(const char *path, double U, double w0, double dw, int 
     zm_rao_model m = model150();
     FILE *f = fopen(path, "w");
     cr_assert(f);
-    fprintf(f, "# closed form of the physics.md 6.1 ship at %g m/s\n", U);
+    fprintf(f, "# closed form of the JMO (2004) test ship at %g m/s\n", U);
     fprintf(f, "heading_deg,omega_rad_s,heave_m_m,heave_phase_deg,pitch_deg_m,pitch_phase_deg,"
                "roll_deg_m\n");
     for (double h = 0; h <= head_max_deg + 1e-9; h += 5)

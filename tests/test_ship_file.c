@@ -134,7 +134,7 @@ Test(ship_file, valid_file_in_si_units)
     cr_assert_str_eq(s->cond[1].name, "ballast");
     cr_assert_eq(s->default_condition, 1, "default_condition = ballast");
 
-    const zm_hull *h = &s->cond[0].hull; /* H&M 1982 example values (physics.md 1.3) */
+    const zm_hull *h = &s->cond[0].hull; /* H&M 1982 example values (sec. 5) */
     assert_near(h->lpp_m, 200.0);
     assert_near(h->lwl_m, 205.0);
     assert_near(h->loa_m, 210.0);
@@ -742,7 +742,7 @@ Test(ship_file, too_many_conditions_and_long_lines)
 }
 
 /* SFOC_base from the curve alone: the curve's minimum is the GHG-3 curve's
- * minimum 1.28 - 0.71^2/(4 0.455) times SFOC_base (physics.md 7.2). */
+ * minimum 1.28 - 0.71^2/(4 0.455) times SFOC_base (Jalkanen et al. 2012). */
 Test(ship_file, sfoc_base_from_curve)
 {
     char dir[64];

@@ -197,7 +197,7 @@ Test(speed, track_mode_and_current_kinematics)
     zm_ship_destroy(s);
 }
 
-/* External yardstick: IMO MEPC.1/Circ.796 (physics.md section 8) defines the
+/* External yardstick: IMO MEPC.1/Circ.796 (2012) defines the
  * EEDI weather factor f_w at Beaufort 6 in head wind and waves (wind
  * 12.6 m/s, Hs 3.0 m, T 6.7 s) and gives the standard f_w = a ln(DWT) + b
  * (bulk carrier a = 0.0429, b = 0.294), a conservative fleet average from

@@ -102,7 +102,8 @@ static void small(zm_synth_params *p, zm_synth_scenario s)
     p->duration_s = 12 * 3600.0;
 }
 
-/* The CF/CMEMS layout every scenario writes (formats.md 1.2-1.3). */
+/* The CF/CMEMS layout every scenario writes (CMEMS product user manuals of
+ * GLOBAL_ANALYSISFORECAST_WAV_001_027 and _PHY_001_024, CF conventions 1.8). */
 static void check_layout(int nc, const zm_synth_params *p, int nt, int ny, int nx)
 {
     const char *dn[3] = {"time", "latitude", "longitude"};
@@ -193,7 +194,7 @@ Test(synth, calm_file_is_cf_and_all_zero)
     cr_assert_eq(nc_open(path, NC_NOWRITE, &nc), NC_NOERR);
     check_layout(nc, &p, nt, ny, nx);
     /* Calm by definition: zero waves, wind, current; T1 the documented
-     * placeholder and Tm02 = T1/1.086 (ITTC, physics.md 3.1). Exact in float
+     * placeholder and Tm02 = T1/1.086 (ITTC 1978 spectrum). Exact in float
      * up to one rounding of the division. */
     const double want[8] = {0, ZM_SYNTH_CALM_T1_S, ZM_SYNTH_CALM_T1_S / 1.086, 0, 0, 0, 0, 0};
     for (int i = 0; i < 8; i++) {
@@ -230,7 +231,7 @@ Test(synth, uniform_current_equals_parameters)
     int nt, ny, nx;
     zm_synth_grid(&p, &nt, &ny, &nx, NULL);
     check_layout(nc, &p, nt, ny, nx);
-    /* Conventions (formats.md 1.2-1.3): current "to", waves and wind "from",
+    /* Conventions (CMEMS and CF 1.8): current "to", waves and wind "from",
      * components eastward/northward. Float32 storage: relative 1e-6. */
     const double want[8] = {2.85,
                             7.35,
@@ -322,7 +323,7 @@ Test(synth, storm_waves_wind_and_current)
                 cr_assert(isfinite(x[i]), "%s not finite", names[i]);
             }
             /* Periods positive; direction in [0, 360); Tm01 = 1.086 Tm02
-             * (ITTC, physics.md 3.1) within BitRound quantisation (12
+             * (ITTC 1978 spectrum) within BitRound quantisation (12
              * bits: 2^-13 relative each). */
             cr_assert(x[0] >= 0 && x[1] > 0 && x[2] > 0);
             cr_assert(x[3] >= 0 && x[3] < 360);

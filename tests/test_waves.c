@@ -1,5 +1,5 @@
 /* Tests of the waves module: spectra and spreading, STAWAVE-2 and SNNM in
- * regular waves against physics.md 3.3/3.4, drift side force and yaw moment,
+ * regular waves against published and third-party values, drift side force and yaw moment,
  * and the fast irregular-sea quadrature against adaptive integration.
  * SPDX-License-Identifier: MIT */
 #include <criterion/criterion.h>
@@ -17,7 +17,7 @@
 #define DEG (M_PI / 180.0)
 #define KN GSL_CONST_MKSA_KNOT
 
-/* The S175-like ship of physics.md 3.3/3.4: L_PP 175, B 25.4, T 9.5,
+/* The S175-like ship of the STAWAVE-2 / SNNM check values: L_PP 175, B 25.4, T 9.5,
  * C_B 0.572 (on L_PP = L_WL), k_yy 0.24, L_E 45, L_R 50; C_M and lcb only
  * for the entrance/run estimate test. */
 static zm_hull s175(void)
@@ -101,7 +101,7 @@ static double peak(zm_spectrum_kind k, double hs, double t1, double a, double b)
 Test(waves, spectrum_check_values)
 {
     gsl_set_error_handler_off();
-    /* physics.md 3.1 [CALC], Hs 4 m, T1 8 s, integrated on [0.05, 5] rad/s;
+    /* [CALC: an independent integration of the ITTC (1978) spectrum], Hs 4 m, T1 8 s, integrated on [0.05, 5] rad/s;
      * printed to 4-5 digits: tolerances half a unit of the last digit. */
     double m0 = moment(ZM_SPECTRUM_ITTC, 4, 8, 0, 0.05, 5);
     double m1 = moment(ZM_SPECTRUM_ITTC, 4, 8, 1, 0.05, 5);
@@ -142,16 +142,16 @@ Test(waves, spectrum_moments_full_range)
         if (k == 0) {
             double exact = 2 * M_PI / (pow(691.0, 0.25) * gsl_sf_gamma(0.75));
             cr_expect(fabs(2 * M_PI * m0 / m1 / t1 - exact) < 1e-7);
-            /* Tz = 0.921 T1 and Tp = 1.296 T1 (physics.md 3.1, 3 digits); in
+            /* Tz = 0.921 T1 and Tp = 1.296 T1 (ITTC 1978, 3 digits); in
              * closed form Tz/T1 = 2 pi/(691 pi)^(1/4) = 0.92052, which the
-             * moments give to 1e-5 and physics.md rounds up: 1e-3. */
+             * moments give to 1e-5 and the 3-digit value rounds up: 1e-3. */
             double tz = 2 * M_PI * sqrt(m0 / m2) / t1;
             cr_expect(fabs(tz - 2 * M_PI / pow(691.0 * M_PI, 0.25)) < 1e-5, "Tz/T1 %.5f", tz);
             cr_expect(fabs(tz - 0.921) < 1e-3, "Tz/T1 %.4f", tz);
             double tp = 2 * M_PI / peak(kind, hs, t1, 0.1, 2);
             cr_expect(fabs(tp / t1 - 1.296) < 5e-4, "Tp/T1 %.4f", tp / t1);
         } else {
-            /* JONSWAP Tp ~ 1.199 T1 (physics.md 3.1, "approximately"): the
+            /* JONSWAP Tp ~ 1.199 T1 (ITTC JONSWAP form, "approximately"): the
              * peak sits where 0.191 omega T1 = 1, i.e. Tp/T1 = 1.2001. */
             double tp = 2 * M_PI / peak(kind, hs, t1, 0.1, 2);
             cr_expect(fabs(tp / t1 - 1.199) < 2e-3, "JONSWAP Tp/T1 %.4f", tp / t1);
@@ -192,7 +192,7 @@ Test(waves, spreading)
 
 Test(waves, stawave2_table)
 {
-    /* physics.md 3.3 [3P] (Johann426/sta.js, g = 9.80665), normalised by
+    /* STAWAVE-2 (ITTC 7.5-04-01-01.1, 2017) [3P] (Johann426/sta.js, g = 9.80665), normalised by
      * 4 rho g zeta^2 B^2/L, printed to 4 decimals. Tolerance: 5e-5 for the
      * print plus 0.04 % of the value for this project's g = 9.81 (which
      * enters through Fr; its measured effect is <= 0.03 %). */
@@ -208,7 +208,7 @@ Test(waves, stawave2_table)
 
 Test(waves, snnm_table)
 {
-    /* physics.md 3.4 [3P] (sta.js and a public Python transcription agree),
+    /* Liu & Papanikolaou (2020) SNNM [3P] (sta.js and a public Python transcription agree),
      * L&P heading 180 deg (head) and 150 deg, i.e. project angles 0 and 30
      * deg; printed to 3 decimals: 5e-4 plus 0.04 % for g as above. */
     const double lr[] = {0.3, 0.5, 0.7, 1.0, 1.2, 1.5, 2.0};
@@ -349,7 +349,7 @@ Test(waves, following_sea_branch)
 
 Test(waves, irregular_calc_values)
 {
-    /* physics.md 3.3/3.4 [CALC], head seas, ITTC spectrum, V = 15 kn.
+    /* STAWAVE-2 / SNNM [CALC: an independent transcription], head seas, ITTC spectrum, V = 15 kn.
      * Those values integrate omega over [0.05, 3] rad/s with g = 9.80665:
      * a transcription of that (reference integrator below, truncated)
      * reproduces the long-crested values to 0.1 % (the g difference is

@@ -11,8 +11,8 @@
 #define PI 3.14159265358979323846
 #define DEG (PI / 180.0)
 
-/* Example ship of the ISO 15016 Fujiwara class used for physics.md section
- * 2.2 [CALC]: L_OA 180, B 28, A_OD 850, A_XV 1200, A_LV 2800, C_MC 5,
+/* Example ship of the ISO 15016 Fujiwara class (Fujiwara et al. 2005) for
+ * the [CALC] check values: L_OA 180, B 28, A_OD 850, A_XV 1200, A_LV 2800, C_MC 5,
  * H_BR 45, H_C 15 (mu = 10 deg is fixed in the code). */
 static zm_windage example_ship(void)
 {
@@ -33,7 +33,7 @@ static zm_windage example_ship(void)
 }
 
 /* MSS exWindForce.m CASE 1, vessel 13 (research vessel): A_F 160.7, A_L 434.8,
- * s_H 5.1, s_L 1.48, L_OA 55 (physics.md section 2.3 [3P]). */
+ * s_H 5.1, s_L 1.48, L_OA 55 (Blendermann 1994 [3P]). */
 static zm_windage mss_vessel13(void)
 {
     zm_windage w = example_ship();
@@ -51,7 +51,8 @@ static zm_windage mss_vessel13(void)
 
 Test(wind, fujiwara_example_ship_table)
 {
-    /* physics.md 2.2 [CALC]; printed to 4 decimals, so agreement within the
+    /* [CALC: an independent transcription of Fujiwara et al. 2005 / ISO
+     * 15016:2015 Annex C]; printed to 4 decimals, so agreement within the
      * 5e-5 rounding plus margin: 1e-4. */
     const double deg[] = {0, 30, 60, 80, 90, 100, 120, 150, 180};
     const double caa[] = {0.6081, 0.7266, 0.5471, 0.2108, 0.1811, 0.1514, 0.1556, -0.4559, -0.5109};
@@ -94,7 +95,7 @@ Test(wind, fujiwara_linear_between_80_and_100)
 
 Test(wind, blendermann_mss_vessel13_converted)
 {
-    /* physics.md 2.3 [3P] (MSS blendermann94.m in Octave), gamma > 0 = wind
+    /* Blendermann (1994) [3P] (MSS blendermann94.m in Octave), gamma > 0 = wind
      * from port in MSS. Here theta = -gamma: cx is even, cy and cn change sign.
      * Printed to 4 decimals: tolerance 1e-4. */
     const double deg[] = {0, 30, 60, 90, 120, 150, 180};
@@ -181,8 +182,8 @@ Test(wind, loads_head_wind_value)
 {
     /* Head wind 12.6 m/s (Beaufort 6 of MEPC.1/Circ.796) on the example ship
      * at 7.716 m/s: x = -1/2 rho A_XV C_AA(0) (V_WR^2 - V^2) = -157853.868 N
-     * (physics.md 2.1 formula evaluated by hand with C_AA(0) = 0.608056 of
-     * 2.2). Tolerance 1e-6 relative: same arithmetic, different order. */
+     * (ISO 15016:2015 Annex C formula evaluated by hand with C_AA(0) =
+     * 0.608056 of the Fujiwara regression). Tolerance 1e-6 relative: same arithmetic, different order. */
     zm_windage w = example_ship();
     double vr, ar;
     zm_wind_relative(12.6, 0.0, 7.716, 0.0, &vr, &ar);
@@ -197,7 +198,7 @@ Test(wind, loads_zero_relative_wind_is_still_air_term)
 {
     /* A tail wind equal to the ship speed: V_WR = 0, only the still-air term
      * remains, a forward (thrust-like) force +1/2 rho C_AA(0) A_XV V^2 =
-     * 26608.1719 N (physics.md 2.1 by hand, C_AA(0) from 2.2); 1e-6 relative. */
+     * 26608.1719 N (ISO 15016 Annex C by hand, C_AA(0) from Fujiwara); 1e-6 relative. */
     zm_windage w = example_ship();
     zm_force f;
     cr_assert_eq(zm_wind_loads(&w, 0.0, 2.2, 7.716, &f, NULL), ZM_OK);
@@ -394,7 +395,7 @@ Test(wind, relative_wind_cases)
     /* Calm and stopped: zero speed, angle 0. */
     zm_wind_relative(0.0, 1.0, 0.0, 0.0, &vr, &ar);
     cr_assert(vr == 0.0 && ar == 0.0);
-    /* General case against physics.md 2.1 (ISO 15016): V_WT 9.35 from
+    /* General case against ISO 15016:2015 Annex C: V_WT 9.35 from
      * 2.385 rad, V 6.27 -> 6.44005954 m/s from 1.65305063 rad (by hand);
      * 1e-8. */
     zm_wind_relative(9.35, 2.385, 6.27, 0.0, &vr, &ar);

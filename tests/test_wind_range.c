@@ -6,7 +6,7 @@
 #include "helpers.h"
 #include <string.h>
 
-/* The ISO 15016 Fujiwara class's example ship (test_wind.c, physics.md 2.2). */
+/* The ISO 15016 Fujiwara class's example ship (test_wind.c; Fujiwara et al. 2005). */
 static zm_windage iso_ship(void)
 {
     zm_windage w = {.loa_m = 180.0, .beam_m = 28.0, .frontal_area_m2 = 1200.0,
