@@ -14,8 +14,8 @@ typedef struct term {
 } term;
 
 /* Oosterveld & van Oossanen (1975), Table 1 (Rn = 2e6), as tabulated by
- * Bernitsas, Ray & Kinley (1981, UMich NAME report 237) and physics.md
- * section 4.1. Verified term by term (coefficient and all four exponents)
+ * Bernitsas, Ray & Kinley (1981, UMich NAME report 237). Verified term by
+ * term (coefficient and all four exponents)
  * against two independent public transcriptions (a Python OpenWaterCurve
  * class and the Modelica ShipSIM WageningenB_Kt_Kq function): identical, and
  * the sums reproduce Kuiper's (1992) printed K_T, 10 K_Q to all 6 digits
@@ -81,10 +81,10 @@ static double poly(const term *tt, int n, const powers *w)
 
 /* Reynolds correction of Oosterveld & van Oossanen (1975), applied for
  * Rn > 2e6, with x = log10(Rn) - 0.301 of the REAL Rn (so x = 6 at Rn = 2e6,
- * where both corrections nearly vanish; physics.md 4.1 convention check).
+ * where both corrections nearly vanish; docs/methods.md, B-series).
  * Verified against independent transcriptions (two MATLAB/Octave propeller
  * codes, a Python term table, a C++ one): all agree on every term. Pitfalls
- * avoided (physics.md 4.1): log10 not ln, not log10(Rn/1e6); A^2 (not A) in
+ * of published transcriptions avoided: log10 not ln, not log10(Rn/1e6); A^2 (not A) in
  * the last two dK_Q terms; x (not x^2) in the last dK_T term. */
 static void reynolds_correction(double J, double PD, double A, double Z, double Rn, double *dkt,
                                 double *dkq)

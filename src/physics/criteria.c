@@ -78,7 +78,7 @@ int zm_criteria_init(zm_criteria *c, zm_criteria_set set, double lpp_m, zm_error
     const double g = ZM_G, deg = M_PI / 180.0;
     double lim[ZM_CRIT_COUNT];
     /* NORDFORSK (1987) general operability limiting criteria, RMS values
-     * (physics.md 6.3 [PUB], as reproduced by Tello, Ribeiro e Silva &
+     * ([PUB], as reproduced by Tello, Ribeiro e Silva &
      * Guedes Soares 2011). */
     switch (set) {
     case ZM_CRITERIA_MERCHANT:
@@ -109,7 +109,8 @@ int zm_criteria_init(zm_criteria *c, zm_criteria_set set, double lpp_m, zm_error
         return zm_error_set(err, ZM_EINVAL, "criteria: unknown set %d", (int)set);
     }
     /* Propeller emergence is not in the NORDFORSK table; a commonly used
-     * limit is 0.1 per wave (physics.md 6.3, unverified). Off unless the ship
+     * limit is 0.1 per wave (e.g. in seakeeping operability studies after
+     * NORDFORSK; not verified against a primary source). Off unless the ship
      * file or the caller enables it. */
     lim[ZM_CRIT_PROPELLER] = 0.1;
     for (int k = 0; k < ZM_CRIT_COUNT; k++) {

@@ -12,8 +12,9 @@
 
 /* Jalkanen et al. (2012), eq. for SFOC(L); IMO Third GHG Study 2014 eq. 10;
  * Fourth GHG Study 2020 Annex B.2: SFOC = SFOC_base (A L^2 + B L + C).
- * Checked against the EPA ShipPowerModel calcLoadBSFC examples (physics.md
- * 7.2) and several independent implementations using the same constants. */
+ * Checked against the EPA ShipPowerModel calcLoadBSFC examples (US EPA
+ * ShipPowerModel R package documentation, 2022) and several independent
+ * implementations using the same constants. */
 static const double SFOC_A = 0.455, SFOC_B = -0.710, SFOC_C = 1.280;
 
 /* Load-diagram defaults (engine.h; MAN B&W project guides 2.04: line 3 105 %,
@@ -56,8 +57,8 @@ void zm_engine_init(zm_engine *e, double mcr_power_w, double mcr_rev_s, double s
     e->mcr_power_w = mcr_power_w;
     e->mcr_rev_s = mcr_rev_s;
     e->gear_ratio = 1.0;
-    e->shaft_efficiency = 0.99; /* physics.md section 0: eta_S 0.98-0.99 */
-    e->service_power_frac = 0.85; /* physics.md 7.1: CSR typically 85-90 % SMCR */
+    e->shaft_efficiency = 0.99; /* eta_S 0.98-0.99: a typical direct-drive shaft line */
+    e->service_power_frac = 0.85; /* CSR typically 85-90 % SMCR (MAN B&W load diagram) */
     e->max_rev_frac = DEF_MAX_REV;
     e->overload_rev_frac = DEF_OVERLOAD_REV;
     e->overload_power_frac = DEF_OVERLOAD_POWER;

@@ -12,7 +12,7 @@
 #define PI 3.14159265358979323846
 
 /* Wake-in-drift constants, KVLCC2 (Yasukawa & Yoshimura 2015, table of
- * propeller data; physics.md 5.2 [PUB]). beta_P > 0 means v < 0 (moving to
+ * propeller data [PUB]). beta_P > 0 means v < 0 (moving to
  * port): MMG uses our axes (x fwd, y stbd, z down) and beta = atan(-v/u). */
 #define WAKE_C1 2.0
 /* KVLCC2 has C2 = 1.6 for beta_P > 0 and 1.1 for beta_P < 0: the asymmetry
@@ -87,12 +87,12 @@ void zm_hull_derivatives_estimate(const zm_hull *h, const zm_hull_derivatives *g
      * on the drift range chosen). The MMG form needs v'^3: the v'^3
      * regressions of Yoshimura & Masumoto (2012) are used, Y'vvv = -0.185 L/B
      * + 0.48 and N'vvv = 0.69 C_B - 0.66 (same two transcriptions; the
-     * cross-coupling terms swapped in some sources, physics.md 5.3, enter
+     * cross-coupling terms, swapped in some transcriptions, enter
      * only with r' != 0 and are not used here). */
     double yvvv = -0.185 * L / B + 0.48;
     double nvvv = 0.69 * cb - 0.66;
     /* Surge in drift, Yoshimura & Masumoto (2012): X'vv = 1.15 C_B/(L/B) -
-     * 0.18, X'vvvv = -6.68 C_B/(L/B) + 1.1 (physics.md 5.3 and the two
+     * 0.18, X'vvvv = -6.68 C_B/(L/B) + 1.1 (the two
      * transcriptions agree). */
     double xvv = 1.15 * cbbl - 0.18;
     double xvvvv = -6.68 * cbbl + 1.1;
@@ -133,7 +133,7 @@ double zm_wake_in_drift(double wake0, double u_mps, double v_mps)
     const double c2 = WAKE_C2;
     /* Yasukawa & Yoshimura (2015): (1 - w_P)/(1 - w_P0) =
      * 1 + [1 - exp(-C1 |beta_P|)] (C2 - 1) -- the bracket closes before
-     * (C2 - 1) (pitfall physics.md 5.1). */
+     * (C2 - 1) (some transcriptions misplace it). */
     const double ratio = 1 + (1 - exp(-WAKE_C1 * fabs(beta_p))) * (c2 - 1);
     return 1 - (1 - wake0) * ratio;
 }
@@ -150,8 +150,8 @@ void zm_rudder_coeffs_resolve(const zm_rudder *r, const zm_hull *h, zm_rudder_co
     const double cb = cb_pp(h);
     const double cbbl = cb * h->beam_m / L;
 
-    /* Kijima et al. (1990): 1 - t_R = 0.28 C_B + 0.55 (physics.md 5.3,
-     * [VERIFY] against the original; KVLCC2 gives 0.223 against the measured
+    /* Kijima et al. (1990): 1 - t_R = 0.28 C_B + 0.55 (as quoted by
+     * later MMG papers; not verified against the original; KVLCC2 gives 0.223 against the measured
      * 0.387). */
     out->t_r = keep_or(r->t_r, 1 - (0.28 * cb + 0.55));
     /* Quadvlieg (2013, Manoeuvring criteria: more than IMO A.751 requirements

@@ -40,7 +40,7 @@ static double qfun(double a)
 }
 
 /* Coefficients (a, b, d) of the 2-D wave-radiation roll damping fit of JMO
- * (2004) sec. 4 (physics.md 6.1, as NetSSE rollCF), in B/T; B/T is clamped
+ * (2004) sec. 4 (as in NetSSE rollCF), in B/T; B/T is clamped
  * to the fit's range [0.99, 6] (NetSSE clamps the draught to [B/6, B]
  * instead, which is the same for the fit). */
 static void damping_fit(double bt, double *a, double *b, double *d)
@@ -64,8 +64,8 @@ static void damping_fit(double bt, double *a, double *b, double *d)
  * As at encounter frequency w (JMO 2004 sec. 4): in the non-dimensional
  * form of Ikeda / Himeno (1981), b^ = b44 sqrt(Bs/(2g)) / (rho As Bs^2) =
  * a exp(b w^-1.3) w^^d with the non-dimensional frequency
- * w^ = w sqrt(Bs/(2g)). NetSSE rollCF (and physics.md 6.1 as transcribed
- * from it) put the dimensional w into the fit, which makes the result
+ * w^ = w sqrt(Bs/(2g)). NetSSE rollCF (and transcriptions
+ * of it) put the dimensional w into the fit, which makes the result
  * depend on the unit of time: it underestimates the damping, and with it the
  * Haskind excitation, for Bs > 2g = 19.6 m (for Bs = 32 m by a factor 5 at
  * w = 0.5 rad/s) and overestimates it for narrower sections. */
@@ -122,7 +122,7 @@ int zm_rao_model_init(zm_rao_model *m, const zm_hull *h, const zm_water *water,
     /* JMO (2004) sec. 4 roll model: a beam of breadth B over delta L and one
      * of breadth B1 = gamma B over the rest, waterplane delta + gamma (1 -
      * delta) = C_WP, both with the draught T and the same sectional area
-     * ratio, so that the volume is C_B L B T (physics.md 6.1; NetSSE rollCF). */
+     * ratio, so that the volume is C_B L B T (JMO 2004 sec. 4; NetSSE rollCF). */
     m->delta = fmax(cwp - m->kappa_r, 0.0);
     m->gamma = fmax(m->kappa_r / (1.0 - m->delta), 1.0 / 6.0);
     m->B1 = m->gamma * B;
@@ -208,7 +208,7 @@ void zm_rao_eval(const zm_rao_model *m, double speed_mps, double omega, double r
     double ke = k * fabs(cr);
     out->omega_e = we;
 
-    /* Heave and pitch, JMO (2004) sec. 2 (physics.md 6.1, magnitudes checked
+    /* Heave and pitch, JMO (2004) sec. 2 (magnitudes checked
      * against NetSSE heaveCF/pitchCF): per unit length the strip equation
      * (c - omega_e^2 m_tot + i omega_e b) z = kappa zeta (c - omega^2 a + i omega b)
      * with m_tot = 2 rho B* T, a = rho B* T, c = rho g B*, b = rho g^2 A^2/|omega_e|^3.
@@ -222,8 +222,8 @@ void zm_rao_eval(const zm_rao_model *m, double speed_mps, double omega, double r
     double complex F = cplx(1.0 - k * T, fabs(alpha) < 1e-12 ? 0.0 : a2 / fabs(alpha));
     double complex D = cplx(1.0 - 2.0 * k * T * alpha * alpha, alpha < 0 ? -a2 : a2);
     /* kappa = exp(-kT) with the absolute wavenumber: the pressure decay with
-     * depth depends on the wave, not on the encounter (NetSSE; physics.md
-     * pitfall 8: MSS's exp(-k_e T) is the wrong one). */
+     * depth depends on the wave, not on the encounter (JMO 2004
+     * sec. 2; NetSSE; MSS's exp(-k_e T) is the wrong one). */
     double complex R = exp(-k * T) * F / D;
     double ah = 0.5 * ke * L;
     /* Integrals over the length of exp(i k x cos rel): heave (2/(k_e L)) sin(k_e L/2);

@@ -1,7 +1,7 @@
 /* Linear spectral analysis of ship motions in a short-crested sea: response
  * moments in encounter frequency over the closed-form transfer functions,
  * and the statistics of accelerations, deck wetness, slamming and propeller
- * emergence (physics.md 6.2). SPDX-License-Identifier: MIT */
+ * emergence (Ochi 1964; Price & Bishop 1974). SPDX-License-Identifier: MIT */
 #include <complex.h>
 #include <math.h>
 #include <string.h>
@@ -48,7 +48,7 @@ int zm_seakeeping_config_default(const zm_ship *ship, int condition, zm_seakeepi
         return zm_error_set(err, ZM_EINVAL,
                             "seakeeping: condition '%s' needs a positive freeboard_fp_m (got %g m)",
                             c->name, cfg->freeboard_fp_m);
-    /* Ochi (1964): slamming judged at 0.1 L aft of the FP (physics.md 6.2). */
+    /* Ochi (1964): slamming judged at 0.1 L aft of the FP. */
     cfg->x_slam_m = zm_is_set(sk->slamming_x_m) ? sk->slamming_x_m : 0.4 * L;
     double tf = h->draught_fore_m, ta = h->draught_aft_m;
     cfg->draught_slam_m = ta + (tf - ta) * (cfg->x_slam_m + 0.5 * L) / L;
@@ -95,7 +95,8 @@ static void densities(const zm_seakeeping_config *cfg, double speed_mps, double 
     d[ZM_SKM_AFP4] = creal(zfp * conj(zfp)) * we2 * we2;
     d[ZM_SKM_ABR4] = creal(zbr * conj(zbr)) * we2 * we2;
     /* lateral specific force at height h, roll only: (g + h omega_e^2) |eta4|
-     * (physics.md 6.2; sway and yaw neglected) */
+     * (Lloyd 1989, "Seakeeping: ship behaviour in rough weather"; sway and
+     * yaw neglected) */
     p = (ZM_G + cfg->h_bridge_m * we2) * r.roll;
     d[ZM_SKM_ALAT0] = p * p;
     p = creal(rfp * conj(rfp));
@@ -194,7 +195,7 @@ static void rayleigh_event(double level, double m0, double m2, double extra, dou
     }
     /* P = exp(-level^2/(2 m0)) (Rayleigh amplitudes); Ochi's slamming adds the
      * velocity term in `extra`. Rate = zero up-crossings per hour times P:
-     * 3600/(2 pi) sqrt(m2/m0) (physics.md 6.2). */
+     * 3600/(2 pi) sqrt(m2/m0) (Rice 1944). */
     *prob = exp(-level * level / (2.0 * m0) - extra);
     *per_h = 3600.0 / (2.0 * M_PI) * sqrt(m2 / m0) * *prob;
 }

@@ -16,15 +16,14 @@ double zm_spectrum(zm_spectrum_kind kind, double hs_m, double t1_s, double omega
     if (kind == ZM_SPECTRUM_JONSWAP) {
         /* ITTC (1984) JONSWAP in T1, gamma = 3.3: 155 Hs^2/T1^4 w^-5
          * exp(-944/(T1^4 w^4)) 3.3^Y, Y = exp(-((0.191 w T1 - 1)/(sqrt2 sigma))^2),
-         * sigma 0.07 below the peak 5.24/T1, 0.09 above (ITTC 7.5-02-07-02.1;
-         * physics.md 3.1). */
+         * sigma 0.07 below the peak 5.24/T1, 0.09 above (ITTC 7.5-02-07-02.1). */
         double sigma = omega <= 5.24 / t1_s ? 0.07 : 0.09;
         double z = (0.191 * omega * t1_s - 1.0) / (M_SQRT2 * sigma);
         double y = exp(-z * z);
         return 155.0 * h2 / (t4 * w4 * omega) * exp(-944.0 / (t4 * w4)) * pow(3.3, y);
     }
     /* ITTC (1978) two-parameter (Bretschneider / modified Pierson-Moskowitz)
-     * in T1: 173 Hs^2/T1^4 w^-5 exp(-691/(T1^4 w^4)) (physics.md 3.1). Its
+     * in T1: 173 Hs^2/T1^4 w^-5 exp(-691/(T1^4 w^4)) (ITTC 7.5-02-07-02.1). Its
      * m0 is 173/(4 * 691) Hs^2 = Hs^2/15.98, 0.14 % above Hs^2/16 from the
      * rounded coefficients. */
     return 173.0 * h2 / (t4 * w4 * omega) * exp(-691.0 / (t4 * w4));

@@ -86,7 +86,8 @@ static int propeller_state(ctx *c, double n, double u, double v)
     c->kq = ow.kq;
     c->wake = w;
     /* T = rho n^2 D^4 K_T; behind the hull Q = rho n^2 D^5 K_Q / eta_R;
-     * P_B = 2 pi n Q / eta_S (physics.md section 0). */
+     * P_B = 2 pi n Q / eta_S (the open-water relations of the B-series,
+     * Oosterveld & van Oossanen 1975; eta_R of Holtrop 1984). */
     c->thrust = c->n_props * rho * n * n * pow(D, 4) * ow.kt;
     c->torque = rho * n * n * pow(D, 5) * ow.kq / c->ia.eta_r;
     c->power = c->n_props * 2 * M_PI * n * c->torque / c->e->shaft_efficiency;
@@ -186,7 +187,7 @@ static int lateral_forces(ctx *c, double beta, double delta, double *Y, double *
     if (rc)
         return rc;
     /* Relative wind: true wind minus the ship's velocity over ground, in ship
-     * axes; "from" angle relative to the bow (physics.md 2.1). */
+     * axes; "from" angle relative to the bow (ISO 15016:2015 Annex C). */
     double au = c->air_u - (u + c->cur_u), av = c->air_v - (v + c->cur_v);
     c->rel_wind_speed = hypot(au, av);
     c->rel_wind_angle = c->rel_wind_speed > 0 ? atan2(-av, -au) : 0;

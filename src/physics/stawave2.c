@@ -40,11 +40,11 @@ static int sta2_init(sta2_ship *s, const zm_hull *h, const zm_water *water, doub
      * rbar = wbar^b1 exp[(b1/d1)(1 - wbar^d1)] a1 Fr^1.5 exp(-3.5 Fr),
      * wbar = sqrt(L/g) k_yy^(1/3) / (1.17 Fr^-0.143) omega, a1 = 60.3 C_B^1.34,
      * b1 = 11.0 / -8.5 and d1 = 14.0 / -566 (L/B)^-2.66 below / from wbar = 1.
-     * d1 for wbar >= 1 (pitfall 6 of physics.md): -566 (L_pp/B)^-2.66 is the
+     * d1 for wbar >= 1: -566 (L_pp/B)^-2.66 is the
      * value of ITTC 7.5-04-01-01.2 Rev. 01 (2014) as quoted by the public
      * ship_model_lib documentation and used by Johann426/sta.js and a third
-     * public transcription, and it reproduces the [3P] table of physics.md
-     * 3.3. The -14.0 that physics.md attributes to the 2014/ISO text is the
+     * public transcription, and it reproduces sta.js's values (test_waves.c).
+     * The -14.0 that some summaries attribute to the 2014/ISO text is the
      * exponent of the ancestor formula (Jinkine & Ferdinande 1974); it could
      * not be found in any ITTC text consulted and is not used. */
     s->wbar_c = sqrt(s->L / ZM_G) * cbrt(h->kyy) * pow(s->Fr, 0.143) / 1.17;

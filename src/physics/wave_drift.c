@@ -10,7 +10,7 @@
 
 /* Faltinsen, Minsaas, Liapis & Skjordal (1980), "Prediction of resistance and
  * propulsion of a ship in a seaway", 13th Symp. Naval Hydrodynamics, as
- * quoted in physics.md 3.5: on a vertical-sided waterline in short waves
+ * quoted in secondary summaries: on a vertical-sided waterline in short waves
  *   F_i = 1/2 rho g zeta^2 int_L1 [sin^2(t + b)
  *                                  + (2 omega U/g)(1 - cos t cos(t + b))] n_i dl
  * over the non-shadowed part L1 (t waterline slope, b wave angle). Here it
@@ -26,7 +26,7 @@
  * a wall moving along itself.
  *
  * Not verified against the 1980 paper itself (not accessible): the formula
- * is taken from physics.md 3.5 (marked [VERIFY]) and made consistent with
+ * is taken from a secondary summary (unverified) and made consistent with
  * L&P's segment terms as two public transcriptions give them (snnm.c).
  *
  * Finite draught: the asymptotic theory assumes infinite draught and no

@@ -15,7 +15,7 @@
 
 /* Fujiwara, Ueno & Ikeda (2005) regression parameters as tabulated in ISO
  * 15016:2015 (Table C.1) for 0 <= psi < 90 deg (index 1) and 90 < psi <= 180
- * deg (index 2). Transcribed from physics.md section 2.2; cross-checked
+ * deg (index 2). Transcribed from that table; cross-checked
  * against the public Python class WindResistanceCoefficientCalculator (the
  * same numbers) and its example ship, which reproduces the [CALC] table.
  * No copy of the ISO/ITTC text itself was reachable to compare against. */
