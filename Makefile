@@ -22,7 +22,7 @@ CHECK_SANITIZE ?= 1
 PKGS     := gsl inih netcdf hdf5 libdeflate udunits proj nlopt
 PKG_OK   := $(shell pkg-config --exists $(PKGS) 2>/dev/null && echo yes)
 PKG_CFLAGS := $(shell pkg-config --cflags $(PKGS) 2>/dev/null)
-# ecCodes: Debian's eccodes.pc is broken (formats.md 5), link it directly.
+# ecCodes: Debian 12's eccodes.pc is broken, link it directly.
 PKG_LIBS   := $(shell pkg-config --libs $(PKGS) 2>/dev/null) -leccodes
 TEST_CFLAGS := $(shell pkg-config --cflags criterion 2>/dev/null)
 TEST_LIBS   := $(shell pkg-config --libs criterion 2>/dev/null)
@@ -146,13 +146,33 @@ bench: all
 	    --stats --quiet | grep -E '^(models|search|minimum)'; done
 
 # ThreadSanitizer on the route search's helper threads (not part of check:
-# Criterion's runner cannot start under ThreadSanitizer).
+# Criterion's runner cannot start under ThreadSanitizer, and the
+# instrumented build takes minutes on its own). Two runs: the toy search of
+# tests/tsan_route_search.c (1, 2 and 3 threads on a synthetic edge), then
+# the real one: the whole program built with -fsanitize=thread in
+# $(TSAN_BUILD), a minimum-time route of the demo voyage on the storm
+# forecast at 2 deg with the search's own POSIX threads (--threads 2, then
+# --threads 1: the routes must be the same). OMP_NUM_THREADS=1: libgomp is
+# not instrumented (its threads would be false positives), so the
+# response-model build runs on one thread; the models are cached in
+# $(TSAN_BUILD)/tsan-cache (the first run builds them, about 2 minutes).
+TSAN_BUILD ?= build-tsan
+TSAN_RUN := TSAN_OPTIONS=halt_on_error=1 OMP_NUM_THREADS=1 ZERMELO_CACHE_DIR=$(CURDIR)/$(TSAN_BUILD)/tsan-cache
+TSAN_ROUTE := route --ship ships/bulker-185.ship --forecast $(TSAN_BUILD)/north-atlantic-storm.nc \
+    --from 49.3,-6.0 --to 40.45,-73.8 --depart 2026-01-10T12:00Z --resolution 2 --quiet
 tsan: | pkg-present
-	@mkdir -p build-tsan
+	@mkdir -p $(TSAN_BUILD)
 	$(CC) -std=c11 -D_DEFAULT_SOURCE -O1 -g -fsanitize=thread -Iinclude $(PKG_CFLAGS) \
 	    tests/tsan_route_search.c src/routing/route_search.c src/geography/geodesic.c \
-	    src/core/error.c -o build-tsan/tsan_route_search $(PKG_LIBS) -lpthread
-	TSAN_OPTIONS=halt_on_error=1 ./build-tsan/tsan_route_search
+	    src/core/error.c -o $(TSAN_BUILD)/tsan_route_search $(PKG_LIBS) -lpthread
+	TSAN_OPTIONS=halt_on_error=1 ./$(TSAN_BUILD)/tsan_route_search
+	$(MAKE) --no-print-directory BUILD=$(TSAN_BUILD) SANITIZE=thread OPT=-O1 $(TSAN_BUILD)/zermelo
+	@test -f $(TSAN_BUILD)/north-atlantic-storm.nc || \
+	    $(TSAN_RUN) ./$(TSAN_BUILD)/zermelo synth --scenario north-atlantic-storm --out $(TSAN_BUILD)/north-atlantic-storm.nc
+	$(TSAN_RUN) ./$(TSAN_BUILD)/zermelo $(TSAN_ROUTE) --threads 2 --out $(TSAN_BUILD)/tsan-route-2.csv
+	$(TSAN_RUN) ./$(TSAN_BUILD)/zermelo $(TSAN_ROUTE) --threads 1 --out $(TSAN_BUILD)/tsan-route-1.csv
+	cmp $(TSAN_BUILD)/tsan-route-1.csv $(TSAN_BUILD)/tsan-route-2.csv
+	@echo "== tsan: no data race in the route search (toy and real, 1 and 2 threads)"
 
 format:
 	clang-format -i $(LIB_SRC) $(CLI_SRC) $(TEST_SRC) include/zermelo/*.h src/*/*.h
@@ -161,7 +181,7 @@ format-check:
 	clang-format --dry-run --Werror $(LIB_SRC) $(CLI_SRC) $(TEST_SRC) include/zermelo/*.h
 
 clean:
-	rm -rf $(BUILD) $(BUILD)-san
+	rm -rf $(BUILD) $(BUILD)-san $(TSAN_BUILD)
 
 -include $(DEPS)
 
