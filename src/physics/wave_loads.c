@@ -1,6 +1,8 @@
 /* Mean wave loads in irregular short-crested seas: added resistance, drift
  * side force and yaw moment integrated over the spectrum and the directional
- * spreading by fixed Gauss-Legendre rules; and the hull helpers of the wave methods.
+ * spreading by fixed Gauss-Legendre rules, from the regular-wave methods
+ * (stawave2.c, snnm.c, wave_drift.c). The hull checks they share are in
+ * wave_hull.c, so that the methods never call back into this file.
  * SPDX-License-Identifier: MIT */
 #include "zermelo/seastate.h"
 #include "zermelo/waves.h"
@@ -10,95 +12,6 @@
 #include <math.h>
 #include <pthread.h>
 #include <stdlib.h>
-
-/* ---------------------------------------------------------------- hull --- */
-
-int zm_wave_hull_check(const zm_hull *h, zm_error *err)
-{
-    if (!h)
-        return zm_error_set(err, ZM_EINVAL, "wave loads: no hull given");
-    if (!(h->lpp_m > 0) || !isfinite(h->lpp_m))
-        return zm_error_set(err, ZM_EINVAL, "wave loads: lpp_m must be positive, got %g", h->lpp_m);
-    if (!(h->beam_m > 0) || !isfinite(h->beam_m))
-        return zm_error_set(err, ZM_EINVAL, "wave loads: beam_m must be positive, got %g",
-                            h->beam_m);
-    if (!(h->draught_fore_m > 0) || !isfinite(h->draught_fore_m))
-        return zm_error_set(err, ZM_EINVAL, "wave loads: draught_fore_m must be positive, got %g",
-                            h->draught_fore_m);
-    if (!(h->draught_aft_m > 0) || !isfinite(h->draught_aft_m))
-        return zm_error_set(err, ZM_EINVAL, "wave loads: draught_aft_m must be positive, got %g",
-                            h->draught_aft_m);
-    double tmax = fmax(h->draught_fore_m, h->draught_aft_m);
-    if (!(h->beam_m > tmax))
-        return zm_error_set(err, ZM_EINVAL,
-                            "wave loads: beam_m (%g) must exceed the draught (%g): SNNM uses "
-                            "ln(B/T)",
-                            h->beam_m, tmax);
-    if (!(h->displacement_m3 > 0) || !isfinite(h->displacement_m3))
-        return zm_error_set(err, ZM_EINVAL, "wave loads: displacement_m3 must be positive, got %g",
-                            h->displacement_m3);
-    double cb = h->displacement_m3 / (h->lpp_m * h->beam_m * zm_hull_mean_draught(h));
-    if (!(cb <= 1.0))
-        return zm_error_set(err, ZM_EINVAL,
-                            "wave loads: displacement_m3 gives C_B = %g on Lpp, above 1", cb);
-    if (!(h->kyy > 0 && h->kyy < 1))
-        return zm_error_set(err, ZM_EINVAL,
-                            "wave loads: kyy (pitch radius of gyration / Lpp) must lie in "
-                            "(0, 1), got %g",
-                            h->kyy);
-    double le, lr;
-    return zm_wave_entrance_run(h, &le, &lr, err);
-}
-
-int zm_wave_entrance_run(const zm_hull *h, double *le_m, double *lr_m, zm_error *err)
-{
-    double le = h->entrance_length_m, lr = h->run_length_m;
-    if (zm_is_set(le) && !(le > 0 && isfinite(le)))
-        return zm_error_set(err, ZM_EINVAL,
-                            "wave loads: entrance_length_m must be positive, got %g", le);
-    if (zm_is_set(lr) && !(lr > 0 && isfinite(lr)))
-        return zm_error_set(err, ZM_EINVAL, "wave loads: run_length_m must be positive, got %g",
-                            lr);
-    if (!zm_is_set(le) || !zm_is_set(lr)) {
-        /* Holtrop & Mennen (1982): L_R = L (1 - C_P + 0.06 C_P lcb/(4 C_P - 1)),
-         * L on the waterline, lcb in % of L forward of L/2. The entrance is
-         * estimated by the mirror image, L_E = L (1 - C_P - 0.06 C_P lcb/(4 C_P - 1)):
-         * a fuller fore body (lcb forward) shortens the entrance as it
-         * lengthens the run. Not a published formula; L&P (2020) give none. */
-        double L = zm_is_set(h->lwl_m) && h->lwl_m > 0 ? h->lwl_m : h->lpp_m;
-        if (!(h->cm > 0 && h->cm <= 1))
-            return zm_error_set(err, ZM_EINVAL,
-                                "wave loads: entrance_length_m/run_length_m not given and cm "
-                                "(needed for their estimate) must lie in (0, 1], got %g",
-                                h->cm);
-        double cp = h->displacement_m3 / (L * h->beam_m * zm_hull_mean_draught(h)) / h->cm;
-        double lcb = zm_is_set(h->lcb_pct) ? h->lcb_pct : 0.0;
-        if (!(cp > 0.3 && cp < 1))
-            return zm_error_set(err, ZM_EINVAL,
-                                "wave loads: prismatic coefficient C_P = %g outside (0.3, 1): "
-                                "cannot estimate entrance and run lengths",
-                                cp);
-        double c = 0.06 * cp * lcb / (4.0 * cp - 1.0);
-        if (!zm_is_set(lr))
-            lr = L * (1.0 - cp + c);
-        if (!zm_is_set(le))
-            le = L * (1.0 - cp - c);
-        if (!(le > 0 && lr > 0))
-            return zm_error_set(err, ZM_EINVAL,
-                                "wave loads: estimated entrance/run lengths %g/%g m are not "
-                                "positive (lcb_pct = %g)",
-                                le, lr, lcb);
-    }
-    /* Without parallel middle body the two meet: scale them to fill L_pp. */
-    if (le + lr > h->lpp_m) {
-        double f = h->lpp_m / (le + lr);
-        le *= f;
-        lr *= f;
-    }
-    *le_m = le;
-    *lr_m = lr;
-    return ZM_OK;
-}
 
 /* ---------------------------------------------------- Gauss-Legendre --- */
 
@@ -224,16 +137,9 @@ static void warn_stawave2_range(const zm_hull *h, double V, zm_warnings *warn)
         zm_warn(warn, "STAWAVE-2: Froude number %.2f outside its range 0.10-0.30", fr);
 }
 
-int zm_wave_loads(const zm_hull *h, const zm_water *water, const zm_wave_options *opt,
-                  double speed_mps, double hs_m, double t1_s, double rel_from_rad, zm_force *out,
-                  zm_warnings *warn, zm_error *err)
+/* The sea's Hs and T1 are numbers within the physical range. */
+static int check_sea(double hs_m, double t1_s, zm_error *err)
 {
-    if (!out || !opt || !water)
-        return zm_error_set(err, ZM_EINVAL, "wave loads: missing %s",
-                            !out   ? "output"
-                            : !opt ? "wave options"
-                                   : "water properties");
-    out->x_n = out->y_n = out->mz_nm = 0.0;
     if (isnan(hs_m))
         return zm_error_set(err, ZM_EINVAL, "wave loads: significant wave height Hs is NaN");
     if (hs_m < 0 || hs_m > ZM_HS_MAX_M)
@@ -245,8 +151,15 @@ int zm_wave_loads(const zm_hull *h, const zm_water *water, const zm_wave_options
     if (t1_s < 0 || t1_s > ZM_T1_MAX_S)
         return zm_error_set(err, ZM_ERANGE, "wave loads: mean wave period T1 = %g s outside 0-%g s",
                             t1_s, ZM_T1_MAX_S);
-    if (hs_m == 0)
-        return ZM_OK;
+    return ZM_OK;
+}
+
+/* The rest of a request with waves (Hs > 0): period, speed, direction,
+ * water, the options' kinds and the hull. */
+static int check_request(const zm_hull *h, const zm_water *water, const zm_wave_options *opt,
+                         double speed_mps, double hs_m, double t1_s, double rel_from_rad,
+                         zm_error *err)
+{
     if (t1_s == 0)
         return zm_error_set(err, ZM_EINVAL,
                             "wave loads: mean wave period T1 = 0 s with Hs = %g m > 0", hs_m);
@@ -269,28 +182,22 @@ int zm_wave_loads(const zm_hull *h, const zm_water *water, const zm_wave_options
     if (opt->method != ZM_RAW_SNNM && opt->method != ZM_RAW_STAWAVE2)
         return zm_error_set(err, ZM_EINVAL, "wave loads: unknown added-resistance method %d",
                             (int)opt->method);
-    int rc = zm_wave_hull_check(h, err);
-    if (rc)
-        return rc;
-    zm_init(); /* GSL errors return codes instead of aborting */
-    pthread_once(&gl_once, gl_init);
-    if (!gl_ok)
-        return zm_error_set(err, ZM_ENOMEM, "wave loads: no memory for the quadrature tables");
+    return zm_wave_hull_check(h, err);
+}
 
-    double le, lr;
-    zm_wave_entrance_run(h, &le, &lr, NULL);
-    double L = h->lpp_m, V = speed_mps;
-    double mean = remainder(rel_from_rad, 2.0 * M_PI);
-
-    /* Frequencies. In tau = 1/omega the spectrum's S d(omega) is
-     * A tau^3 exp(-B tau^4) d(tau) (times JONSWAP's peak factor): smooth, and
-     * zero at tau = 0, so the rule covers the short waves to omega = infinity
-     * with no truncation. It stops at B tau^4 = 10, beyond which lies
-     * exp(-10) = 4.5e-5 of m0 (ITTC; JONSWAP less), in waves longer than
-     * the ship's motion peak where R_AW and the drift forces are small.
-     * Pieces are cut where the integrands have kinks: lambda = 2.5 L (the
-     * cut-off of alpha_T), and for following seas V = V_g and
-     * Fr_rel = 0.12 (the branches of SNNM's a1, a2). */
+/* Frequencies. In tau = 1/omega the spectrum's S d(omega) is
+ * A tau^3 exp(-B tau^4) d(tau) (times JONSWAP's peak factor): smooth, and
+ * zero at tau = 0, so the rule covers the short waves to omega = infinity
+ * with no truncation. It stops at B tau^4 = 10, beyond which lies
+ * exp(-10) = 4.5e-5 of m0 (ITTC; JONSWAP less), in waves longer than
+ * the ship's motion peak where R_AW and the drift forces are small.
+ * Pieces are cut where the integrands have kinks: lambda = 2.5 L (the
+ * cut-off of alpha_T), and for following seas V = V_g and
+ * Fr_rel = 0.12 (the branches of SNNM's a1, a2). Fills om[] with the nodes
+ * and ws[] with the weights times 2 S(omega), *nw their count. */
+static void frequency_rule(const zm_wave_options *opt, double hs_m, double t1_s, double L,
+                           double V, double *om, double *ws, int *nw_out)
+{
     double bspec = (opt->spectrum == ZM_SPECTRUM_JONSWAP ? 944.0 : 691.0) / pow(t1_s, 4.0);
     double tau_hi = pow(10.0 / bspec, 0.25);
     double tpts[6];
@@ -304,19 +211,24 @@ int zm_wave_loads(const zm_hull *h, const zm_water *water, const zm_wave_options
         tpts[nt++] = t1_s / 5.24 / 1.25;
         tpts[nt++] = t1_s / 5.24 / 0.8;
     }
-    double tau[NW_BUF], wt[NW_BUF], om[NW_BUF], ws[NW_BUF];
+    double tau[NW_BUF], wt[NW_BUF];
     int nw = 0;
     gl_pieces(0.0, tau_hi, tpts, nt, NW_TOT, NW_MIN, NW_BUF, tau, wt, &nw);
     for (int i = 0; i < nw; i++) {
         om[i] = 1.0 / tau[i];
         ws[i] = 2.0 * wt[i] * om[i] * om[i] * zm_spectrum(opt->spectrum, hs_m, t1_s, om[i]);
     }
+    *nw_out = nw;
+}
 
-    /* Directions: long-crested, or cos^2 over mean +- pi/2 cut at the
-     * headings where SNNM's segments switch (E1, E2, pi - E1, pi - E2, in
-     * either bow), where its motion part changes branch (beam) and at
-     * following seas. */
-    double th[ND_BUF], wth[ND_BUF];
+/* Directions: long-crested, or cos^2 over mean +- pi/2 cut at the
+ * headings where SNNM's segments switch (E1, E2, pi - E1, pi - E2, in
+ * either bow), where its motion part changes branch (beam) and at
+ * following seas. Fills th[] with the directions and wth[] with their
+ * weights, *nd their count. */
+static void direction_rule(const zm_hull *h, const zm_wave_options *opt, double mean, double le,
+                           double lr, double *th, double *wth, int *nd_out)
+{
     int nd = 0;
     if (opt->spreading == ZM_SPREADING_NONE) {
         th[0] = mean;
@@ -343,10 +255,17 @@ int zm_wave_loads(const zm_hull *h, const zm_water *water, const zm_wave_options
             wth[j] = w[j] * zm_spreading(ZM_SPREADING_COS2, x[j] - mean);
         }
     }
+    *nd_out = nd;
+}
 
-    /* Side force and yaw moment (either method), and SNNM's resistance, in
-     * chunks of directions (the grids evaluate each frequency's factors
-     * once per chunk). */
+/* Side force and yaw moment (either method), and SNNM's resistance, in
+ * chunks of directions (the grids evaluate each frequency's factors
+ * once per chunk), on the rules of frequency_rule and direction_rule. */
+static void sum_drift_snnm(const zm_hull *h, const zm_water *water, const zm_wave_options *opt,
+                           double V, const double *om, const double *ws, int nw,
+                           const double *th, const double *wth, int nd, double *x_n,
+                           double *y_n, double *mz_nm)
+{
     double ga[ND_CHUNK * NW_BUF], gb[ND_CHUNK * NW_BUF];
     double X = 0.0, Y = 0.0, N = 0.0;
     for (int j0 = 0; j0 < nd; j0 += ND_CHUNK) {
@@ -371,6 +290,47 @@ int zm_wave_loads(const zm_hull *h, const zm_water *water, const zm_wave_options
             }
         }
     }
+    *x_n = X;
+    *y_n = Y;
+    *mz_nm = N;
+}
+
+int zm_wave_loads(const zm_hull *h, const zm_water *water, const zm_wave_options *opt,
+                  double speed_mps, double hs_m, double t1_s, double rel_from_rad, zm_force *out,
+                  zm_warnings *warn, zm_error *err)
+{
+    if (!out || !opt || !water)
+        return zm_error_set(err, ZM_EINVAL, "wave loads: missing %s",
+                            !out   ? "output"
+                            : !opt ? "wave options"
+                                   : "water properties");
+    out->x_n = out->y_n = out->mz_nm = 0.0;
+    int rc = check_sea(hs_m, t1_s, err);
+    if (rc)
+        return rc;
+    if (hs_m == 0)
+        return ZM_OK;
+    rc = check_request(h, water, opt, speed_mps, hs_m, t1_s, rel_from_rad, err);
+    if (rc)
+        return rc;
+    zm_init(); /* GSL errors return codes instead of aborting */
+    pthread_once(&gl_once, gl_init);
+    if (!gl_ok)
+        return zm_error_set(err, ZM_ENOMEM, "wave loads: no memory for the quadrature tables");
+
+    double le, lr;
+    zm_wave_entrance_run(h, &le, &lr, NULL);
+    double L = h->lpp_m, V = speed_mps;
+    double mean = remainder(rel_from_rad, 2.0 * M_PI);
+
+    double om[NW_BUF], ws[NW_BUF];
+    int nw = 0;
+    frequency_rule(opt, hs_m, t1_s, L, V, om, ws, &nw);
+    double th[ND_BUF], wth[ND_BUF];
+    int nd = 0;
+    direction_rule(h, opt, mean, le, lr, th, wth, &nd);
+    double X, Y, N;
+    sum_drift_snnm(h, water, opt, V, om, ws, nw, th, wth, nd, &X, &Y, &N);
     if (opt->method == ZM_RAW_SNNM &&
         4.0 - 125.0 * atan(fabs(h->draught_aft_m - h->draught_fore_m) / L) < 0.4)
         zm_warn(warn,
@@ -385,6 +345,7 @@ int zm_wave_loads(const zm_hull *h, const zm_water *water, const zm_wave_options
                             ? (fabs(mean) <= M_PI / 4.0 + 1e-12 ? 1.0 : 0.0)
                             : cos2_sector_weight(mean, M_PI / 4.0);
         if (sector > 0) {
+            double ga[NW_BUF];
             zm_raw_stawave2_grid(h, water, V, om, nw, ga);
             double sx = 0.0;
             for (int i = 0; i < nw; i++)
