@@ -197,6 +197,111 @@ static void range_warning(zm_warnings *warn, zm_resistance_method m, const char 
                 hi);
 }
 
+/* The wave-resistance coefficients of the prepared hull p, shared by HM82
+ * p. 167 and H84 p. 273 (c1, c2, c3, c5, c7, lambda, c15, c16, m1; d = -0.9),
+ * and H84's c17 and m3 for Fn > 0.55. */
+static int wave_coefficients(zm_holtrop_hull *p, zm_error *err)
+{
+    const zm_resistance_method method = p->method;
+    const double L = p->L, B = p->B, T = p->T, TF = p->TF, V = p->V;
+    const double cm = p->cm, abt = p->abt, at = p->at, cp = p->cp;
+    const double BL = B / L;
+    if (BL < 0.11)
+        p->c7 = 0.229577 * pow(BL, 0.33333);
+    else if (BL <= 0.25)
+        p->c7 = BL;
+    else
+        p->c7 = 0.5 - 0.0625 * L / B;
+    p->c1 = 2223105.0 * pow(p->c7, 3.78613) * pow(T / B, 1.07961) * pow(90.0 - p->ie_deg, -1.37565);
+    if (abt > 0.0) {
+        double sa = sqrt(abt);
+        p->c3 = 0.56 * abt * sa / (B * T * (0.31 * sa + TF - p->hb));
+    }
+    p->c2 = exp(-1.89 * sqrt(p->c3));
+    p->c5 = 1.0 - 0.8 * at / (B * T * cm);
+    if (!(p->c5 > 0.0))
+        return zm_error_set(err, ZM_ERANGE,
+                            "transom_area_m2 %g: c5 = 1 - 0.8 A_T/(B T C_M) = %.3g must be "
+                            "positive",
+                            at, p->c5);
+    p->lambda = L / B < 12.0 ? 1.446 * cp - 0.03 * L / B : 1.446 * cp - 0.36;
+    if (cp < 0.8)
+        p->c16 = 8.07981 * cp - 13.8673 * cp * cp + 6.984388 * cp * cp * cp;
+    else
+        p->c16 = 1.73014 - 0.7067 * cp;
+    const double cbrtV = cbrt(V);
+    p->m1 = 0.0140407 * L / T - 1.75254 * cbrtV / L - 4.79323 * BL - p->c16;
+    /* c15: upper bound 1726.91 as in H84 (some codes use 1727); c15 is
+     * continuous there since L/V^(1/3) = 12.0. */
+    const double l3v = L * L * L / V;
+    if (l3v < 512.0)
+        p->c15 = -1.69385;
+    else if (l3v <= 1726.91)
+        p->c15 = -1.69385 + (L / cbrtV - 8.0) / 2.36;
+    else
+        p->c15 = 0.0;
+    if (method == ZM_RES_HOLTROP1984) {
+        /* H84 p. 272, R_W-B for Fn > 0.55. */
+        if (!(L / B > 2.0))
+            return zm_error_set(err, ZM_ERANGE,
+                                "L/B %.3g: Holtrop 1984 c17 = ... (L/B - 2)^1.40692 needs "
+                                "L/B > 2",
+                                L / B);
+        p->c17 = 6919.3 * pow(cm, -1.3346) * pow(V / (L * L * L), 2.00977) *
+                 pow(L / B - 2.0, 1.40692);
+        p->m3 = -7.2035 * pow(BL, 0.326869) * pow(T / B, 0.605375);
+    }
+
+    return ZM_OK;
+}
+
+/* The bulb, transom and correlation-allowance terms of the prepared hull p
+ * (HM82 p. 168), with the roughness allowance of h. */
+static void bulb_transom_allowance(const zm_hull *h, zm_holtrop_hull *p, zm_warnings *warn)
+{
+    const zm_resistance_method method = p->method;
+    const double g = ZM_G;
+    const double L = p->L, B = p->B, TF = p->TF, cwp = p->cwp, cb = p->cb;
+    const double abt = p->abt, at = p->at;
+    /* Bulb, HM82 p. 168: P_B = 0.56 sqrt(A_BT)/(T_F - 1.5 h_B), immersion
+     * T_F - h_B - 0.25 sqrt(A_BT) in Fn_i. */
+    if (abt > 0.0) {
+        double sa = sqrt(abt);
+        double den = TF - 1.5 * p->hb;
+        double f;
+        if (den > 0.0) {
+            p->pb = 0.56 * sa / den;
+            f = exp(-3.0 / (p->pb * p->pb));
+        } else {
+            /* The limit P_B -> inf: the bulb emerges, exp(-3 P_B^-2) -> 1. */
+            p->pb = INFINITY;
+            f = 1.0;
+            zm_warn(warn, "%s: bulb emerging (T_F %.2f m <= 1.5 h_B %.2f m), P_B taken as infinite",
+                    mname(method), TF, 1.5 * p->hb);
+        }
+        p->bulb_depth = TF - p->hb - 0.25 * sa;
+        if (p->bulb_depth < 0.0) {
+            zm_warn(warn, "%s: bulb immersion T_F - h_B - 0.25 sqrt(A_BT) = %.2f m < 0, taken as 0",
+                    mname(method), p->bulb_depth);
+            p->bulb_depth = 0.0;
+        }
+        p->bulb_coef = 0.11 * f * abt * sa * g;
+    }
+    /* Transom, HM82 p. 168: Fn_T = V / sqrt(2 g A_T / (B + B C_WP)). */
+    p->transom_g = 2.0 * g * at / (B + B * cwp);
+
+    /* Correlation allowance, HM82 p. 168, with c4 = min(T_F/L, 0.04). */
+    const double c4 = TF / L <= 0.04 ? TF / L : 0.04;
+    p->ca = 0.006 * pow(L + 100.0, -0.16) - 0.00205 +
+            0.003 * sqrt(L / 7.5) * cb * cb * cb * cb * p->c2 * (0.04 - c4);
+    /* Roughness allowance above k_s = 150 um (HM82 p. 168, kept in H84):
+     * dC_A = (0.105 k_s^(1/3) - 0.005579)/L^(1/3), k_s and L in m; it is 0 at
+     * k_s = 150 um, so the allowance starts continuously. */
+    if (zm_is_set(h->roughness_m) && h->roughness_m > KS_REF_M)
+        p->ca_roughness = (0.105 * cbrt(h->roughness_m) - 0.005579) / cbrt(L);
+    p->ca += p->ca_roughness;
+}
+
 int zm_holtrop_prepare(const zm_hull *h, zm_resistance_method method, zm_holtrop_hull *p,
                        zm_warnings *warn, zm_error *err)
 {
@@ -209,7 +314,6 @@ int zm_holtrop_prepare(const zm_hull *h, zm_resistance_method method, zm_holtrop
     if (rc)
         return rc;
     memset(p, 0, sizeof *p);
-    const double g = ZM_G;
     const double L = h->lwl_m, B = h->beam_m, TF = h->draught_fore_m, TA = h->draught_aft_m;
     const double T = 0.5 * (TF + TA), V = h->displacement_m3, lcb = h->lcb_pct;
     const double cm = h->cm, cwp = h->cwp, cst = h->stern_coefficient;
@@ -282,92 +386,10 @@ int zm_holtrop_prepare(const zm_hull *h, zm_resistance_method method, zm_holtrop
                                 p->ie_deg, cwp);
     }
 
-    /* Wave-resistance coefficients shared by HM82 p. 167 and H84 p. 273
-     * (c1, c2, c3, c5, c7, lambda, c15, c16, m1; d = -0.9). */
-    const double BL = B / L;
-    if (BL < 0.11)
-        p->c7 = 0.229577 * pow(BL, 0.33333);
-    else if (BL <= 0.25)
-        p->c7 = BL;
-    else
-        p->c7 = 0.5 - 0.0625 * L / B;
-    p->c1 = 2223105.0 * pow(p->c7, 3.78613) * pow(T / B, 1.07961) * pow(90.0 - p->ie_deg, -1.37565);
-    if (abt > 0.0) {
-        double sa = sqrt(abt);
-        p->c3 = 0.56 * abt * sa / (B * T * (0.31 * sa + TF - p->hb));
-    }
-    p->c2 = exp(-1.89 * sqrt(p->c3));
-    p->c5 = 1.0 - 0.8 * at / (B * T * cm);
-    if (!(p->c5 > 0.0))
-        return zm_error_set(err, ZM_ERANGE,
-                            "transom_area_m2 %g: c5 = 1 - 0.8 A_T/(B T C_M) = %.3g must be "
-                            "positive",
-                            at, p->c5);
-    p->lambda = L / B < 12.0 ? 1.446 * cp - 0.03 * L / B : 1.446 * cp - 0.36;
-    if (cp < 0.8)
-        p->c16 = 8.07981 * cp - 13.8673 * cp * cp + 6.984388 * cp * cp * cp;
-    else
-        p->c16 = 1.73014 - 0.7067 * cp;
-    const double cbrtV = cbrt(V);
-    p->m1 = 0.0140407 * L / T - 1.75254 * cbrtV / L - 4.79323 * BL - p->c16;
-    /* c15: upper bound 1726.91 as in H84 (some codes use 1727); c15 is
-     * continuous there since L/V^(1/3) = 12.0. */
-    const double l3v = L * L * L / V;
-    if (l3v < 512.0)
-        p->c15 = -1.69385;
-    else if (l3v <= 1726.91)
-        p->c15 = -1.69385 + (L / cbrtV - 8.0) / 2.36;
-    else
-        p->c15 = 0.0;
-    if (method == ZM_RES_HOLTROP1984) {
-        /* H84 p. 272, R_W-B for Fn > 0.55. */
-        if (!(L / B > 2.0))
-            return zm_error_set(err, ZM_ERANGE,
-                                "L/B %.3g: Holtrop 1984 c17 = ... (L/B - 2)^1.40692 needs "
-                                "L/B > 2",
-                                L / B);
-        p->c17 = 6919.3 * pow(cm, -1.3346) * pow(V / (L * L * L), 2.00977) *
-                 pow(L / B - 2.0, 1.40692);
-        p->m3 = -7.2035 * pow(BL, 0.326869) * pow(T / B, 0.605375);
-    }
-
-    /* Bulb, HM82 p. 168: P_B = 0.56 sqrt(A_BT)/(T_F - 1.5 h_B), immersion
-     * T_F - h_B - 0.25 sqrt(A_BT) in Fn_i. */
-    if (abt > 0.0) {
-        double sa = sqrt(abt);
-        double den = TF - 1.5 * p->hb;
-        double f;
-        if (den > 0.0) {
-            p->pb = 0.56 * sa / den;
-            f = exp(-3.0 / (p->pb * p->pb));
-        } else {
-            /* The limit P_B -> inf: the bulb emerges, exp(-3 P_B^-2) -> 1. */
-            p->pb = INFINITY;
-            f = 1.0;
-            zm_warn(warn, "%s: bulb emerging (T_F %.2f m <= 1.5 h_B %.2f m), P_B taken as infinite",
-                    mname(method), TF, 1.5 * p->hb);
-        }
-        p->bulb_depth = TF - p->hb - 0.25 * sa;
-        if (p->bulb_depth < 0.0) {
-            zm_warn(warn, "%s: bulb immersion T_F - h_B - 0.25 sqrt(A_BT) = %.2f m < 0, taken as 0",
-                    mname(method), p->bulb_depth);
-            p->bulb_depth = 0.0;
-        }
-        p->bulb_coef = 0.11 * f * abt * sa * g;
-    }
-    /* Transom, HM82 p. 168: Fn_T = V / sqrt(2 g A_T / (B + B C_WP)). */
-    p->transom_g = 2.0 * g * at / (B + B * cwp);
-
-    /* Correlation allowance, HM82 p. 168, with c4 = min(T_F/L, 0.04). */
-    const double c4 = TF / L <= 0.04 ? TF / L : 0.04;
-    p->ca = 0.006 * pow(L + 100.0, -0.16) - 0.00205 +
-            0.003 * sqrt(L / 7.5) * cb * cb * cb * cb * p->c2 * (0.04 - c4);
-    /* Roughness allowance above k_s = 150 um (HM82 p. 168, kept in H84):
-     * dC_A = (0.105 k_s^(1/3) - 0.005579)/L^(1/3), k_s and L in m; it is 0 at
-     * k_s = 150 um, so the allowance starts continuously. */
-    if (zm_is_set(h->roughness_m) && h->roughness_m > KS_REF_M)
-        p->ca_roughness = (0.105 * cbrt(h->roughness_m) - 0.005579) / cbrt(L);
-    p->ca += p->ca_roughness;
+    rc = wave_coefficients(p, err);
+    if (rc)
+        return rc;
+    bulb_transom_allowance(h, p, warn);
     return ZM_OK;
 }
 

@@ -21,30 +21,19 @@
 
 #include "response_tables.h"
 
-/* The lateral table of both engine regimes. Per speed row the map from
- * (Y', N') to the coordinates (a, b) comes from small probes (the linear
- * balance); the free regime is probed at every node, the limit regime only
- * near nodes where the free engine breaks a limit of the load diagram
- * (elsewhere it cannot bind: its revolutions are higher). */
-static int build_lateral(zm_response *m, const zm_engine_setting *setting,
-                         const zm_engine_setting *lset, zm_error *err)
+/* The lateral table, free regime: per speed row the map from (Y', N') to
+ * the coordinates (a, b) from small probes (the linear balance), the
+ * free engine at every node (viol: 1 where it breaks a limit of the load
+ * diagram, 2 where the lateral balance cannot hold), and the zero-load
+ * probes of both regimes (p0s, p0p, p0r: surge, power, revolutions). */
+static int lateral_free(zm_response *m, const zm_engine_setting *setting,
+                        const zm_engine_setting *lset, unsigned char *viol,
+                        double p0s[NREG][NIU], double p0p[NREG][NIU], double p0r[NREG][NIU],
+                        zm_error *err)
 {
     const zm_ship *ship = m->ship;
     int condition = m->cond, rc;
     zm_force zero = {0, 0, 0};
-    const size_t nodes = LAT_PLANE;
-    m->lat = malloc(sizeof(double) * NREG * LATV * nodes);
-    m->lat_code = calloc(nodes, 1);
-    unsigned char *viol = calloc(nodes, 1), *needb = calloc(nodes, 1);
-    double p0s[NREG][NIU], p0p[NREG][NIU], p0r[NREG][NIU];
-    if (!m->lat || !m->lat_code || !viol || !needb) {
-        free(viol);
-        free(needb);
-        return zm_error_set(err, ZM_ENOMEM, "response model: out of memory");
-    }
-    for (size_t k = 0; k < NREG * LATV * nodes; k++)
-        m->lat[k] = NAN;
-    m->l_du = (m->u_hi - m->u_lo) / (NIU - 1);
     for (int u = 0; u < NIU; u++) {
         double U = m->u_lo + u * m->l_du, qq = m->q_coef * U * U, eps = 1e-3;
         zm_speed_probe p, py, pn;
@@ -52,7 +41,7 @@ static int build_lateral(zm_response *m, const zm_engine_setting *setting,
         if ((rc = zm_speed_probe_free(ship, condition, setting, U, &zero, &p, err)) ||
             (rc = zm_speed_probe_free(ship, condition, setting, U, &fy, &py, err)) ||
             (rc = zm_speed_probe_free(ship, condition, setting, U, &fn, &pn, err)))
-            goto fail;
+            return rc;
         p0s[0][u] = p.surge_n;
         p0p[0][u] = p.power_w;
         p0r[0][u] = p.prop_rev_s;
@@ -68,10 +57,10 @@ static int build_lateral(zm_response *m, const zm_engine_setting *setting,
                               "response model: the lateral balance does not respond to loads at "
                               "%.2f m/s",
                               U);
-            goto fail;
+            return rc;
         }
         if ((rc = zm_speed_probe_at(ship, condition, lset, U, &zero, &p, err)))
-            goto fail;
+            return rc;
         p0s[1][u] = p.surge_n;
         p0p[1][u] = p.power_w;
         p0r[1][u] = p.prop_rev_s;
@@ -88,7 +77,7 @@ static int build_lateral(zm_response *m, const zm_engine_setting *setting,
                     continue;
                 }
                 if (rc)
-                    goto fail;
+                    return rc;
                 double *l = &m->lat[node];
                 l[LAT_VAL(0, 0)] = p.surge_n - p0s[0][u];
                 l[LAT_VAL(0, 1)] = p.drift_rad;
@@ -100,8 +89,14 @@ static int build_lateral(zm_response *m, const zm_engine_setting *setting,
                                              p.power_w, setting->overload) != ZM_LIMIT_NONE;
             }
     }
-    /* the limit regime wherever a stencil holds a node where the free
-     * engine breaks a limit (the stencils reach 1 row in U, 2 in a and b) */
+    return ZM_OK;
+}
+
+/* Marks in needb the nodes of every stencil that holds a node where the
+ * free engine breaks a limit (viol 1). */
+static void lateral_mark_limit(const unsigned char *viol, unsigned char *needb)
+{
+    /* the stencils reach 1 row in U, 2 in a and b */
     for (int u = 0; u < NIU; u++)
         for (int y = 0; y < NY; y++)
             for (int n = 0; n < NN; n++) {
@@ -115,6 +110,15 @@ static int build_lateral(zm_response *m, const zm_engine_setting *setting,
                                 needb[LAT_NODE(uu, yy, nn)] = 1;
                         }
             }
+}
+
+/* The lateral table, limit regime, at the nodes marked in needb. */
+static int lateral_limit(zm_response *m, const zm_engine_setting *lset,
+                         const unsigned char *needb, double p0s[NREG][NIU],
+                         double p0p[NREG][NIU], double p0r[NREG][NIU], zm_error *err)
+{
+    const zm_ship *ship = m->ship;
+    int condition = m->cond, rc;
     for (int u = 0; u < NIU; u++) {
         double U = m->u_lo + u * m->l_du, qq = m->q_coef * U * U;
         const double *M = m->lmap[u];
@@ -134,7 +138,7 @@ static int build_lateral(zm_response *m, const zm_engine_setting *setting,
                     continue;
                 }
                 if (rc)
-                    goto fail;
+                    return rc;
                 double *l = &m->lat[node];
                 l[LAT_VAL(1, 0)] = p.surge_n - p0s[1][u];
                 l[LAT_VAL(1, 1)] = p.drift_rad;
@@ -144,9 +148,14 @@ static int build_lateral(zm_response *m, const zm_engine_setting *setting,
                 l[LAT_VAL(1, 5)] = (double)p.limit;
             }
     }
-    /* Per stencil: the regimes that can bind at one of its nodes, and
-     * whether their 18 nodes are all balanced (and, for the limit regime,
-     * on one line of the load diagram: a kink no polynomial follows). */
+    return ZM_OK;
+}
+
+/* Per stencil: the regimes that can bind at one of its nodes, and
+ * whether their 18 nodes are all balanced (and, for the limit regime,
+ * on one line of the load diagram: a kink no polynomial follows). */
+static void lateral_codes(zm_response *m, const unsigned char *viol)
+{
     for (int u = 0; u + 1 < NIU; u++)
         for (int y = 0; y + 2 < NY; y++)
             for (int n = 0; n + 2 < NN; n++) {
@@ -176,11 +185,16 @@ static int build_lateral(zm_response *m, const zm_engine_setting *setting,
                         }
                 m->lat_code[LAT_NODE(u, y, n)] = (unsigned char)(bad ? bad : use);
             }
+}
+
+/* Per stencil outside the lateral balance: the nearest neighbouring
+ * stencil that is inside (m->lat_alt, 4 = none). */
+static int lateral_alternatives(zm_response *m, zm_error *err)
+{
+    const size_t nodes = LAT_PLANE;
     m->lat_alt = calloc(nodes, 1); /* every byte defined: the file cache saves them all */
-    if (!m->lat_alt) {
-        rc = zm_error_set(err, ZM_ENOMEM, "response model: out of memory");
-        goto fail;
-    }
+    if (!m->lat_alt)
+        return zm_error_set(err, ZM_ENOMEM, "response model: out of memory");
     for (int u = 0; u + 1 < NIU; u++)
         for (int y = 0; y + 2 < NY; y++)
             for (int n = 0; n + 2 < NN; n++) {
@@ -199,10 +213,39 @@ static int build_lateral(zm_response *m, const zm_engine_setting *setting,
                 }
                 m->lat_alt[base] = (unsigned char)alt;
             }
-    free(viol);
-    free(needb);
     return ZM_OK;
-fail:
+}
+
+/* The lateral table of both engine regimes. Per speed row the map from
+ * (Y', N') to the coordinates (a, b) comes from small probes (the linear
+ * balance); the free regime is probed at every node, the limit regime only
+ * near nodes where the free engine breaks a limit of the load diagram
+ * (elsewhere it cannot bind: its revolutions are higher). */
+static int build_lateral(zm_response *m, const zm_engine_setting *setting,
+                         const zm_engine_setting *lset, zm_error *err)
+{
+    const size_t nodes = LAT_PLANE;
+    m->lat = malloc(sizeof(double) * NREG * LATV * nodes);
+    m->lat_code = calloc(nodes, 1);
+    unsigned char *viol = calloc(nodes, 1), *needb = calloc(nodes, 1);
+    double p0s[NREG][NIU], p0p[NREG][NIU], p0r[NREG][NIU];
+    if (!m->lat || !m->lat_code || !viol || !needb) {
+        free(viol);
+        free(needb);
+        return zm_error_set(err, ZM_ENOMEM, "response model: out of memory");
+    }
+    for (size_t k = 0; k < NREG * LATV * nodes; k++)
+        m->lat[k] = NAN;
+    m->l_du = (m->u_hi - m->u_lo) / (NIU - 1);
+    int rc = lateral_free(m, setting, lset, viol, p0s, p0p, p0r, err);
+    if (!rc) {
+        lateral_mark_limit(viol, needb);
+        rc = lateral_limit(m, lset, needb, p0s, p0p, p0r, err);
+    }
+    if (!rc) {
+        lateral_codes(m, viol);
+        rc = lateral_alternatives(m, err);
+    }
     free(viol);
     free(needb);
     return rc;

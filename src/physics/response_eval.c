@@ -598,15 +598,15 @@ static double calm_exact_step(const zm_response *m, int g, double U, double r, d
     return plain;
 }
 
-/* Root of the surge residual (it decreases with U) by Newton's method from
- * U0 (drift beta0 for the relative wind), kept inside the table and, once
- * the root is bracketed, inside the bracket (bisection where a step would
- * leave it: the quadratic lateral interpolation makes the residual jump
- * slightly where its stencil moves). Fills out at the heading of e; with
- * quick, after the first step (an estimate, for eval_track's first crab
- * angle). */
-static int solve(evalctx *e, double U0, double beta0, double heading_rad, int quick,
-                 zm_response_point *out)
+/* The iteration of solve: Newton's method on the surge residual from U0
+ * (drift beta0), kept inside the table and, once the root is bracketed,
+ * inside the bracket (bisection where a step would leave it). Leaves the
+ * last residual's state in s, its speed in *U_out and the answer in
+ * *Unext_out, the last drift step in *db_end_out, and whether it converged
+ * or is pinned at an end of the table (-1 low, 1 high). */
+static void solve_iterate(evalctx *e, double U0, double beta0, int quick, state *s,
+                          double *U_out, double *Unext_out, double *db_end_out,
+                          int *converged_out, int *pinned_out)
 {
     const zm_response *m = e->m;
     double U = U0 < m->u_lo ? m->u_lo : U0 > m->u_hi ? m->u_hi : U0, beta = beta0, Unext = U;
@@ -614,17 +614,16 @@ static int solve(evalctx *e, double U0, double beta0, double heading_rad, int qu
     double Uprev = NAN, es_prev = 0;     /* previous U and external-load slope */
     double db_end = 0;
     int have_lo = 0, have_hi = 0, converged = 0, pinned = 0;
-    state s;
-    s.g = 0; /* set by residual (the compiler cannot see that it always is) */
-    s.a = s.a_slope = s.resid = s.slope = s.r_beta = s.beta = s.beta_u = 0;
+    s->g = 0; /* set by residual (the compiler cannot see that it always is) */
+    s->a = s->a_slope = s->resid = s->slope = s->r_beta = s->beta = s->beta_u = 0;
     for (int it = 0; it < 40; it++) {
-        residual(e, U, beta, &s);
+        residual(e, U, beta, s);
         /* The drift found here feeds the relative wind (a fixed point
          * beta = F(beta), F' small): R at the new drift to first order. */
-        double db = s.beta - beta, r = s.resid + s.r_beta * db;
+        double db = s->beta - beta, r = s->resid + s->r_beta * db;
         db_end = db;
         beta += db;
-        s.beta = beta;
+        s->beta = beta;
         if (r > 0) {
             blo = U;
             have_lo = 1;
@@ -638,7 +637,7 @@ static int solve(evalctx *e, double U0, double beta0, double heading_rad, int qu
             Unext = U;
             break;
         }
-        Unext = calm_exact_step(m, s.g, U, r, s.slope, s.a, s.a_slope);
+        Unext = calm_exact_step(m, s->g, U, r, s->slope, s->a, s->a_slope);
         /* A root beyond an end of the table: pinned there. */
         if (Unext <= m->u_lo) {
             if (U <= m->u_lo) {
@@ -665,7 +664,7 @@ static int solve(evalctx *e, double U0, double beta0, double heading_rad, int qu
                 newton = 0;
             }
         }
-        double d = Unext - U, es = s.slope - s.a_slope;
+        double d = Unext - U, es = s->slope - s->a_slope;
         if (quick || (settled && fabs(d) < U_TOL)) {
             converged = 1;
             break;
@@ -675,7 +674,7 @@ static int solve(evalctx *e, double U0, double beta0, double heading_rad, int qu
          * slopes) leaves an error of about |E''/(2 R')| d^2. */
         if (settled && newton && fabs(d) < U_STEP_MAX && Uprev == Uprev && U != Uprev) {
             double e2 = (es - es_prev) / (U - Uprev);
-            if (fabs(0.5 * e2 / s.slope) * d * d < U_ERR) {
+            if (fabs(0.5 * e2 / s->slope) * d * d < U_ERR) {
                 converged = 1;
                 break;
             }
@@ -687,6 +686,28 @@ static int solve(evalctx *e, double U0, double beta0, double heading_rad, int qu
         beta *= (U * U) / (Unext * Unext);
         U = Unext;
     }
+    *U_out = U;
+    *Unext_out = Unext;
+    *db_end_out = db_end;
+    *converged_out = converged;
+    *pinned_out = pinned;
+}
+
+/* Root of the surge residual (it decreases with U) by Newton's method from
+ * U0 (drift beta0 for the relative wind), kept inside the table and, once
+ * the root is bracketed, inside the bracket (bisection where a step would
+ * leave it: the quadratic lateral interpolation makes the residual jump
+ * slightly where its stencil moves). Fills out at the heading of e; with
+ * quick, after the first step (an estimate, for eval_track's first crab
+ * angle). */
+static int solve(evalctx *e, double U0, double beta0, double heading_rad, int quick,
+                 zm_response_point *out)
+{
+    const zm_response *m = e->m;
+    double U, Unext, db_end;
+    int converged, pinned;
+    state s;
+    solve_iterate(e, U0, beta0, quick, &s, &U, &Unext, &db_end, &converged, &pinned);
     int outside = s.outside, decisive = 0;
     if (e->period_outside)
         outside |= ZM_OUTSIDE_PERIOD;
