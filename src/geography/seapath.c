@@ -456,6 +456,97 @@ static int make_grid(const ctx *c, double la1, double lo1, double la2, double lo
     return 0;
 }
 
+/* Clips the search region of c to the caller's region of o, when one is
+ * given (all four bounds 0: the whole land mask). */
+static int clip_region(ctx *c, const zm_seapath_opts *o, zm_error *err)
+{
+    if (o->lat_min_deg != 0 || o->lat_max_deg != 0 || o->lon_min_deg != 0 ||
+        o->lon_max_deg != 0) {
+        if (!(o->lat_min_deg < o->lat_max_deg) || !(o->lon_min_deg < o->lon_max_deg) ||
+            !(o->lon_max_deg - o->lon_min_deg <= 360))
+            return zm_error_set(err, ZM_EINVAL,
+                                "sea path: region needs lat_min < lat_max and lon_min < lon_max "
+                                "(at most 360 deg apart), got %g..%g, %g..%g",
+                                o->lat_min_deg, o->lat_max_deg, o->lon_min_deg, o->lon_max_deg);
+        double a = frame_lon(c, o->lon_min_deg), b = a + (o->lon_max_deg - o->lon_min_deg);
+        c->rlat0 = fmax(c->rlat0, o->lat_min_deg);
+        c->rlat1 = fmin(c->rlat1, o->lat_max_deg);
+        c->rlon0 = fmax(c->rlon0, a);
+        c->rlon1 = fmin(c->rlon1, b);
+        if (!(c->rlat0 < c->rlat1) || !(c->rlon0 < c->rlon1))
+            return zm_error_set(err, ZM_EINVAL, "sea path: the region does not overlap the mask");
+    }
+    return ZM_OK;
+}
+
+/* Step 3 of zm_seapath_find: A* on grids over the box, the box growing
+ * (margin mg) until the grid covers the search region or reaches its size
+ * limit, then the spacing *h halving down to hmin, until a path is found
+ * whose every edge is clear. The grid in g, the path's nodes in *path_out
+ * (the caller frees them), its length in *glen_out. */
+static int grid_search(ctx *c, double lat1_deg, double lo1, double lat2_deg, double lo2,
+                       double box[4], double span, double hmin, double *h_io, grid *g,
+                       int **path_out, int *npath_out, double *glen_out, long *expansions,
+                       zm_error *err)
+{
+    double h = *h_io;
+    int *path = NULL, npath = 0;
+    double glen = 0;
+    int capped = 0, rc;
+    for (;;) {
+        int found = 0;
+        for (double mg = fmax(1.0, 0.1 * span);; mg *= 2) {
+            int s, t, covers;
+            if (make_grid(c, lat1_deg, lo1, lat2_deg, lo2, box, h, mg, g, &s, &t, &covers)) {
+                capped = 1; /* over MAX_NODES: the box stops growing */
+                break;
+            }
+            for (int fast = 1; fast >= 0; fast--) {
+                rc = astar(c, g, s, t, fast, &path, &npath, &glen, expansions, err);
+                if (rc == ZM_ENOTATTAINABLE)
+                    break;
+                if (rc)
+                    return rc;
+                /* every edge of the path walked; should the coast-distance
+                 * shortcut have passed one that the walk does not, search
+                 * again walking every edge */
+                int ok = 1;
+                for (int k = 0; k + 1 < npath && ok; k++)
+                    ok = clear(c, glat(g, path[k]), glon(g, path[k]), glat(g, path[k + 1]),
+                               glon(g, path[k + 1]));
+                if (ok) {
+                    found = 1;
+                    break;
+                }
+                free(path);
+                path = NULL;
+            }
+            if (found || covers)
+                break;
+        }
+        if (found)
+            break;
+        if (h <= hmin * 1.001 || (capped && path == NULL && *expansions == 0)) {
+            char p1[48], p2[48];
+            rc = zm_error_set(err, ZM_ENOTATTAINABLE,
+                              "sea path: no path of geodesic segments at least %.0f m from land "
+                              "found from %s to %s on grids down to %.3f deg, though the land "
+                              "mask's cells join them: %s",
+                              c->safety_m, pos(p1, sizeof p1, lat1_deg, lo1),
+                              pos(p2, sizeof p2, lat2_deg, lo2), h,
+                              capped ? "the search grid reached its size limit"
+                                     : "the passage is narrower than the grid");
+            return rc;
+        }
+        h = fmax(0.5 * h, hmin);
+    }
+    *h_io = h;
+    *path_out = path;
+    *npath_out = npath;
+    *glen_out = glen;
+    return ZM_OK;
+}
+
 int zm_seapath_find(const zm_landmask *m, double lat1_deg, double lon1_deg, double lat2_deg,
                     double lon2_deg, const zm_seapath_opts *o, zm_seapath *out, zm_error *err)
 {
@@ -484,25 +575,11 @@ int zm_seapath_find(const zm_landmask *m, double lat1_deg, double lon1_deg, doub
     c.rlat1 = c.mi.lat0_deg + c.mi.nrows * c.mi.cell_deg;
     c.rlon0 = c.mi.lon0_deg;
     c.rlon1 = c.mi.lon0_deg + c.mi.ncols * c.mi.cell_deg;
-    if (o->lat_min_deg != 0 || o->lat_max_deg != 0 || o->lon_min_deg != 0 ||
-        o->lon_max_deg != 0) {
-        if (!(o->lat_min_deg < o->lat_max_deg) || !(o->lon_min_deg < o->lon_max_deg) ||
-            !(o->lon_max_deg - o->lon_min_deg <= 360))
-            return zm_error_set(err, ZM_EINVAL,
-                                "sea path: region needs lat_min < lat_max and lon_min < lon_max "
-                                "(at most 360 deg apart), got %g..%g, %g..%g",
-                                o->lat_min_deg, o->lat_max_deg, o->lon_min_deg, o->lon_max_deg);
-        double a = frame_lon(&c, o->lon_min_deg), b = a + (o->lon_max_deg - o->lon_min_deg);
-        c.rlat0 = fmax(c.rlat0, o->lat_min_deg);
-        c.rlat1 = fmin(c.rlat1, o->lat_max_deg);
-        c.rlon0 = fmax(c.rlon0, a);
-        c.rlon1 = fmin(c.rlon1, b);
-        if (!(c.rlat0 < c.rlat1) || !(c.rlon0 < c.rlon1))
-            return zm_error_set(err, ZM_EINVAL, "sea path: the region does not overlap the mask");
-    }
+    int rc;
+    if ((rc = clip_region(&c, o, err)))
+        return rc;
     const double lo1 = frame_lon(&c, lon1_deg), lo2 = frame_lon(&c, lon2_deg);
     const double shift = lon1_deg - lo1; /* back to the caller's longitudes */
-    int rc;
     if ((rc = check_end(&c, "departure", lat1_deg, lo1, err)) ||
         (rc = check_end(&c, "destination", lat2_deg, lo2, err)))
         return rc;
@@ -561,54 +638,9 @@ int zm_seapath_find(const zm_landmask *m, double lat1_deg, double lon1_deg, doub
     int *path = NULL, npath = 0;
     double glen = 0;
     grid g;
-    int capped = 0;
-    for (;;) {
-        int found = 0;
-        for (double mg = fmax(1.0, 0.1 * span);; mg *= 2) {
-            int s, t, covers;
-            if (make_grid(&c, lat1_deg, lo1, lat2_deg, lo2, box, h, mg, &g, &s, &t, &covers)) {
-                capped = 1; /* over MAX_NODES: the box stops growing */
-                break;
-            }
-            for (int fast = 1; fast >= 0; fast--) {
-                rc = astar(&c, &g, s, t, fast, &path, &npath, &glen, &out->expansions, err);
-                if (rc == ZM_ENOTATTAINABLE)
-                    break;
-                if (rc)
-                    goto fail;
-                /* every edge of the path walked; should the coast-distance
-                 * shortcut have passed one that the walk does not, search
-                 * again walking every edge */
-                int ok = 1;
-                for (int k = 0; k + 1 < npath && ok; k++)
-                    ok = clear(&c, glat(&g, path[k]), glon(&g, path[k]), glat(&g, path[k + 1]),
-                               glon(&g, path[k + 1]));
-                if (ok) {
-                    found = 1;
-                    break;
-                }
-                free(path);
-                path = NULL;
-            }
-            if (found || covers)
-                break;
-        }
-        if (found)
-            break;
-        if (h <= hmin * 1.001 || (capped && path == NULL && out->expansions == 0)) {
-            char p1[48], p2[48];
-            rc = zm_error_set(err, ZM_ENOTATTAINABLE,
-                              "sea path: no path of geodesic segments at least %.0f m from land "
-                              "found from %s to %s on grids down to %.3f deg, though the land "
-                              "mask's cells join them: %s",
-                              c.safety_m, pos(p1, sizeof p1, lat1_deg, lo1),
-                              pos(p2, sizeof p2, lat2_deg, lo2), h,
-                              capped ? "the search grid reached its size limit"
-                                     : "the passage is narrower than the grid");
-            goto fail;
-        }
-        h = fmax(0.5 * h, hmin);
-    }
+    if ((rc = grid_search(&c, lat1_deg, lo1, lat2_deg, lo2, box, span, hmin, &h, &g, &path,
+                          &npath, &glen, &out->expansions, err)))
+        goto fail;
     free(c.reach);
     c.reach = NULL;
     /* 4. string pulling */
