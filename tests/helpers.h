@@ -67,6 +67,14 @@ static inline run *zm(const char *args)
     return r;
 }
 
+/* Runs "zermelo ARGS" (as zm) and fails the test unless it exits 0. */
+static inline void zm_ok(const char *args)
+{
+    run *r = zm(args);
+    cr_assert_eq(r->code, 0, "zermelo %s: %s", args, r->err);
+    free(r);
+}
+
 /* ---- files and temporary folders ---------------------------------------- */
 
 /* The whole of file `path` as a NUL-terminated string (the caller frees
@@ -141,6 +149,18 @@ static inline int temp_dir_remove(const char *dir)
     }
     closedir(d);
     return rmdir(dir) | rc;
+}
+
+/* JSON text `json` holds every key of the NULL-terminated list (as
+ * "key":) and no non-finite number ("nan", "inf"). */
+static inline void has_keys(const char *json, const char *const *keys)
+{
+    for (; *keys; keys++) {
+        char k[80];
+        snprintf(k, sizeof k, "\"%s\":", *keys);
+        cr_assert(strstr(json, k), "missing key %s in\n%s", *keys, json);
+    }
+    cr_assert(!strstr(json, "nan") && !strstr(json, "inf"), "non-finite number in\n%s", json);
 }
 
 /* ---- ships ----------------------------------------------------------------- */

@@ -28,9 +28,7 @@ static void make_storm(void)
              "synth --scenario north-atlantic-storm --out %s --res 1 --step-hours 6 "
              "--region 35,60,-60,0",
              tmp);
-    run *r = zm(args);
-    cr_assert_eq(r->code, 0, "%s", r->err);
-    free(r);
+    zm_ok(args);
     cr_assert_eq(rename(tmp, STORM), 0);
 }
 

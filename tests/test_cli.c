@@ -20,16 +20,6 @@ static void make_tmpd(void) { (void)mkdir(TMPD, 0755); }
 
 TestSuite(cli, .init = make_tmpd);
 
-static void has_keys(const char *json, const char *const *keys)
-{
-    for (; *keys; keys++) {
-        char k[80];
-        snprintf(k, sizeof k, "\"%s\":", *keys);
-        cr_assert(strstr(json, k), "missing key %s in\n%s", *keys, json);
-    }
-    cr_assert(!strstr(json, "nan") && !strstr(json, "inf"), "non-finite number in\n%s", json);
-}
-
 Test(cli, resistance_json_keys)
 {
     run *r = zm("resistance --ship ships/holtrop-mennen-1982.ship --speed 25 --json");
@@ -138,15 +128,13 @@ Test(cli, help_on_every_subcommand)
  * naming the file and line. Uses a small synthetic forecast. */
 Test(cli, forecast_vars_file)
 {
-    run *r = zm("synth --scenario uniform-current --current 0.5 --current-to 90 "
+    zm_ok("synth --scenario uniform-current --current 0.5 --current-to 90 "
                 "--region 40,42,-20,-18 --res 1 --hours 12 --out " TMPD "zm-cli-vars.nc");
-    cr_assert_eq(r->code, 0, "%s", r->err);
-    free(r);
     FILE *f = fopen("" TMPD "zm-cli-vars.ini", "w");
     cr_assert(f);
     fprintf(f, "# names for the roles\n[variables]\nhs = VHM0\ncurrent_u = uo\n");
     fclose(f);
-    r = zm("forecast info " TMPD "zm-cli-vars.nc --vars " TMPD "zm-cli-vars.ini --json");
+    run *r = zm("forecast info " TMPD "zm-cli-vars.nc --vars " TMPD "zm-cli-vars.ini --json");
     cr_assert_eq(r->code, 0, "%s", r->err);
     cr_assert(strstr(r->out, "\"VHM0\""), "%s", r->out);
     free(r);
@@ -168,17 +156,18 @@ Test(cli, forecast_vars_file)
  * and the exit codes of bad requests. */
 Test(cli, route_json_files_and_errors, .timeout = 120)
 {
-    run *r = zm("synth --scenario uniform-current --current 0.5 --current-to 90 "
-                "--region 40,46,-30,-20 --res 0.5 --hours 48 --out " TMPD "zm-cli-route.nc");
-    cr_assert_eq(r->code, 0, "%s", r->err);
-    free(r);
-    r = zm("route --ship ships/bulker-185.ship --forecast " TMPD "zm-cli-route.nc --from 42,-28 "
+    zm_ok("synth --scenario uniform-current --current 0.5 --current-to 90 "
+          "--region 40,46,-30,-20 --res 0.5 --hours 48 --out " TMPD "zm-cli-route.nc");
+    run *r =
+        zm("route --ship ships/bulker-185.ship --forecast " TMPD "zm-cli-route.nc --from 42,-28 "
            "--to 44,-23 --depart 2026-01-10T06:00Z --resolution 0.5 --json --quiet "
-           "--out " TMPD "zm-cli-route.rtz --out " TMPD "zm-cli-route.geojson --out " TMPD "zm-cli-route.csv");
+           "--out " TMPD "zm-cli-route.rtz --out " TMPD "zm-cli-route.geojson --out " TMPD
+           "zm-cli-route.csv");
     cr_assert_eq(r->code, 0, "stderr: %s", r->err);
-    const char *keys[] = {"route", "distance_nm", "duration_h", "departure", "arrival", "fuel_t",
-                          "co2_t", "max_hs_m", "max_wind_mps", "warnings", "legs", "time", "lat",
-                          "lon", "sog_kn", "stw_kn", "heading_deg", "power_kw", "fuel_kg", "hs_m",
+    const char *keys[] = {"route",  "distance_nm",  "duration_h", "departure",    "arrival",
+                          "fuel_t", "co2_t",        "max_hs_m",   "max_wind_mps", "warnings",
+                          "legs",   "time",         "lat",        "lon",          "sog_kn",
+                          "stw_kn", "heading_deg",  "power_kw",   "fuel_kg",      "hs_m",
                           "status", "great_circle", NULL};
     has_keys(r->out, keys);
     free(r);
@@ -239,17 +228,15 @@ Test(cli, route_bathymetry, .timeout = 120)
     snprintf(etopo, sizeof etopo, "%s/../shared/data/etopo2022_dover-strait.nc", ZM_SOURCE_DIR);
     if (access(etopo, R_OK) != 0)
         cr_skip_test("../shared/data is absent: bathymetry route test skipped");
-    run *r = zm("synth --scenario calm --region 50.5,53.5,1,4 --res 0.25 --hours 24 "
+    zm_ok("synth --scenario calm --region 50.5,53.5,1,4 --res 0.25 --hours 24 "
                 "--out " TMPD "zm-cli-dover.nc");
-    cr_assert_eq(r->code, 0, "%s", r->err);
-    free(r);
     char cmd[1024];
     snprintf(cmd, sizeof cmd,
              "route --ship ships/kvlcc2.ship --forecast " TMPD "zm-cli-dover.nc --from 51.2,2.2 "
              "--to 52.8,2.8 --depart 2026-01-10T06:00Z --resolution 0.05 --coast-distance 0.5 "
              "--bathymetry '%s' --quiet",
              etopo);
-    r = zm(cmd);
+    run *r = zm(cmd);
     cr_assert_eq(r->code, 6, "exit %d: %s", r->code, r->err);
     cr_assert(strstr(r->err, "shallow water"), "%s", r->err);
     free(r);
@@ -270,16 +257,15 @@ Test(cli, route_bathymetry, .timeout = 120)
  * its own minimum-time alternative at the same deadline. */
 Test(cli, compare_json, .timeout = 180)
 {
-    run *r = zm("synth --scenario uniform-current --current 0.4 --current-to 200 "
-                "--region 40,46,-30,-20 --res 0.5 --hours 72 --out " TMPD "zm-cli-compare.nc");
-    cr_assert_eq(r->code, 0, "%s", r->err);
-    free(r);
-    r = zm("compare --ship ships/bulker-185.ship --forecast " TMPD "zm-cli-compare.nc --from 42,-28 "
-           "--to 44,-23 --depart 2026-01-10T06:00Z --resolution 0.5 --eta 2026-01-11T06:00Z "
-           "--json --quiet");
+    zm_ok("synth --scenario uniform-current --current 0.4 --current-to 200 "
+          "--region 40,46,-30,-20 --res 0.5 --hours 72 --out " TMPD "zm-cli-compare.nc");
+    run *r = zm("compare --ship ships/bulker-185.ship --forecast " TMPD
+                "zm-cli-compare.nc --from 42,-28 "
+                "--to 44,-23 --depart 2026-01-10T06:00Z --resolution 0.5 --eta 2026-01-11T06:00Z "
+                "--json --quiet");
     cr_assert_eq(r->code, 0, "stderr: %s", r->err);
-    const char *keys[] = {"common_arrival", "routes", "name", "distance_nm", "fuel_t",
-                          "savings", NULL};
+    const char *keys[] = {"common_arrival", "routes",  "name", "distance_nm",
+                          "fuel_t",         "savings", NULL};
     has_keys(r->out, keys);
     cr_assert(strstr(r->out, "\"minimum time\"") && strstr(r->out, "\"minimum fuel\"") &&
                   strstr(r->out, "\"great circle\""),

@@ -29,9 +29,7 @@ static void synth(const char *name, const char *region)
     char a[256];
     snprintf(a, sizeof a, "synth --scenario calm --region %s --res 0.5 --hours 96 --out %s/%s",
              region, dir, name);
-    run *r = zm(a);
-    cr_assert_eq(r->code, 0, "%s", r->err);
-    free(r);
+    zm_ok(a);
 }
 
 static void setup(void)
@@ -293,16 +291,14 @@ Test(cli_places, wait_at_departure_kept_in_summary_and_files, .init = setup, .fi
              "synth --scenario north-atlantic-storm --region 34,50,-66,-40 --res 0.5 --hours 120 "
              "--out %s/storm.nc",
              dir);
-    run *r = zm(a);
-    cr_assert_eq(r->code, 0, "%s", r->err);
-    free(r);
+    zm_ok(a);
     char more[600];
     snprintf(more, sizeof more,
              "--depart 2026-01-13T12:00Z --from 42,-55 --to 41,-50 --max-hs 5.5 --resolution 0.5 "
              "--no-land --objective fuel --eta 2026-01-14T23:00Z --out %s/w.csv --out %s/w.rtz "
              "--out %s/w.gpx --out %s/w.geojson",
              dir, dir, dir, dir);
-    r = route("storm.nc", more);
+    run *r = route("storm.nc", more);
     cr_assert_eq(r->code, 0, "%s", r->err);
     const char *p = strstr(r->out, "minimum fuel");
     double nm, h, fuel, wait;

@@ -66,15 +66,13 @@ Test(demo, minimum_fuel_beats_the_great_circle_at_the_same_arrival, .init = setu
 {
     char a[512];
     snprintf(a, sizeof a, "synth --scenario north-atlantic-storm --out %s/storm.nc", dir);
-    run *r = zm(a);
-    cr_assert_eq(r->code, 0, "%s", r->err);
-    free(r);
+    zm_ok(a);
     snprintf(a, sizeof a,
              "compare --ship ships/bulker-185.ship --forecast %s/storm.nc --from 38.6,-9.6 "
              "--to 32.4,-64.5 --depart 2026-01-10T12:00Z --eta 2026-01-19T00:00Z "
              "--resolution 2 --json --quiet",
              dir);
-    r = zm(a);
+    run *r = zm(a);
     cr_assert_eq(r->code, 0, "stderr: %s", r->err);
     double fuel = route_value(r->out, "minimum fuel", "fuel_t");
     double gc = route_value(r->out, "great circle, same arrival", "fuel_t");

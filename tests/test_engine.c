@@ -22,9 +22,12 @@ static double sfoc_gkwh(const zm_engine *e, double load)
     return zm_engine_sfoc(e, load * e->mcr_power_w) / G_KWH;
 }
 
-/* EPA ShipPowerModel calcLoadBSFC examples [PUB] and [CALC] extras
- * (Jalkanen et al. 2012 SFOC curve), printed with 4 and 3 decimals: half a unit of the last
- * printed digit as tolerance. */
+/* The SFOC curve of Jalkanen et al. (2012): the US EPA ShipPowerModel
+ * calcLoadBSFC examples (0.5, 195) -> 202.5563 and (0.7, 300) -> 301.7850
+ * [PUB, 4 decimals], and two hand values in closed form, 175 (0.455 L^2 -
+ * 0.710 L + 1.280): 197.914 at L = 0.25 (175 x 1.1309375 = 197.9140625)
+ * and 179.375 at L = 1 (175 x 1.025) [by hand, 3 decimals]; half a unit
+ * of the last printed digit as tolerance. */
 Test(engine, sfoc_epa_examples)
 {
     zm_engine e = make_engine();
@@ -54,10 +57,10 @@ Test(engine, sfoc_minimum)
 }
 
 /* Fuel rate = SFOC P at MCR, an independent hand calculation: SFOC(1) =
- * 175 (0.455 - 0.71 + 1.28) = 179.375 g/kWh (the EPA example's value at
- * full load [PUB], sfoc_epa_examples), times 9363 kW = 1679.488125 kg/h
- * exactly in decimal; 1e-9 kg/h is the rounding of the unit conversions
- * (g/kWh to kg/J and back) in double. */
+ * 175 (0.455 - 0.71 + 1.28) = 179.375 g/kWh (sfoc_epa_examples), times
+ * the EPA example's MCR 9363 kW = 1679.488125 kg/h exactly in decimal;
+ * 1e-9 kg/h is the rounding of the unit conversions (g/kWh to kg/J and
+ * back) in double. */
 Test(engine, fuel_rate)
 {
     zm_engine e = make_engine();
@@ -255,7 +258,8 @@ Test(engine, load_diagram_invariants)
 }
 
 /* EPA ShipPowerModel calcShipPwrProp(seq(10, 14, 1), 15, 9363, n = 3,
- * serviceMargin = 0) [PUB] (US EPA ShipPowerModel R package documentation, 2022), printed with 3 decimals. Its
+ * serviceMargin = 0) [PUB] (US EPA ShipPowerModel R package documentation,
+ * 2022), printed with 3 decimals. Its
  * values equal MCR (0.94 V/V_s)^3, i.e. EPA takes the MCR speed as the
  * service speed / 0.94 (inferred from the numbers: all five agree to 4e-4 kW);
  * on line 1 the revolutions follow the speed, n/n_A = 0.94 V/V_s. */

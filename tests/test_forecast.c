@@ -1026,16 +1026,6 @@ static int have_data(const char *name)
     return stat(p, &sb) == 0;
 }
 
-static void has_keys(const char *json, const char *const *keys)
-{
-    for (; *keys; keys++) {
-        char k[80];
-        snprintf(k, sizeof k, "\"%s\":", *keys);
-        cr_assert(strstr(json, k), "missing key %s in\n%s", *keys, json);
-    }
-    cr_assert(!strstr(json, "nan") && !strstr(json, "inf"), "non-finite number in\n%s", json);
-}
-
 #define BALTIC "../shared/data/cmems-gfs_baltic-arkona_2023-07-20.nc"
 
 Test(forecast_cli, info_json_on_the_baltic_file)

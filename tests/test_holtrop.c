@@ -80,54 +80,9 @@ static zm_resistance run(const zm_hull *h, zm_resistance_method m, double speed_
 
 /* ------------------------------------------------------------ 1982 example */
 
-/* Every speed-independent intermediate printed in Holtrop & Mennen (1982) §5
- * [PUB]; tolerance = half a unit in the last printed digit
- * unless stated. */
-Test(holtrop, hm1982_hull_terms)
-{
-    zm_hull h = hm82_ship();
-    zm_holtrop_hull p;
-    zm_error err = {0};
-    cr_assert_eq(zm_holtrop_prepare(&h, ZM_RES_HOLTROP1982, &p, NULL, &err), ZM_OK, "%s", err.msg);
-    near("C_P", p.cp, 0.5833, 5e-5);
-    near("L_R", p.lr, 81.385, 5e-4);
-    near("S", p.S, 7381.45, 5e-3);
-    near("c12", p.c12, 0.5102, 5e-5);
-    near("c13", p.c13, 1.03, 5e-3);
-    near("1+k1", p.form_factor, 1.156, 5e-4);
-    near("i_E", p.ie_deg, 12.08, 5e-3);
-    near("c1", p.c1, 1.398, 5e-4);
-    near("c2", p.c2, 0.7595, 5e-5);
-    near("c3", p.c3, 0.02119, 5e-6);
-    near("c5", p.c5, 0.9592, 5e-5);
-    near("c7", p.c7, 0.1561, 5e-5);
-    near("m1", p.m1, -2.1274, 5e-5);
-    near("lambda", p.lambda, 0.6513, 5e-5);
-    near("c15", p.c15, -1.69385, 5e-6);
-    near("P_B", p.pb, 0.6261, 5e-5);
-    near("C_A", p.ca, 0.000352, 5e-7);
-    near("dC_A (no roughness given)", p.ca_roughness, 0.0, 0.0);
-}
-
-Test(holtrop, hm1982_speed_terms_25kn)
-{
-    zm_hull h = hm82_ship();
-    zm_resistance r = run(&h, ZM_RES_HOLTROP1982, 25.0 * KN);
-    near("Fn", r.froude, 0.2868, 5e-5);
-    near("C_F", r.cf, 0.001390, 5e-7);
-    near("m2", r.m2, -0.17087, 5e-6);
-    /* Fn_i: paper 1.5084, ydeos test 1.5083; the formula gives 1.50835. */
-    near("Fn_i", r.fni, 1.5084, 1e-4);
-    /* Fn_T: paper 5.433, ydeos test 5.432; the formula gives 5.43204. */
-    near("Fn_T", r.fnt, 5.433, 1.5e-3);
-    /* The same struct carries the hull terms. */
-    near("S", r.wetted_surface_m2, 7381.45, 5e-3);
-    near("i_E", r.ie_deg, 12.08, 5e-3);
-    near("c12", r.c12, 0.5102, 5e-5);
-    near("c13", r.c13, 1.03, 5e-3);
-    cr_assert_eq(r.c14, 0.0, "c14 is not a 1982 quantity");
-    cr_assert_eq(r.m4, 0.0, "m4 is not a 1982 quantity");
-}
+/* Every speed-independent intermediate printed in Holtrop & Mennen (1982)
+ * sec. 5, and those of the 25 kn speed [PUB]: the data-only case
+ * hm1982-example-25kn of tests/cases/holtrop.case (test_cases.c). */
 
 /* Forces at 25 kn against the paper [PUB]. The paper's sums use its rounded
  * 1+k1 = 1.156 (R_F(1+k1) 0.40 kN below ours) and an R_W 0.27 kN (0.05 %)
@@ -164,8 +119,9 @@ Test(holtrop, hm1982_forces_25kn)
     near("R_T = sum of components [N]", r.total_n, sum, 1e-6 * sum);
 }
 
-/* Other speeds, 1982 formulas [CALC: 514.1 and 948.7
- * kN in an independent transcription with R_A on S alone; here on S + S_APP]; 0.05 kN = rounding. */
+/* Other speeds, 1982 formulas [CALC: 514.1 and 948.7 kN in an independent
+ * transcription with R_A on S alone; here on S + S_APP]; 0.05 kN =
+ * rounding. */
 Test(holtrop, hm1982_other_speeds)
 {
     zm_hull h = hm82_ship();
@@ -488,8 +444,9 @@ static zm_interaction interaction(const zm_hull *h, zm_resistance_method m,
     return ia;
 }
 
-/* The 1982 ship at 25 kn, D = 8 m, A_E/A_0 = 0.7 [CALC: an independent transcription
- * of Holtrop & Mennen 1982 sec. 3 and Holtrop 1984; the 1982 paper's own printed w, t, eta_R were not found]. The [CALC] w =
+/* The 1982 ship at 25 kn, D = 8 m, A_E/A_0 = 0.7 [CALC: an independent
+ * transcription of Holtrop & Mennen 1982 sec. 3 and Holtrop 1984; the 1982
+ * paper's own printed w, t, eta_R were not found]. The [CALC] w =
  * 0.2580 matches C_V with the bare-hull 1+k1; with the appendage-weighted
  * 1+k of HM82 (used here) w = 0.25814, hence 2e-4. */
 Test(holtrop, interaction_single_screw)

@@ -159,7 +159,8 @@ Test(manoeuvring, derivative_estimate_keeps_given_fields)
  * mean 1.35 of KVLCC2's 1.6 / 1.1, used for both signs: see manoeuvring.c).
  * Hand value with w_P0 = 0.40 at beta_P = +-10 deg: 1 - 0.6 [1 + (1 -
  * exp(-2 * 0.174533)) 0.35] = 0.338123. The bracket error of some
- * transcriptions of Yasukawa & Yoshimura (2015) eq. 16, (1 - exp(..)(C2 - 1)), would give 0.548 instead. */
+ * transcriptions of Yasukawa & Yoshimura (2015), (1 - exp(..)(C2 - 1)),
+ * would give 0.548 instead. */
 Test(manoeuvring, wake_in_drift)
 {
     const double u = 7.0;

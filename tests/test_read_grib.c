@@ -538,7 +538,8 @@ Test(read_grib, grib2_region_and_window_equal_slice, .init = setup_dir, .fini = 
               err.msg);
 }
 
-/* met.no WAM style (MET Norway's WAM GRIB files; ECMWF local table 128): GRIB1, centre 88, local table 128
+/* met.no WAM style (MET Norway's WAM GRIB files, ECMWF's local table
+ * 128): GRIB1, centre 88, local table 128
  * params 100 (Hs) and 107 (direction), S->N scanning, lon 358 -> 6 across 0,
  * land bitmap. */
 Test(read_grib, grib1_metno_local_table, .init = setup_dir, .fini = cleanup_dir)

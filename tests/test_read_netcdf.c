@@ -1,7 +1,8 @@
 /* Tests of the NetCDF forecast reader (src/weather/read_netcdf.c), its CF
  * time parser and unit wrapper: real files in ../shared/data, CDL fixtures
  * (tests/fixtures/cdl, turned into .nc by ncgen at test time) for each layout
- * of the products' documentation (CMEMS, ERA5, GFS, HYCOM, WW3) and for each input the reader must refuse.
+ * of the products' documentation (CMEMS, ERA5, GFS, HYCOM, WW3) and for
+ * each input the reader must refuse.
  * SPDX-License-Identifier: MIT */
 #include <criterion/criterion.h>
 #include <dlfcn.h>
@@ -805,7 +806,8 @@ Test(ncread, reject_missing_filter)
 /* ---- bounded memory ----------------------------------------------------- */
 
 /* A global 1/12-degree, ten-day, 3-hourly VHM0 (4320 x 2041 x 80 floats =
- * 2.8 GB if read whole; the CMEMS GLOBAL_ANALYSISFORECAST_WAV_001_027 grid) written as netCDF-4 with
+ * 2.8 GB if read whole; the CMEMS GLOBAL_ANALYSISFORECAST_WAV_001_027
+ * grid) written as netCDF-4 with
  * chunks that are never written except one patch, so the file stays small.
  * A 2 x 2 degree region must come back as about 26 x 26 x nt values. */
 Test(ncread, region_bounds_memory)

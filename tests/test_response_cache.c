@@ -473,9 +473,7 @@ Test(response_cache, cli_route_same_from_the_cache, .init = setup, .fini = teard
              "synth --scenario north-atlantic-storm --region 40,50,-30,-14 --res 0.5 --hours 96 "
              "--out %s/storm.nc",
              dir);
-    run *r = zm(a);
-    cr_assert_eq(r->code, 0, "%s", r->err);
-    free(r);
+    zm_ok(a);
     snprintf(cache, sizeof cache, "%s/cache", dir);
     snprintf(blocked, sizeof blocked, "%s/storm.nc/cache", dir); /* under a file */
     static char first[65536];
@@ -489,7 +487,7 @@ Test(response_cache, cli_route_same_from_the_cache, .init = setup, .fini = teard
     for (int k = 0; k < 4; k++) {
         setenv("ZERMELO_CACHE_DIR", env[k], 1);
         snprintf(a, sizeof a, ROUTE, dir, more[k]);
-        r = zm(a);
+        run *r = zm(a);
         cr_assert_eq(r->code, 0, "run %d: %s", k, r->err);
         cr_assert(strstr(r->out, models[k]), "run %d: %s", k, r->out);
         if (k == 0)

@@ -177,7 +177,7 @@ static int xmllint(const char *args, const char *path)
 Test(route_io, totals_sum_the_legs)
 {
     zm_voyage v = make_voyage();
-    /* Sums of the fixture's legs, written out by hand [CALC]; double
+    /* Sums of the fixture's legs, written out by hand; double
      * addition of these short binary fractions is exact. */
     cr_assert_eq(v.distance_m, 431234.5 + 512345.25 + 350123.75 + 402468.125);
     cr_assert_eq(v.fuel_kg, 59545.0);
@@ -214,7 +214,7 @@ Test(route_io, time_and_angles)
     cr_assert_eq(zm_route_time_utc(1e12, t, &err), ZM_ERANGE);
     cr_assert(strstr(err.msg, "0000-9999"), "%s", err.msg);
 
-    /* Exact decimal results of reductions by 360 [CALC]. */
+    /* Exact decimal results of reductions by 360 [by hand]. */
     cr_assert_eq(zm_route_lon_deg(190.0, 7), -170.0);
     cr_assert_eq(zm_route_lon_deg(180.0, 7), -180.0);
     cr_assert_eq(zm_route_lon_deg(-180.0, 7), -180.0);
@@ -352,7 +352,7 @@ Test(route_io, geojson_split_at_antimeridian)
     cr_assert(strstr(s, "\"type\": \"MultiLineString\""));
     /* Two parts: [[170,40],[175,41],[180,c]] and [[-180,c],[-175,42],...].
      * Leg 2 runs from 175 E to 175 W: the crossing is half-way in
-     * longitude, so at latitude 41.5 and at 10 h + 6 h = 16:00 [CALC]. */
+     * longitude, so at latitude 41.5 and at 10 h + 6 h = 16:00 [by hand]. */
     const char *g = strstr(s, "\"coordinates\": [[[170.0000000, 40.0000000], [175.0000000, "
                               "41.0000000], [180.0000000, ");
     cr_assert(g, "first part: %.400s", s);
@@ -370,7 +370,7 @@ Test(route_io, geojson_split_at_antimeridian)
                         "\"2026-01-14T16:00:00Z\"], [\"2026-01-14T16:00:00Z\", "
                         "\"2026-01-14T22:00:00Z\", "),
               "%.2000s", s);
-    /* Totals: 59545 kg = 59.5450 t; 149400 s = 41.5 h [CALC]. */
+    /* Totals: 59545 kg = 59.5450 t; 149400 s = 41.5 h [by hand]. */
     cr_assert(strstr(s, "\"fuel_t\": 59.5450"));
     cr_assert(strstr(s, "\"duration_h\": 41.5000"));
     cr_assert(strstr(s, "\"max_hs_m\": 6.20"));
@@ -400,7 +400,7 @@ Test(route_io, geojson_westward_and_edge_cases)
 {
     int rc;
     zm_error err;
-    /* Westward: 175 W -> 175 E crosses -180 half-way, at 10.5 N [CALC]. */
+    /* Westward: 175 W -> 175 E crosses -180 half-way, at 10.5 N [by hand]. */
     double lat[3] = {10.0, 11.0, 12.0}, lon[3] = {-175.0, 175.0, 170.0};
     zm_voyage v = make_track(2, lat, lon);
     char *s = capture(zm_route_write_geojson, &v, &rc, &err);
@@ -454,7 +454,7 @@ Test(route_io, gpx_structure, .init = make_tmpdir, .fini = remove_tmpdir)
     cr_assert(strstr(s, "xmlns:opencpn=\"http://www.opencpn.org\""));
     cr_assert(strstr(s, "<opencpn:planned_departure>2026-01-14T00:00:00Z"
                         "</opencpn:planned_departure>"));
-    /* Mean SOG = 1696171.625 m / 149400 s / (1852/3600) = 22.07 kn [CALC]. */
+    /* Mean SOG = 1696171.625 m / 149400 s / (1852/3600) = 22.07 kn [by hand]. */
     double mean_kn = 1696171.625 / 149400.0 / KNOT;
     char want[96];
     snprintf(want, sizeof want, "<opencpn:planned_speed>%.2f</opencpn:planned_speed>", mean_kn);
@@ -498,7 +498,7 @@ Test(route_io, rtz_valid_against_schema, .init = make_tmpdir, .fini = remove_tmp
     cr_assert_eq(count(s, "<scheduleElement "), 5);
     cr_assert(strstr(s, "<scheduleElement waypointId=\"1\" etd=\"2026-01-14T00:00:00Z\"/>"));
     /* The 2 h wait at waypoint 4 as stay; leg 3: SOG 5.632 m/s = 10.95 kn,
-     * wind 22.4 m/s = 43.5 kn, no current, rpm 72, 9.8765 t [CALC]. */
+     * wind 22.4 m/s = 43.5 kn, no current, rpm 72, 9.8765 t [by hand]. */
     char want[256];
     snprintf(want, sizeof want,
              "<scheduleElement waypointId=\"4\" eta=\"2026-01-15T06:00:00Z\" "
@@ -510,7 +510,7 @@ Test(route_io, rtz_valid_against_schema, .init = make_tmpdir, .fini = remove_tmp
     cr_assert(strstr(s, "Note=\"warning: slamming 0.031/h, limit 0.03; speed reduced: "
                         "slamming\""));
     /* Leg 1's current 0.12 E, -0.05 N sets towards atan2(0.12, -0.05) =
-     * 112.6 deg at 0.13 m/s = 0.25 kn [CALC]. */
+     * 112.6 deg at 0.13 m/s = 0.25 kn [by hand]. */
     cr_assert(strstr(s, "currentSpeed=\"0.25\" currentDirection=\"112.6\""));
     cr_assert(strstr(s, "hs_m=\"6.20\" t1_s=\"10.40\""));
     cr_assert(strstr(s, "safety_detail=\"roll &amp; pitch &lt;limit&gt;\""));
@@ -543,7 +543,7 @@ Test(route_io, rtz_valid_against_schema, .init = make_tmpdir, .fini = remove_tmp
  * so: the CSV's first row at T0 - 1.5 h with wait_h 1.5 and the fuel split
  * (14634.5 kg sailing, 600 kg waiting), GeoJSON's departure and its first
  * position twice in coordTimes, GPX's first <time> and its etd, RTZ's first
- * waypoint eta, etd and stay with the "stay" extension [CALC]. */
+ * waypoint eta, etd and stay with the "stay" extension [by hand]. */
 Test(route_io, wait_at_departure_in_every_file, .init = make_tmpdir, .fini = remove_tmpdir)
 {
     zm_voyage v = make_voyage();

@@ -16,7 +16,8 @@
 #define KN 0.514444444444444
 #define DEG (M_PI / 180)
 
-/* The test ship of the closed-form checks (Jensen, Mansour & Olsen 2004): L 150 m, B 25 m, T 8 m, C_B 0.65 (box-like). */
+/* The test ship of the closed-form checks (Jensen, Mansour & Olsen 2004):
+ * L 150 m, B 25 m, T 8 m, C_B 0.65 (box-like). */
 static zm_hull ship150(void)
 {
     zm_hull h;
@@ -144,7 +145,7 @@ Test(seakeeping, rao_limits)
     }
     cr_assert(fabs(at / wn - 1) < 0.02, "peak %g, omega_n %g", at, wn);
     /* IMO A.749(18) roll period: f = 0.373 + 0.023*25/8 - 0.043*1.5 = 0.380375,
-     * T_N = 2 f B / sqrt(GM) = 2*0.380375*25/sqrt(1.5) = 15.5287 s [CALC, hand] */
+     * T_N = 2 f B / sqrt(GM) = 2*0.380375*25/sqrt(1.5) = 15.5287 s [by hand] */
     cr_assert(fabs(m.roll_period_s - 15.5287) < 1e-4, "T_N %g", m.roll_period_s);
 }
 
@@ -215,7 +216,7 @@ Test(seakeeping, froude_scaling)
         }
 }
 
-/* Encounter frequency and the folding of following seas [CALC, hand]:
+/* Encounter frequency and the folding of following seas [by hand]:
  * omega_e = omega - omega^2 U cos(beta)/g. 15 kn head, omega 0.5:
  * 0.5 + 0.25*7.7167/9.81 = 0.69666. Following, U = 5 m/s, |omega_e| = 0.3,
  * c = 2U/g = 1.0193680, 2 c |omega_e| = 0.6116208: roots
@@ -270,7 +271,7 @@ Test(seakeeping, following_sea_folding_keeps_variance)
     cr_assert(fabs(sum / m0 - 1) < 2e-3, "folded m0 %g, analytic %g", sum, m0);
 }
 
-/* Moments scale with Hs^2 exactly; probabilities follow Rayleigh [CALC, hand]. */
+/* Moments scale with Hs^2 exactly; probabilities follow Rayleigh [by hand]. */
 Test(seakeeping, statistics_closed_form)
 {
     zm_seakeeping_config c = config150();

@@ -101,7 +101,8 @@ static double peak(zm_spectrum_kind k, double hs, double t1, double a, double b)
 Test(waves, spectrum_check_values)
 {
     gsl_set_error_handler_off();
-    /* [CALC: an independent integration of the ITTC (1978) spectrum], Hs 4 m, T1 8 s, integrated on [0.05, 5] rad/s;
+    /* [CALC: an independent integration of the ITTC (1978) spectrum], Hs 4 m,
+     * T1 8 s, integrated on [0.05, 5] rad/s;
      * printed to 4-5 digits: tolerances half a unit of the last digit. */
     double m0 = moment(ZM_SPECTRUM_ITTC, 4, 8, 0, 0.05, 5);
     double m1 = moment(ZM_SPECTRUM_ITTC, 4, 8, 1, 0.05, 5);

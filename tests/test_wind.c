@@ -183,7 +183,8 @@ Test(wind, loads_head_wind_value)
     /* Head wind 12.6 m/s (Beaufort 6 of MEPC.1/Circ.796) on the example ship
      * at 7.716 m/s: x = -1/2 rho A_XV C_AA(0) (V_WR^2 - V^2) = -157853.868 N
      * (ISO 15016:2015 Annex C formula evaluated by hand with C_AA(0) =
-     * 0.608056 of the Fujiwara regression). Tolerance 1e-6 relative: same arithmetic, different order. */
+     * 0.608056 of the Fujiwara regression). Tolerance 1e-6 relative: same
+     * arithmetic, different order. */
     zm_windage w = example_ship();
     double vr, ar;
     zm_wind_relative(12.6, 0.0, 7.716, 0.0, &vr, &ar);
