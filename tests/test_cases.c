@@ -12,6 +12,7 @@
 #include <stdlib.h>
 #include <string.h>
 
+#include "zermelo/propeller.h"
 #include "zermelo/resistance.h"
 
 #define CASES ZM_SOURCE_DIR "/tests/cases/"
@@ -124,7 +125,7 @@ static zm_hull blank_hull(void)
     return h;
 }
 
-typedef struct holtrop_case {
+typedef struct ref_case {
     char name[80], source[200];
     int line, have_prep, have_speed;
     zm_resistance_method method;
@@ -132,10 +133,13 @@ typedef struct holtrop_case {
     zm_water water;
     zm_holtrop_hull prep;
     zm_resistance res;
-} holtrop_case;
+    int blades, have_ow;
+    double area_ratio, pitch_ratio, J;
+    zm_open_water ow;
+} ref_case;
 
 /* One line of a case: its keyword in kw, the rest in arg. */
-static void holtrop_line(holtrop_case *c, const char *file, int ln, const char *kw, char *arg)
+static void case_line(ref_case *c, const char *file, int ln, const char *kw, char *arg)
 {
     zm_error err = {0};
     char a[64];
@@ -143,8 +147,10 @@ static void holtrop_line(holtrop_case *c, const char *file, int ln, const char *
     if (!strcmp(kw, "source")) {
         snprintf(c->source, sizeof c->source, "%s", arg);
     } else if (!strcmp(kw, "method")) {
-        cr_assert(!strcmp(arg, "holtrop1982") || !strcmp(arg, "holtrop1984"), "%s:%d: method %s",
-                  file, ln, arg);
+        /* bseries: the propeller and at_j lines; holtrop*: hull, water, prepare, speed_kn */
+        cr_assert(!strcmp(arg, "holtrop1982") || !strcmp(arg, "holtrop1984") ||
+                      !strcmp(arg, "bseries"),
+                  "%s:%d: method %s", file, ln, arg);
         c->method = !strcmp(arg, "holtrop1982") ? ZM_RES_HOLTROP1982 : ZM_RES_HOLTROP1984;
     } else if (!strcmp(kw, "hull")) {
         char val[64];
@@ -169,6 +175,15 @@ static void holtrop_line(holtrop_case *c, const char *file, int ln, const char *
                                            strtod(arg, NULL) * KNOT_MPS, &c->res, &w, &err),
                      ZM_OK, "%s:%d (%s): %s", file, ln, c->name, err.msg);
         c->have_speed = 1;
+    } else if (!strcmp(kw, "propeller")) {
+        cr_assert_eq(sscanf(arg, "%d %lf %lf", &c->blades, &c->area_ratio, &c->pitch_ratio), 3,
+                     "%s:%d: propeller Z AE_A0 P_D", file, ln);
+    } else if (!strcmp(kw, "at_j")) {
+        c->J = strtod(arg, NULL);
+        cr_assert_eq(
+            zm_bseries(c->blades, c->area_ratio, c->pitch_ratio, c->J, 0, &c->ow, NULL, &err),
+            ZM_OK, "%s:%d (%s): %s", file, ln, c->name, err.msg);
+        c->have_ow = 1;
     } else if (!strcmp(kw, "expect")) {
         cr_assert_eq(sscanf(arg, "%63s %lf %lf", a, &v, &t), 3, "%s:%d: expect QUANTITY VALUE TOL",
                      file, ln);
@@ -177,7 +192,14 @@ static void holtrop_line(holtrop_case *c, const char *file, int ln, const char *
             p = member(PREP_FIELDS, &c->prep, a + 5);
         else if (!strncmp(a, "speed.", 6) && c->have_speed)
             p = member(RES_FIELDS, &c->res, a + 6);
-        cr_assert(p, "%s:%d: %s unknown, or before its prepare/speed_kn line", file, ln, a);
+        double kq10 = 10 * c->ow.kq;
+        if (c->have_ow)
+            p = !strcmp(a, "ow.kt")     ? &c->ow.kt
+                : !strcmp(a, "ow.kq")   ? &c->ow.kq
+                : !strcmp(a, "ow.kq10") ? &kq10
+                : !strcmp(a, "ow.eta0") ? &c->ow.eta0
+                                        : p;
+        cr_assert(p, "%s:%d: %s unknown, or before its prepare/speed_kn/at_j line", file, ln, a);
         cr_assert(fabs(*p - v) <= t, "%s:%d (%s; %s): %s = %.8g, expected %.8g +- %.3g", file, ln,
                   c->name, c->source, a, *p, v, t);
     } else {
@@ -185,11 +207,11 @@ static void holtrop_line(holtrop_case *c, const char *file, int ln, const char *
     }
 }
 
-/* Reads the cases of a Holtrop case file and checks each; returns how many. */
-static int run_holtrop_cases(const char *file)
+/* Reads the cases of a case file and checks each; returns how many. */
+static int run_cases(const char *file)
 {
     char *text = read_text(file);
-    holtrop_case c;
+    ref_case c;
     int in_case = 0, ncases = 0, ln = 0;
     for (char *line = text, *next; line; line = next) {
         next = strchr(line, '\n');
@@ -217,7 +239,7 @@ static int run_holtrop_cases(const char *file)
             ncases++;
         } else {
             cr_assert(in_case, "%s:%d: '%s' outside a case", file, ln, kw);
-            holtrop_line(&c, file, ln, kw, arg);
+            case_line(&c, file, ln, kw, arg);
         }
     }
     cr_assert(!in_case, "%s: the last case has no end", file);
@@ -229,5 +251,12 @@ static int run_holtrop_cases(const char *file)
  * every printed intermediate of the hull and of the 25 kn speed. */
 Test(cases, holtrop)
 {
-    cr_assert_geq(run_holtrop_cases(CASES "holtrop.case"), 1);
+    cr_assert_geq(run_cases(CASES "holtrop.case"), 1);
+}
+
+/* tests/cases/bseries.case: Wageningen B-series open-water values,
+ * Kuiper's (1992) printed tables and an independent transcription. */
+Test(cases, bseries)
+{
+    cr_assert_geq(run_cases(CASES "bseries.case"), 1);
 }

@@ -7,11 +7,6 @@
 
 #include "zermelo/propeller.h"
 
-/* Kuiper prints K_T and 10 K_Q with 6 decimals: 5e-7 is the rounding, and the
- * largest difference measured is 7.1e-7 (B2-30, K_T), i.e. last-digit
- * differences of Kuiper's own evaluation. */
-#define KUIPER_TOL 1e-6
-
 static zm_open_water bs(int Z, double A, double PD, double J)
 {
     zm_open_water ow = {0};
@@ -29,59 +24,16 @@ static int has_warning(const zm_warnings *w, const char *needle)
     return 0;
 }
 
-/* Kuiper, "The Wageningen Propeller Series", MARIN 92-001, p. 111 (B2-30,
- * P/D 0.7) [PUB]. */
-Test(propeller, kuiper_b2_30_kt)
-{
-    const double kt[] = {0.242746, 0.219225, 0.193314, 0.165273, 0.135360, 0.103833, 0.070951};
-    for (int i = 0; i < 7; i++) {
-        double J = 0.1 * i;
-        zm_open_water ow = bs(2, 0.30, 0.7, J);
-        cr_assert(fabs(ow.kt - kt[i]) < KUIPER_TOL, "J %.1f: K_T %.7f, Kuiper %.6f", J, ow.kt,
-                  kt[i]);
-    }
-}
+/* Kuiper's (1992) printed K_T and 10 K_Q tables (B2-30, B3-40) [PUB] and
+ * the B4-70 [CALC] values are data: tests/cases/bseries.case, read by
+ * test_cases.c. */
 
-/* Kuiper 1992 p. 111 (B2-30, P/D 1.2), 10 K_Q [PUB]. */
-Test(propeller, kuiper_b2_30_kq)
+/* eta0 = J K_T / (2 pi K_Q) at every J (B4-70, P/D 1.0). */
+Test(propeller, eta0_is_j_kt_over_2pi_kq)
 {
-    const double kq10[] = {0.654181, 0.618342, 0.580406, 0.540389, 0.498303, 0.454162, 0.407981};
-    for (int i = 0; i < 7; i++) {
-        double J = 0.1 * i;
-        zm_open_water ow = bs(2, 0.30, 1.2, J);
-        cr_assert(fabs(10 * ow.kq - kq10[i]) < KUIPER_TOL, "J %.1f: 10 K_Q %.7f, Kuiper %.6f", J,
-                  10 * ow.kq, kq10[i]);
-    }
-}
-
-/* Kuiper 1992 p. 128 (B3-40, P/D 0.5), K_T and 10 K_Q [PUB]. */
-Test(propeller, kuiper_b3_40)
-{
-    const double kt[] = {0.188196, 0.163444, 0.135395, 0.104372};
-    const double kq10[] = {0.160531, 0.143677, 0.125396, 0.105449};
-    for (int i = 0; i < 4; i++) {
-        double J = 0.1 * i;
-        zm_open_water ow = bs(3, 0.40, 0.5, J);
-        cr_assert(fabs(ow.kt - kt[i]) < KUIPER_TOL, "J %.1f: K_T %.7f", J, ow.kt);
-        cr_assert(fabs(10 * ow.kq - kq10[i]) < KUIPER_TOL, "J %.1f: 10 K_Q %.7f", J, 10 * ow.kq);
-    }
-}
-
-/* B4-70, P/D 1.0: [CALC] (an independent transcription of Oosterveld &
- * van Oossanen 1975 tables 1-2), printed with 5 (K_T), 6 (K_Q) and
- * 4 (eta0) decimals, hence half a unit of the last digit as tolerance. */
-Test(propeller, b4_70_calc)
-{
-    const double kt[] = {0.45474, 0.39193, 0.31425, 0.22555, 0.12973, 0.03067};
-    const double kq[] = {0.067538, 0.059423, 0.049210, 0.037270, 0.023973, 0.009692};
-    const double eta[] = {0, 0.2099, 0.4065, 0.5779, 0.6890, 0.5036};
     for (int i = 0; i < 6; i++) {
         double J = 0.2 * i;
         zm_open_water ow = bs(4, 0.70, 1.0, J);
-        cr_assert(fabs(ow.kt - kt[i]) < 5e-6, "J %.1f: K_T %.6f", J, ow.kt);
-        cr_assert(fabs(ow.kq - kq[i]) < 5e-7, "J %.1f: K_Q %.7f", J, ow.kq);
-        cr_assert(fabs(ow.eta0 - eta[i]) < 5e-5, "J %.1f: eta0 %.5f", J, ow.eta0);
-        /* invariant: eta0 = J K_T / (2 pi K_Q) */
         cr_assert(fabs(ow.eta0 - J * ow.kt / (2 * M_PI * ow.kq)) < 1e-15);
     }
 }
