@@ -536,7 +536,7 @@ static double moment(zm_spectrum_kind kind, int n)
     return r;
 }
 
-/* physics.md 3.1: for the ITTC two-parameter spectrum in T1, Tz = 0.921 T1
+/* ITTC (1978) two-parameter spectrum in T1 (ITTC 7.5-02-07-01.1): Tz = 0.921 T1
  * and Tp = 1.296 T1 [PUB]; Tm-1,0/T1 from the moments [CALC]. Integrating
  * the library's spectrum (Hs 2.385 m, T1 7.3 s) with GSL: */
 Test(forecast, t1_ratios_from_the_spectrum_moments)
@@ -588,7 +588,7 @@ static double derived_t1(zm_field_role src, double value, const char *needle)
 
 Test(forecast, t1_derived_from_each_period)
 {
-    /* physics.md 3.1: Tp = 1.296 T1 -> Tp 10.368 s is T1 8 s */
+    /* ITTC (1978) spectrum: Tp = 1.296 T1 -> Tp 10.368 s is T1 8 s */
     cr_assert_float_eq(derived_t1(ZM_ROLE_TP, 10.368, "Tp -> T1"), 8.0, STOL);
     /* Tz = 0.921 T1 -> T1 = 7.368/0.921 = 8.0 */
     cr_assert_float_eq(derived_t1(ZM_ROLE_TM02, 7.368, "Tm02 -> T1"), 8.0, STOL);
@@ -733,8 +733,8 @@ static void write_bytes(const char *path, const void *b, size_t n)
 
 Test(forecast, sniff_tells_grib_from_netcdf)
 {
-    char dir[] = "/tmp/zm_fc_sniff_XXXXXX";
-    cr_assert_not_null(mkdtemp(dir));
+    char dir[64];
+    temp_dir_make(dir, sizeof dir, "fc_sniff");
     char p[128];
     zm_error err = {0};
     snprintf(p, sizeof p, "%s/a.grb", dir);
@@ -802,8 +802,8 @@ static const char *const ramp = "0.5, 0.6, 0.7, 0.8, 0.9, 1.0, 1.1, 1.2, 1.3, 1.
 
 Test(forecast, open_merges_files_first_wins_with_warning)
 {
-    char dir[] = "/tmp/zm_fc_merge_XXXXXX";
-    cr_assert_not_null(mkdtemp(dir));
+    char dir[64];
+    temp_dir_make(dir, sizeof dir, "fc_merge");
     char v1[600], d1[600], v2[600], d2[600];
     snprintf(v1, sizeof v1,
              "  float VHM0(time, latitude, longitude) ; VHM0:units = \"m\" ;\n"
@@ -1024,16 +1024,6 @@ static int have_data(const char *name)
     struct stat sb;
     snprintf(p, sizeof p, "%s/%s", DATA_DIR, name);
     return stat(p, &sb) == 0;
-}
-
-static void has_keys(const char *json, const char *const *keys)
-{
-    for (; *keys; keys++) {
-        char k[80];
-        snprintf(k, sizeof k, "\"%s\":", *keys);
-        cr_assert(strstr(json, k), "missing key %s in\n%s", *keys, json);
-    }
-    cr_assert(!strstr(json, "nan") && !strstr(json, "inf"), "non-finite number in\n%s", json);
 }
 
 #define BALTIC "../shared/data/cmems-gfs_baltic-arkona_2023-07-20.nc"

@@ -10,7 +10,7 @@
 
 #define KN GSL_CONST_MKSA_KNOT
 
-/* Holtrop & Mennen (1982) numerical example, as in physics.md §1.3 [PUB]. */
+/* Holtrop & Mennen (1982) numerical example (ISP 29, sec. 5) [PUB]. */
 static zm_hull hm82_ship(void)
 {
     zm_hull h = {
@@ -59,7 +59,8 @@ static zm_hull h84_ship(void)
     return h;
 }
 
-/* Sea water as in the brief and physics.md: nu 1.18831e-6 reproduces C_F. */
+/* Sea water 15 C (ITTC 7.5-02-01-03): nu 1.18831e-6 reproduces the
+ * example's C_F = 0.001390. */
 static const zm_water SEA = {1025.0, 1.18831e-6};
 
 static void near(const char *what, double got, double want, double tol)
@@ -79,60 +80,15 @@ static zm_resistance run(const zm_hull *h, zm_resistance_method m, double speed_
 
 /* ------------------------------------------------------------ 1982 example */
 
-/* Every speed-independent intermediate printed in Holtrop & Mennen (1982) §5
- * [PUB, physics.md §1.3]; tolerance = half a unit in the last printed digit
- * unless stated. */
-Test(holtrop, hm1982_hull_terms)
-{
-    zm_hull h = hm82_ship();
-    zm_holtrop_hull p;
-    zm_error err = {0};
-    cr_assert_eq(zm_holtrop_prepare(&h, ZM_RES_HOLTROP1982, &p, NULL, &err), ZM_OK, "%s", err.msg);
-    near("C_P", p.cp, 0.5833, 5e-5);
-    near("L_R", p.lr, 81.385, 5e-4);
-    near("S", p.S, 7381.45, 5e-3);
-    near("c12", p.c12, 0.5102, 5e-5);
-    near("c13", p.c13, 1.03, 5e-3);
-    near("1+k1", p.form_factor, 1.156, 5e-4);
-    near("i_E", p.ie_deg, 12.08, 5e-3);
-    near("c1", p.c1, 1.398, 5e-4);
-    near("c2", p.c2, 0.7595, 5e-5);
-    near("c3", p.c3, 0.02119, 5e-6);
-    near("c5", p.c5, 0.9592, 5e-5);
-    near("c7", p.c7, 0.1561, 5e-5);
-    near("m1", p.m1, -2.1274, 5e-5);
-    near("lambda", p.lambda, 0.6513, 5e-5);
-    near("c15", p.c15, -1.69385, 5e-6);
-    near("P_B", p.pb, 0.6261, 5e-5);
-    near("C_A", p.ca, 0.000352, 5e-7);
-    near("dC_A (no roughness given)", p.ca_roughness, 0.0, 0.0);
-}
-
-Test(holtrop, hm1982_speed_terms_25kn)
-{
-    zm_hull h = hm82_ship();
-    zm_resistance r = run(&h, ZM_RES_HOLTROP1982, 25.0 * KN);
-    near("Fn", r.froude, 0.2868, 5e-5);
-    near("C_F", r.cf, 0.001390, 5e-7);
-    near("m2", r.m2, -0.17087, 5e-6);
-    /* Fn_i: paper 1.5084, ydeos test 1.5083; the formula gives 1.50835. */
-    near("Fn_i", r.fni, 1.5084, 1e-4);
-    /* Fn_T: paper 5.433, ydeos test 5.432; the formula gives 5.43204. */
-    near("Fn_T", r.fnt, 5.433, 1.5e-3);
-    /* The same struct carries the hull terms. */
-    near("S", r.wetted_surface_m2, 7381.45, 5e-3);
-    near("i_E", r.ie_deg, 12.08, 5e-3);
-    near("c12", r.c12, 0.5102, 5e-5);
-    near("c13", r.c13, 1.03, 5e-3);
-    cr_assert_eq(r.c14, 0.0, "c14 is not a 1982 quantity");
-    cr_assert_eq(r.m4, 0.0, "m4 is not a 1982 quantity");
-}
+/* Every speed-independent intermediate printed in Holtrop & Mennen (1982)
+ * sec. 5, and those of the 25 kn speed [PUB]: the data-only case
+ * hm1982-example-25kn of tests/cases/holtrop.case (test_cases.c). */
 
 /* Forces at 25 kn against the paper [PUB]. The paper's sums use its rounded
  * 1+k1 = 1.156 (R_F(1+k1) 0.40 kN below ours) and an R_W 0.27 kN (0.05 %)
  * above the formulas evaluated unrounded (its rounded c1..lambda give
  * 557.00). Its R_A = 221.98 kN is 1/2 rho V^2 (S + S_APP) C_A: 1.41 kN above
- * the same with S alone (physics.md §1.2 calls that an inconsistency), 0.09 kN
+ * the same with S alone (an inconsistency of the printed example), 0.09 kN
  * from ours with the unrounded C_A. */
 Test(holtrop, hm1982_forces_25kn)
 {
@@ -153,8 +109,9 @@ Test(holtrop, hm1982_forces_25kn)
      * R_W and C_A explain (0.40 + 0.27 + 0.09 kN, above): 0.8 kN, 10 kW. */
     near("R_T [kN]", r.total_n / 1e3, 1793.26, 0.8);
     near("P_E [kW]", r.effective_power_w / 1e3, 23063.0, 10.0);
-    /* Regression values [CALC]: unrounded sums (physics.md §1.3's 1791.98 kN
-     * and 23047 kW had R_A on S alone; + 1.50 kN with S + S_APP). */
+    /* [CALC] values (an independent transcription of the 1982 formulas, not
+     * this code): unrounded sums (that transcription's 1791.98 kN and 23047 kW
+     * had R_A on S alone; + 1.50 kN with S + S_APP). */
     near("R_T [kN] (CALC)", r.total_n / 1e3, 1793.48, 0.05);
     near("P_E [kW] (CALC)", r.effective_power_w / 1e3, 23066.0, 1.0);
     double sum = r.form_factor * r.friction_n + r.appendages_n + r.wave_n + r.bulb_n +
@@ -162,8 +119,9 @@ Test(holtrop, hm1982_forces_25kn)
     near("R_T = sum of components [N]", r.total_n, sum, 1e-6 * sum);
 }
 
-/* Other speeds, 1982 formulas [CALC, physics.md §1.3, there 514.1 and 948.7
- * kN with R_A on S alone; here on S + S_APP]; 0.05 kN = rounding. */
+/* Other speeds, 1982 formulas [CALC: 514.1 and 948.7 kN in an independent
+ * transcription with R_A on S alone; here on S + S_APP]; 0.05 kN =
+ * rounding. */
 Test(holtrop, hm1982_other_speeds)
 {
     zm_hull h = hm82_ship();
@@ -171,8 +129,8 @@ Test(holtrop, hm1982_other_speeds)
     near("R_T(20 kn) [kN]", run(&h, ZM_RES_HOLTROP1982, 20.0 * KN).total_n / 1e3, 949.6, 0.05);
 }
 
-/* The 1982 ship with the 1984 formulas [CALC, physics.md §1.3: 1813.8 kN and
- * 23 328 kW there with R_A on S alone, + 1.50 kN with S + S_APP]. */
+/* The 1982 ship with the 1984 formulas [CALC: 1813.8 kN and
+ * 23 328 kW in an independent transcription with R_A on S alone, + 1.50 kN with S + S_APP]. */
 Test(holtrop, h1984_on_hm1982_ship)
 {
     zm_hull h = hm82_ship();
@@ -246,7 +204,7 @@ Test(holtrop, h1984_wave_branches_join)
 }
 
 /* US EPA ShipPowerModel calcHMFormFactor examples (1984 formula, lcb = 0,
- * C_stern = 0) [PUB, physics.md §1.5]; printed to 7 digits. */
+ * C_stern = 0) [PUB, ShipPowerModel R package documentation, 2022]; printed to 7 digits. */
 Test(holtrop, epa_form_factors)
 {
     double k;
@@ -486,8 +444,9 @@ static zm_interaction interaction(const zm_hull *h, zm_resistance_method m,
     return ia;
 }
 
-/* The 1982 ship at 25 kn, D = 8 m, A_E/A_0 = 0.7 [CALC, physics.md §4.2/§1.3;
- * the 1982 paper's own printed w, t, eta_R were not found]. The [CALC] w =
+/* The 1982 ship at 25 kn, D = 8 m, A_E/A_0 = 0.7 [CALC: an independent
+ * transcription of Holtrop & Mennen 1982 sec. 3 and Holtrop 1984; the 1982
+ * paper's own printed w, t, eta_R were not found]. The [CALC] w =
  * 0.2580 matches C_V with the bare-hull 1+k1; with the appendage-weighted
  * 1+k of HM82 (used here) w = 0.25814, hence 2e-4. */
 Test(holtrop, interaction_single_screw)
