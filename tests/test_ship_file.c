@@ -16,6 +16,9 @@
 #include <unistd.h>
 
 #include "zermelo/ship.h"
+#include "zermelo/ship_file.h"
+#include "zermelo/engine.h"
+#include "zermelo/wind.h"
 
 #define FIX ZM_SOURCE_DIR "/tests/fixtures/ships/"
 

@@ -9,6 +9,7 @@
  * The hindsight routes leave from the track's first point at its time and
  * aim for its last; minimum fuel must arrive by the track's arrival plus a
  * minute (track times are whole seconds).
+ * Layer: routing
  * SPDX-License-Identifier: MIT */
 #ifndef ZERMELO_AUDIT_H
 #define ZERMELO_AUDIT_H

@@ -2,41 +2,18 @@
  * "Engine load diagram"), operating modes and fuel consumption.
  * Power in W, revolutions in rev/s, specific fuel consumption in kg/J
  * (1 g/kWh = 2.7778e-10 kg/J).
+ * Layer: physics
  * SPDX-License-Identifier: MIT */
 #ifndef ZERMELO_ENGINE_H
 #define ZERMELO_ENGINE_H
 
 #include "zermelo/error.h"
+#include "zermelo/ship.h"
 #include "zermelo/table.h"
 
 #ifdef __cplusplus
 extern "C" {
 #endif
-
-typedef struct zm_engine {
-    double mcr_power_w;        /* specified MCR power (point A = M) */
-    double mcr_rev_s;          /* engine revolutions at SMCR */
-    double gear_ratio;         /* engine rev / propeller rev (1 for direct drive) */
-    double shaft_efficiency;   /* eta_S, engine to propeller */
-    double service_power_frac; /* default setting: continuous service rating / MCR */
-    double max_rev_frac;       /* line 3: max. continuous engine speed / SMCR speed (1.05) */
-    double overload_rev_frac;  /* line 9 / overload speed limit (1.07) */
-    double overload_power_frac;/* line 8: overload power ceiling / MCR (1.10) */
-    double sfoc_base_kg_j;     /* SFOC_base of the IMO GHG-3 load curve */
-    const zm_table *sfoc;      /* optional table, columns load_frac, sfoc_kg_j (the ship
-                                  reader converts % and g/kWh); NULL = curve */
-    double co2_per_fuel;       /* C_F, t CO2 per t fuel (3.114 HFO, IMO) */
-    /* Load-diagram shape. MAN B&W project guides draw these lines without
-     * printing their break points, so the defaults are this project's
-     * assumption [VERIFY against the engine's own project guide]. A field
-     * left 0 takes the default in brackets (also for the *_frac fields above:
-     * max_rev_frac [1.05], overload_rev_frac [1.07], overload_power_frac [1.10]). */
-    double torque_corner_rev_frac; /* speed / SMCR speed where line 4 (P ~ n^2) meets
-                                      line 5 (P ~ n through A) [0.95] */
-    double overload_mep_frac;      /* line 8, constant-mep part: mep / mep at A
-                                      [= overload_power_frac] */
-    double min_rev_frac;           /* minimum engine speed / SMCR speed [0 = none] */
-} zm_engine;
 
 /* Which limit of the load diagram binds at an operating point. */
 typedef enum zm_engine_limit {

@@ -1,6 +1,7 @@
 /* Status codes, error detail and warnings: the one error path of the library.
  * Every fallible function returns ZM_OK (0) or a negative ZM_E* code and, when
  * given a non-NULL zm_error, fills it with a message naming the cause.
+ * Layer: core
  * SPDX-License-Identifier: MIT */
 #ifndef ZERMELO_ERROR_H
 #define ZERMELO_ERROR_H

@@ -7,6 +7,7 @@
  * the file has no data. Time: UTC seconds since 1970-01-01. Geographic
  * coordinates are the one place where degrees are used inside (as in PROJ's
  * geodesic API): latitude -90..90, longitude any (wrapped by the sampler).
+ * Layer: weather
  * SPDX-License-Identifier: MIT */
 #ifndef ZERMELO_FORECAST_H
 #define ZERMELO_FORECAST_H

@@ -2,6 +2,7 @@
  * a raster land mask built from GSHHG, and a bathymetry grid. Knows nothing
  * of ships or forecasts. Latitude/longitude in degrees (as PROJ), distances
  * in metres, azimuths in radians clockwise from true north.
+ * Layer: geography
  * SPDX-License-Identifier: MIT */
 #ifndef ZERMELO_GEOGRAPHY_H
 #define ZERMELO_GEOGRAPHY_H

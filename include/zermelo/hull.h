@@ -2,6 +2,7 @@
  * calm-water resistance, added-resistance, manoeuvring and seakeeping methods.
  * Lengths in m, areas in m^2, volumes in m^3, angles in rad.
  * "ZM_UNSET" (NaN) marks an optional quantity the method estimates itself.
+ * Layer: core
  * SPDX-License-Identifier: MIT */
 #ifndef ZERMELO_HULL_H
 #define ZERMELO_HULL_H

@@ -2,6 +2,7 @@
  * 1989; Hagiwara & Spaans 1987): the method with continuous headings, and the
  * cross-check of the grid search (route.h). Every leg is judged by the leg
  * evaluator, as in the grid search.
+ * Layer: routing
  * SPDX-License-Identifier: MIT */
 #ifndef ZERMELO_ISOCHRONE_H
 #define ZERMELO_ISOCHRONE_H

@@ -3,6 +3,7 @@
  * water and over ground, revolutions, power, fuel, the weather met, or
  * "blocked: why". The route search, the baselines and the audit all use it,
  * so that a planned route and its replay agree by construction.
+ * Layer: routing
  * SPDX-License-Identifier: MIT */
 #ifndef ZERMELO_LEG_H
 #define ZERMELO_LEG_H

@@ -2,46 +2,19 @@
  * structure of the MMG standard method (Yasukawa & Yoshimura 2015), with
  * hull derivatives from Kijima et al. (1990) and Yoshimura & Masumoto (2012)
  * regressions unless given.
+ * Layer: physics
  * SPDX-License-Identifier: MIT */
 #ifndef ZERMELO_MANOEUVRING_H
 #define ZERMELO_MANOEUVRING_H
 
 #include "zermelo/error.h"
+#include "zermelo/ship.h"
 #include "zermelo/hull.h"
 #include "zermelo/types.h"
 
 #ifdef __cplusplus
 extern "C" {
 #endif
-
-/* Non-dimensional hull derivatives needed on a straight course (r' = 0):
- * X' = X/(1/2 rho L d U^2), N' = N/(1/2 rho L^2 d U^2), v' = -sin(beta). */
-typedef struct zm_hull_derivatives {
-    double xvv, xvvvv;
-    double yv, yvvv;
-    double nv, nvvv;
-} zm_hull_derivatives;
-
-/* One rudder behind one propeller. A ship with h->screws = 2 is taken to
- * have two such rudders, each in the slipstream of its own propeller (the
- * forces below are summed over them): give the area and span of ONE rudder. */
-typedef struct zm_rudder {
-    double area_m2;         /* A_R, movable area of one rudder */
-    double span_m;          /* H_R, rudder height */
-    double x_m;             /* position from midship, aft negative (about -0.5 Lpp);
-                               ZM_UNSET = -0.5 Lpp (MMG standard x'_R) */
-    double max_angle_rad;   /* mechanical limit (typ. 35 deg) */
-    /* MMG interaction coefficients; ZM_UNSET = regression/typical value */
-    double t_r;             /* steering resistance deduction */
-    double a_h;             /* rudder force increase factor */
-    double x_h_ratio;       /* x_H / L */
-    double gamma_r;         /* flow-straightening coefficient, both signs of beta_R
-                               (ZM_UNSET = KVLCC2's 0.395 / 0.640 pair) */
-    double epsilon;         /* wake ratio rudder/propeller (1-w_R)/(1-w_P) */
-    double kappa;           /* propeller slipstream coefficient */
-    double l_r_ratio;       /* l'_R effective longitudinal position (enters only
-                               with r' != 0: unused on a straight course) */
-} zm_rudder;
 
 /* Hull derivatives from Kijima et al. (1990) / Yoshimura & Masumoto (2012)
  * regressions of main dimensions (L = Lpp, d = mean draught, C_B on Lpp);

@@ -3,6 +3,7 @@
  * setting of each leg made continuous, every candidate judged by the leg
  * evaluator (land, depth, seakeeping, forecast coverage, deadline); the
  * result replaces the route only when it is feasible and better.
+ * Layer: routing
  * SPDX-License-Identifier: MIT */
 #ifndef ZERMELO_REFINE_H
 #define ZERMELO_REFINE_H

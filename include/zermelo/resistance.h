@@ -1,10 +1,12 @@
 /* Calm-water resistance and hull-propeller interaction factors:
  * Holtrop (1984), Holtrop & Mennen (1982), or a measured curve.
+ * Layer: physics
  * SPDX-License-Identifier: MIT */
 #ifndef ZERMELO_RESISTANCE_H
 #define ZERMELO_RESISTANCE_H
 
 #include "zermelo/error.h"
+#include "zermelo/ship.h"
 #include "zermelo/hull.h"
 #include "zermelo/table.h"
 #include "zermelo/types.h"
@@ -12,12 +14,6 @@
 #ifdef __cplusplus
 extern "C" {
 #endif
-
-typedef enum zm_resistance_method {
-    ZM_RES_HOLTROP1984 = 0, /* Holtrop, ISP 31 (1984) — default */
-    ZM_RES_HOLTROP1982 = 1, /* Holtrop & Mennen, ISP 29 (1982) */
-    ZM_RES_TABLE = 2        /* measured R_T(V) curve, Holtrop factors for w, t, eta_R */
-} zm_resistance_method;
 
 /* Propeller geometry the interaction formulas need. */
 typedef struct zm_resistance_prop {
@@ -49,14 +45,6 @@ typedef struct zm_resistance {
     double c13, c14, c17, m3, m4; /* 1982 stern factor c13; 1984 c14, c17, m3, m4 */
     double ca_roughness;          /* roughness dC_A for k_s > 150 um (0 below) */
 } zm_resistance;
-
-/* Hull-propeller interaction: effective wake fraction w, thrust deduction t,
- * relative rotative efficiency eta_R. */
-typedef struct zm_interaction {
-    double wake;
-    double thrust_deduction;
-    double eta_r;
-} zm_interaction;
 
 /* Speed-independent part of the Holtrop formulas for one hull, filled by
  * zm_holtrop_prepare (read-only for callers; Holtrop's notation, SI units,

@@ -3,6 +3,7 @@
  * exactly by the physics (wave loads with Hs^2, wind loads with the square
  * of the relative wind speed), solved for speed by a few Newton steps.
  * Its error against zm_speed_solve is measured in tests/test_response.c.
+ * Layer: physics
  * SPDX-License-Identifier: MIT */
 #ifndef ZERMELO_RESPONSE_H
 #define ZERMELO_RESPONSE_H

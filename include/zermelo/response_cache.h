@@ -1,6 +1,7 @@
 /* The response models' file cache (src/formats/response_cache.c): the
  * images of zm_response_encode (format and key: zermelo/response.h) kept
  * one file per set in a directory, read back instead of rebuilt.
+ * Layer: formats
  * SPDX-License-Identifier: MIT */
 #ifndef ZERMELO_RESPONSE_CACHE_H
 #define ZERMELO_RESPONSE_CACHE_H

@@ -2,6 +2,7 @@
  * a latitude-longitude grid generated for the voyage (time-dependent A* with
  * 16 or 32 directions, src/routing/route_search.c), every edge judged by
  * the leg evaluator; and the great-circle baseline along the geodesic.
+ * Layer: routing
  * SPDX-License-Identifier: MIT */
 #ifndef ZERMELO_ROUTE_H
 #define ZERMELO_ROUTE_H

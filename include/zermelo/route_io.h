@@ -2,6 +2,7 @@
  * GPX 1.1 with OpenCPN's route extensions, or RTZ 1.2 (IEC 61174). Route
  * files are an edge of the program: they carry knots, degrees, nautical
  * miles and tonnes; the voyage itself stays in SI.
+ * Layer: formats
  * SPDX-License-Identifier: MIT */
 #ifndef ZERMELO_ROUTE_IO_H
 #define ZERMELO_ROUTE_IO_H

@@ -3,6 +3,7 @@
  * are evaluated through a callback at the time the ship would leave the
  * node, so the same search serves minimum time (cost = time) and minimum
  * fuel + lambda * time (Lagrangian relaxation of an arrival deadline).
+ * Layer: routing
  * SPDX-License-Identifier: MIT */
 #ifndef ZERMELO_ROUTE_SEARCH_H
 #define ZERMELO_ROUTE_SEARCH_H

@@ -2,6 +2,7 @@
  * (Jensen, Mansour & Olsen 2004 closed forms, with the phases relative motion
  * needs), their statistics in a short-crested sea, the NORDFORSK (1987)
  * operability criteria, voluntary speed reduction and a fast response table.
+ * Layer: physics
  * SPDX-License-Identifier: MIT */
 #ifndef ZERMELO_SEAKEEPING_H
 #define ZERMELO_SEAKEEPING_H

@@ -2,6 +2,7 @@
  * between turning points that keep a safety distance from the land of a
  * zm_landmask. What a voyage planner calls the great-circle route when the
  * great circle itself crosses land. Knows nothing of ships or weather.
+ * Layer: geography
  * SPDX-License-Identifier: MIT */
 #ifndef ZERMELO_SEAPATH_H
 #define ZERMELO_SEAPATH_H

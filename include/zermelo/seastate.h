@@ -2,6 +2,7 @@
  * everything the physics needs from the weather passes (architecture.md).
  * Directions are true, clockwise from north, in rad: waves and wind "from",
  * current as east/north components of the velocity it flows "to".
+ * Layer: core
  * SPDX-License-Identifier: MIT */
 #ifndef ZERMELO_SEASTATE_H
 #define ZERMELO_SEASTATE_H

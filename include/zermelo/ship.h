@@ -1,18 +1,15 @@
 /* A ship: hull and loading conditions, superstructure, rudder, propeller,
- * engine and method choices, as read from a ship description file (INI).
+ * engine and method choices — the plain description every layer shares
+ * (read from a ship file by zermelo/ship_file.h, used by the physics).
+ * Layer: core
  * SPDX-License-Identifier: MIT */
 #ifndef ZERMELO_SHIP_H
 #define ZERMELO_SHIP_H
 
-#include "zermelo/engine.h"
 #include "zermelo/error.h"
 #include "zermelo/hull.h"
-#include "zermelo/manoeuvring.h"
-#include "zermelo/propeller.h"
-#include "zermelo/resistance.h"
 #include "zermelo/table.h"
-#include "zermelo/waves.h"
-#include "zermelo/wind.h"
+#include "zermelo/types.h"
 
 #ifdef __cplusplus
 extern "C" {
@@ -20,6 +17,135 @@ extern "C" {
 
 #define ZM_MAX_CONDITIONS 8
 #define ZM_NAME_LEN 64
+
+/* The parts of a ship the physics modules take as input (their functions:
+ * resistance.h, propeller.h, manoeuvring.h, engine.h, waves.h, wind.h). */
+
+typedef enum zm_resistance_method {
+    ZM_RES_HOLTROP1984 = 0, /* Holtrop, ISP 31 (1984) — default */
+    ZM_RES_HOLTROP1982 = 1, /* Holtrop & Mennen, ISP 29 (1982) */
+    ZM_RES_TABLE = 2        /* measured R_T(V) curve, Holtrop factors for w, t, eta_R */
+} zm_resistance_method;
+
+/* Hull-propeller interaction: effective wake fraction w, thrust deduction t,
+ * relative rotative efficiency eta_R. */
+typedef struct zm_interaction {
+    double wake;
+    double thrust_deduction;
+    double eta_r;
+} zm_interaction;
+
+/* Above-water geometry in one loading condition (ISO 15016 notation). */
+typedef struct zm_windage {
+    double loa_m;
+    double beam_m;
+    double frontal_area_m2;                /* A_XV, projected on a transverse plane */
+    double lateral_area_m2;                /* A_YV (= A_LV), projected on the centreplane */
+    double superstructure_lateral_area_m2; /* A_OD, superstructure above the upper deck */
+    double lateral_centroid_x_m;           /* C_MC, midship -> centroid of A_YV, forward + */
+    double lateral_centroid_height_m;      /* H_C, centroid of A_YV above the waterline */
+    double bridge_height_m;                /* H_BR, top of the superstructure above the WL */
+    int blendermann_type;                  /* row of Blendermann's table, 1..17 */
+    double wind_height_m;                  /* height the true wind refers to (10 m) */
+    const zm_table *coefficients;          /* optional: angle_deg -> CX, CY, CN; NULL = methods */
+} zm_windage;
+
+/* Number of ship types in Blendermann's (1994) table (blendermann_type 1..17:
+ * 1 car carrier, 2 cargo loaded, 3 cargo with containers on deck, 4 container
+ * ship loaded, 5 destroyer, 6 diving support, 7 drilling vessel, 8 ferry,
+ * 9 fishing vessel, 10 LNG tanker, 11 offshore supply, 12 passenger liner,
+ * 13 research vessel, 14 speed boat, 15 tanker loaded, 16 tanker in ballast,
+ * 17 tender). */
+#define ZM_BLENDERMANN_TYPES 17
+
+/* The propeller (propeller.h); its position and emergence for the wave loads. */
+typedef struct zm_propeller {
+    double diameter_m;   /* D */
+    double pitch_ratio;  /* P/D at 0.7 R */
+    double area_ratio;   /* expanded blade area ratio A_E/A_0 */
+    int blades;          /* Z */
+    double x_m;          /* longitudinal position from midship (aft negative) */
+    double shaft_height_m; /* shaft centre above keel (propeller emergence) */
+    const zm_table *kt_kq; /* optional table J -> K_T, K_Q (columns J, KT, KQ); NULL = B-series */
+} zm_propeller;
+
+/* Non-dimensional hull derivatives needed on a straight course (r' = 0):
+ * X' = X/(1/2 rho L d U^2), N' = N/(1/2 rho L^2 d U^2), v' = -sin(beta). */
+typedef struct zm_hull_derivatives {
+    double xvv, xvvvv;
+    double yv, yvvv;
+    double nv, nvvv;
+} zm_hull_derivatives;
+
+/* One rudder behind one propeller. A ship with h->screws = 2 is taken to
+ * have two such rudders, each in the slipstream of its own propeller (the
+ * forces below are summed over them): give the area and span of ONE rudder. */
+typedef struct zm_rudder {
+    double area_m2;         /* A_R, movable area of one rudder */
+    double span_m;          /* H_R, rudder height */
+    double x_m;             /* position from midship, aft negative (about -0.5 Lpp);
+                               ZM_UNSET = -0.5 Lpp (MMG standard x'_R) */
+    double max_angle_rad;   /* mechanical limit (typ. 35 deg) */
+    /* MMG interaction coefficients; ZM_UNSET = regression/typical value */
+    double t_r;             /* steering resistance deduction */
+    double a_h;             /* rudder force increase factor */
+    double x_h_ratio;       /* x_H / L */
+    double gamma_r;         /* flow-straightening coefficient, both signs of beta_R
+                               (ZM_UNSET = KVLCC2's 0.395 / 0.640 pair) */
+    double epsilon;         /* wake ratio rudder/propeller (1-w_R)/(1-w_P) */
+    double kappa;           /* propeller slipstream coefficient */
+    double l_r_ratio;       /* l'_R effective longitudinal position (enters only
+                               with r' != 0: unused on a straight course) */
+} zm_rudder;
+
+/* The main engine and its load diagram (engine.h). */
+typedef struct zm_engine {
+    double mcr_power_w;        /* specified MCR power (point A = M) */
+    double mcr_rev_s;          /* engine revolutions at SMCR */
+    double gear_ratio;         /* engine rev / propeller rev (1 for direct drive) */
+    double shaft_efficiency;   /* eta_S, engine to propeller */
+    double service_power_frac; /* default setting: continuous service rating / MCR */
+    double max_rev_frac;       /* line 3: max. continuous engine speed / SMCR speed (1.05) */
+    double overload_rev_frac;  /* line 9 / overload speed limit (1.07) */
+    double overload_power_frac;/* line 8: overload power ceiling / MCR (1.10) */
+    double sfoc_base_kg_j;     /* SFOC_base of the IMO GHG-3 load curve */
+    const zm_table *sfoc;      /* optional table, columns load_frac, sfoc_kg_j (the ship
+                                  reader converts % and g/kWh); NULL = curve */
+    double co2_per_fuel;       /* C_F, t CO2 per t fuel (3.114 HFO, IMO) */
+    /* Load-diagram shape. MAN B&W project guides draw these lines without
+     * printing their break points, so the defaults are this project's
+     * assumption [VERIFY against the engine's own project guide]. A field
+     * left 0 takes the default in brackets (also for the *_frac fields above:
+     * max_rev_frac [1.05], overload_rev_frac [1.07], overload_power_frac [1.10]). */
+    double torque_corner_rev_frac; /* speed / SMCR speed where line 4 (P ~ n^2) meets
+                                      line 5 (P ~ n through A) [0.95] */
+    double overload_mep_frac;      /* line 8, constant-mep part: mep / mep at A
+                                      [= overload_power_frac] */
+    double min_rev_frac;           /* minimum engine speed / SMCR speed [0 = none] */
+} zm_engine;
+
+/* The wave model choices of waves.h. */
+typedef enum zm_spectrum_kind {
+    ZM_SPECTRUM_ITTC = 0,   /* two-parameter ITTC (Bretschneider) in Hs, T1 */
+    ZM_SPECTRUM_JONSWAP = 1 /* JONSWAP, gamma = 3.3, ITTC form in T1 */
+} zm_spectrum_kind;
+
+typedef enum zm_spreading_kind {
+    ZM_SPREADING_COS2 = 0,     /* (2/pi) cos^2, |theta| <= pi/2 */
+    ZM_SPREADING_NONE = 1      /* long-crested */
+} zm_spreading_kind;
+
+typedef enum zm_raw_method {
+    ZM_RAW_SNNM = 0,      /* Liu & Papanikolaou (2020), all headings */
+    ZM_RAW_STAWAVE2 = 1   /* ITTC 7.5-04-01-01.1 / ISO 15016:2015, head seas +-45 deg */
+} zm_raw_method;
+
+/* Wave model options of a ship (from its ship file). */
+typedef struct zm_wave_options {
+    zm_spectrum_kind spectrum;
+    zm_spreading_kind spreading;
+    zm_raw_method method;
+} zm_wave_options;
 
 /* One loading condition: what changes with draught. */
 typedef struct zm_condition {
@@ -92,11 +218,7 @@ typedef struct zm_ship {
     zm_table *owned_tables[ZM_MAX_CONDITIONS + 4]; /* tables this ship owns (freed by destroy) */
 } zm_ship;
 
-/* Reads a ship file. On error returns ZM_EIO/ZM_EPARSE/ZM_ERANGE with a
- * message naming the file, line and key; implausible but possible values
- * produce warnings. *out is owned by the caller (zm_ship_destroy). */
-int zm_ship_load(const char *path, zm_ship **out, zm_warnings *warn, zm_error *err);
-
+/* Frees a ship (from zm_ship_load) and the tables it owns; NULL-safe. */
 void zm_ship_destroy(zm_ship *ship);
 
 /* ZM_OK if the ship has every section of parts (ZM_SHIP_NO_* bits, e.g.

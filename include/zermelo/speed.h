@@ -2,6 +2,7 @@
  * speed where total resistance in wind, waves and current balances the
  * propeller's thrust, solved in surge, sway and yaw for speed, drift and rudder
  * angle under the engine's operating mode and load diagram.
+ * Layer: physics
  * SPDX-License-Identifier: MIT */
 #ifndef ZERMELO_SPEED_H
 #define ZERMELO_SPEED_H

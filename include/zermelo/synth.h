@@ -1,6 +1,7 @@
 /* Deterministic synthetic forecasts (calm, uniform current, a North Atlantic
  * winter storm) written as CF-1.8 NetCDF-4 with CMEMS-style variable names,
  * for the demo and the tests. No random numbers: same parameters, same bytes.
+ * Layer: weather
  * SPDX-License-Identifier: MIT */
 #ifndef ZERMELO_SYNTH_H
 #define ZERMELO_SYNTH_H

@@ -1,6 +1,7 @@
 /* Tabulated data: columns of numbers read from CSV, interpolated linearly in
  * the first column. Used for measured curves that override a method
  * (calm-water resistance, wind coefficients, K_T/K_Q, SFOC).
+ * Layer: core
  * SPDX-License-Identifier: MIT */
 #ifndef ZERMELO_TABLE_H
 #define ZERMELO_TABLE_H

@@ -2,6 +2,7 @@
  * forecast before it is renamed into place), kept in a fixed table so that a
  * program's signal handler can remove them: a killed command leaves no
  * hidden ".NAME...tmp" file behind.
+ * Layer: core
  * SPDX-License-Identifier: MIT */
 #ifndef ZERMELO_TEMPFILES_H
 #define ZERMELO_TEMPFILES_H

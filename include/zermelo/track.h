@@ -2,6 +2,7 @@
  * engine logs, a GPX track, an RTZ route with its schedule), read into one
  * plain struct for the audit (zermelo/audit.h). Positions in degrees, the
  * rest SI; a quantity a file does not carry is NaN.
+ * Layer: formats
  * SPDX-License-Identifier: MIT */
 #ifndef ZERMELO_TRACK_H
 #define ZERMELO_TRACK_H

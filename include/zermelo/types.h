@@ -2,6 +2,7 @@
  * Axes (ship-fixed): x forward, y to starboard, z down; yaw moment mz
  * positive when it turns the bow to starboard. Relative angles of wind and
  * waves: 0 = coming from dead ahead, +pi/2 = from starboard beam, pi = from astern.
+ * Layer: core
  * SPDX-License-Identifier: MIT */
 #ifndef ZERMELO_TYPES_H
 #define ZERMELO_TYPES_H

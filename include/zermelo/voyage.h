@@ -2,6 +2,7 @@
  * the weather on each, and its totals. Produced by the router and the audit
  * (one leg evaluator for both), consumed by the route writers.
  * Positions in degrees (as PROJ), everything else SI.
+ * Layer: core
  * SPDX-License-Identifier: MIT */
 #ifndef ZERMELO_VOYAGE_H
 #define ZERMELO_VOYAGE_H

@@ -1,4 +1,5 @@
 /* Zermelo: ship weather-routing optimiser — umbrella header.
+ * Layer: cli
  * SPDX-License-Identifier: MIT */
 #ifndef ZERMELO_H
 #define ZERMELO_H
@@ -25,6 +26,7 @@
 #include "zermelo/seastate.h"
 #include "zermelo/speed.h"
 #include "zermelo/ship.h"
+#include "zermelo/ship_file.h"
 #include "zermelo/synth.h"
 #include "zermelo/table.h"
 #include "zermelo/tempfiles.h"
