@@ -1,5 +1,5 @@
 /* Tests of the direct chunk reader for netCDF-4 variables
- * (src/formats/nc4_direct.c): for every storage layout netCDF-C can write,
+ * (src/core/nc4_direct.c): for every storage layout netCDF-C can write,
  * either the reader declines it or its values equal nc_get_vara_float's (as
  * floats) and nc_get_vara_double's (as doubles) bit for bit, over
  * hyperslabs that start, end and cross chunks anywhere.
@@ -15,7 +15,7 @@
 #include <string.h>
 #include <unistd.h>
 
-#include "../src/formats/nc4_direct.h"
+#include "../src/core/nc4_direct.h"
 
 #define DATA_DIR ZM_SOURCE_DIR "/../shared/data"
 

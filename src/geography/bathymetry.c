@@ -4,7 +4,7 @@
  * SPDX-License-Identifier: MIT */
 #include "zermelo/geography.h"
 
-#include "../formats/nc4_direct.h"
+#include "../core/nc4_direct.h"
 
 #include <ctype.h>
 #include <geodesic.h>

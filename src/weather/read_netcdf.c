@@ -5,7 +5,7 @@
 #include <errno.h>
 #include "cftime.h"
 #include "file_check.h"
-#include "../formats/nc4_direct.h"
+#include "../core/nc4_direct.h"
 #include "units.h"
 #include "weather_internal.h"
 

@@ -8,10 +8,11 @@
  * integers whose filters are shuffle and deflate, either or both, every
  * chunk of the hyperslab written. For anything else the caller reads
  * through netCDF, which also reports any damage in the file. Private to the
- * library (read_netcdf.c, bathymetry.c).
+ * library: a core reader under both weather (read_netcdf.c) and geography
+ * (bathymetry.c).
  * SPDX-License-Identifier: MIT */
-#ifndef ZM_FORMATS_NC4_DIRECT_H
-#define ZM_FORMATS_NC4_DIRECT_H
+#ifndef ZM_CORE_NC4_DIRECT_H
+#define ZM_CORE_NC4_DIRECT_H
 
 #include <stddef.h>
 
