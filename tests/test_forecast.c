@@ -1,5 +1,5 @@
 /* Tests of the forecast container and sampler (src/weather/forecast.c), the
- * ISO 8601 helpers (src/cli/isotime.c) and `zermelo forecast info|sample`.
+ * ISO 8601 times (src/core/isotime.c) and `zermelo forecast info|sample`.
  * Expected values are hand-computed from the interpolation formulas
  * (bilinear in space, linear in time, directions as unit vectors) or come
  * from the sources named at each test.
@@ -15,7 +15,7 @@
 #include <sys/wait.h>
 #include <unistd.h>
 
-#include "../src/cli/isotime.c" /* the command line's helpers are not in the library */
+#include "zermelo/isotime.h"
 #include "../src/weather/weather_internal.h"
 #include "zermelo/forecast.h"
 #include "zermelo/waves.h"
@@ -948,7 +948,7 @@ Test(isotime, parses_the_accepted_forms)
         {"2026-01-14T06:00:00.25Z", 1768370400.25},
     };
     for (size_t k = 0; k < sizeof ok / sizeof ok[0]; k++) {
-        int rc = iso_time_parse(ok[k].text, &t, why, sizeof why);
+        int rc = zm_iso_time_parse(ok[k].text, &t, why, sizeof why);
         cr_assert_eq(rc, 0, "'%s': %s", ok[k].text, why);
         cr_assert(fabs(t - ok[k].t) < 1e-6, "'%s' -> %.3f, want %.3f", ok[k].text, t, ok[k].t);
     }
@@ -970,7 +970,7 @@ Test(isotime, errors_name_the_text)
     for (size_t k = 0; k < sizeof bad / sizeof bad[0]; k++) {
         double t = 0;
         char why[300] = "";
-        cr_assert_eq(iso_time_parse(bad[k].text, &t, why, sizeof why), -1, "'%s' accepted",
+        cr_assert_eq(zm_iso_time_parse(bad[k].text, &t, why, sizeof why), -1, "'%s' accepted",
                      bad[k].text);
         char quoted[80];
         snprintf(quoted, sizeof quoted, "'%s'", bad[k].text);
@@ -979,29 +979,29 @@ Test(isotime, errors_name_the_text)
     }
     /* 2000 is a leap year (divisible by 400) */
     double t;
-    cr_assert_eq(iso_time_parse("2000-02-29T12Z", &t, NULL, 0), 0);
+    cr_assert_eq(zm_iso_time_parse("2000-02-29T12Z", &t, NULL, 0), 0);
 }
 
 Test(isotime, formats_and_round_trips)
 {
     char buf[32];
-    iso_time_format(1689847200, buf, sizeof buf);
+    zm_iso_time_format(1689847200, buf, sizeof buf);
     cr_assert_str_eq(buf, "2023-07-20T10:00:00Z");
-    iso_time_format(-631152000, buf, sizeof buf);
+    zm_iso_time_format(-631152000, buf, sizeof buf);
     cr_assert_str_eq(buf, "1950-01-01T00:00:00Z");
-    iso_time_format(1709251199.4, buf, sizeof buf); /* rounded to the second */
+    zm_iso_time_format(1709251199.4, buf, sizeof buf); /* rounded to the second */
     cr_assert_str_eq(buf, "2024-02-29T23:59:59Z");
-    iso_time_format(-1, buf, sizeof buf);
+    zm_iso_time_format(-1, buf, sizeof buf);
     cr_assert_str_eq(buf, "1969-12-31T23:59:59Z");
-    iso_time_format(NAN, buf, sizeof buf);
+    zm_iso_time_format(NAN, buf, sizeof buf);
     cr_assert_str_eq(buf, "invalid");
-    iso_time_format(1e15, buf, sizeof buf);
+    zm_iso_time_format(1e15, buf, sizeof buf);
     cr_assert_str_eq(buf, "invalid");
     /* every day from 1899 to 2101 (leap rules on both centuries) round-trips */
     for (double t = -2240524800.0; t < 4133980800.0; t += 86400 + 3661) {
         double back;
-        iso_time_format(t, buf, sizeof buf);
-        cr_assert_eq(iso_time_parse(buf, &back, NULL, 0), 0, "%s", buf);
+        zm_iso_time_format(t, buf, sizeof buf);
+        cr_assert_eq(zm_iso_time_parse(buf, &back, NULL, 0), 0, "%s", buf);
         cr_assert(back == t, "%s: %.0f vs %.0f", buf, back, t);
     }
 }

@@ -128,11 +128,6 @@ int zm_track_reject(zm_track *t, int i, zm_track_problem p, const char *why, int
 
 void zm_track_free(zm_track *t); /* NULL-safe; leaves t empty */
 
-/* ISO 8601 time ("2026-01-14T06:00:00Z", "2026-01-14 06:00", offsets
- * "+hh:mm", fractional seconds) to UTC seconds since 1970; -1 with the
- * reason in why (may be NULL) when the text is not such a time. */
-int zm_iso_time_parse(const char *text, double *t_s, char *why, size_t why_len);
-
 #ifdef __cplusplus
 }
 #endif

@@ -10,6 +10,7 @@
 #include "zermelo/forecast.h"
 #include "zermelo/geography.h"
 #include "zermelo/hull.h"
+#include "zermelo/isotime.h"
 #include "zermelo/isochrone.h"
 #include "zermelo/leg.h"
 #include "zermelo/manoeuvring.h"

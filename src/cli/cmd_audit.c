@@ -9,7 +9,7 @@
 
 #include "../formats/atomic_file.h"
 #include "cli.h"
-#include "isotime.h"
+#include "time_option.h"
 
 #define NM_M 1852.0
 
@@ -30,8 +30,8 @@ static void json_stats(json_w *j, const char *key, const zm_audit_stats *s, doub
 static void json_route(json_w *j, const char *key, const zm_voyage *v)
 {
     char a[40], b[40];
-    iso_time_format(v->t_depart_s, a, sizeof a);
-    iso_time_format(v->t_arrive_s, b, sizeof b);
+    zm_iso_time_format(v->t_depart_s, a, sizeof a);
+    zm_iso_time_format(v->t_arrive_s, b, sizeof b);
     json_obj(j, key);
     json_str(j, "name", v->name);
     json_num(j, "distance_nm", v->distance_m / NM_M, 2);
@@ -68,7 +68,7 @@ static void write_json(FILE *f, const zm_ship *ship, const zm_track *t, const zm
         const zm_audit_leg *L = &r->legs[i];
         const zm_leg *m = &L->model;
         char ts[40];
-        iso_time_format(L->t_start_s, ts, sizeof ts);
+        zm_iso_time_format(L->t_start_s, ts, sizeof ts);
         json_obj(&j, NULL);
         json_int(&j, "line", L->line);
         json_str(&j, "time", ts);
@@ -141,7 +141,7 @@ static void write_json(FILE *f, const zm_ship *ship, const zm_track *t, const zm
     for (int i = 0; i < r->nexc; i++) {
         const zm_audit_exceedance *e = &r->exc[i];
         char ts[40];
-        iso_time_format(e->t_s, ts, sizeof ts);
+        zm_iso_time_format(e->t_s, ts, sizeof ts);
         json_obj(&j, NULL);
         json_int(&j, "leg", e->leg + 1);
         json_int(&j, "line", r->legs[e->leg].line);
@@ -265,7 +265,7 @@ static void write_csv(FILE *f, const zm_audit_report *r)
         const zm_leg *m = &L->model;
         int ok = L->basis != ZM_AUDIT_NONE;
         char ts[40];
-        iso_time_format(L->t_start_s, ts, sizeof ts);
+        zm_iso_time_format(L->t_start_s, ts, sizeof ts);
         fprintf(f, "%d,%s,%.6f,%.6f,%.3f,%.4f,%s", L->line, ts, m->lat_start_deg,
                 m->lon_start_deg, L->distance_m / NM_M, L->duration_s / 3600,
                 zm_audit_basis_name(L->basis));
@@ -314,8 +314,8 @@ static void print_text(const zm_ship *ship, const zm_track *t, const zm_audit_re
                        const char *cal_why)
 {
     char a[40], b[40];
-    iso_time_format(r->t_depart_s, a, sizeof a);
-    iso_time_format(r->t_arrive_s, b, sizeof b);
+    zm_iso_time_format(r->t_depart_s, a, sizeof a);
+    zm_iso_time_format(r->t_arrive_s, b, sizeof b);
     printf("track %s: %d points, %s -> %s\n", t->path, t->npoints, a, b);
     for (int i = 0; i < t->nnotes; i++)
         printf("  left out: %s\n", t->notes[i].text);
@@ -337,7 +337,7 @@ static void print_text(const zm_ship *ship, const zm_track *t, const zm_audit_re
     for (int i = 0; i < r->nexc && i < 20; i++) {
         const zm_audit_exceedance *e = &r->exc[i];
         char ts[40];
-        iso_time_format(e->t_s, ts, sizeof ts);
+        zm_iso_time_format(e->t_s, ts, sizeof ts);
         double f;
         const char *u = cli_criterion_unit(e->criterion, &f);
         const char *sp = u[0] ? " " : "";

@@ -6,7 +6,7 @@
 #include <string.h>
 
 #include "cli.h"
-#include "isotime.h"
+#include "time_option.h"
 #include "zermelo/forecast.h"
 
 int cmd_forecast(int argc, char **argv);
@@ -165,7 +165,7 @@ static void common_time(const zm_forecast *fc, double *a, double *b)
 static void time_text(double t, char *buf, size_t len)
 {
     if (isfinite(t))
-        iso_time_format(t, buf, len);
+        zm_iso_time_format(t, buf, len);
     else
         snprintf(buf, len, "none");
 }
@@ -174,7 +174,7 @@ static void json_time(json_w *j, const char *key, double t)
 {
     char buf[32];
     if (isfinite(t)) {
-        iso_time_format(t, buf, sizeof buf);
+        zm_iso_time_format(t, buf, sizeof buf);
         json_str(j, key, buf);
     } else
         json_num(j, key, NA, 0); /* null */

@@ -10,7 +10,7 @@
 #include <unistd.h>
 
 #include "cli.h"
-#include "isotime.h"
+#include "time_option.h"
 
 #define NM_M 1852.0
 
@@ -32,8 +32,8 @@ static int parse_pos(const char *cmd, const char *opt, const char *text, double 
 static void json_voyage(json_w *j, const char *key, const zm_voyage *v, int with_legs)
 {
     char a[40], b[40];
-    iso_time_format(v->t_depart_s, a, sizeof a);
-    iso_time_format(v->t_arrive_s, b, sizeof b);
+    zm_iso_time_format(v->t_depart_s, a, sizeof a);
+    zm_iso_time_format(v->t_arrive_s, b, sizeof b);
     json_obj(j, key);
     json_str(j, "name", v->name);
     json_num(j, "distance_nm", v->distance_m / NM_M, 2);
@@ -58,7 +58,7 @@ static void json_voyage(json_w *j, const char *key, const zm_voyage *v, int with
         for (int i = 0; i < v->nlegs; i++) {
             const zm_leg *l = &v->legs[i];
             char t[40];
-            iso_time_format(l->t_start_s, t, sizeof t);
+            zm_iso_time_format(l->t_start_s, t, sizeof t);
             json_obj(j, NULL);
             json_str(j, "time", t);
             json_num(j, "lat", l->lat_start_deg, 5);
@@ -81,8 +81,8 @@ static void json_voyage(json_w *j, const char *key, const zm_voyage *v, int with
 static void print_voyage(const zm_voyage *v)
 {
     char a[40], b[40];
-    iso_time_format(v->t_depart_s, a, sizeof a);
-    iso_time_format(v->t_arrive_s, b, sizeof b);
+    zm_iso_time_format(v->t_depart_s, a, sizeof a);
+    zm_iso_time_format(v->t_arrive_s, b, sizeof b);
     printf("%-14s %8.1f nm %8.2f h  %s -> %s  fuel %7.2f t  CO2 %7.2f t  max Hs %5.2f m  "
            "max wind %5.1f m/s",
            v->name, v->distance_m / NM_M, (v->t_arrive_s - v->t_depart_s) / 3600, a, b,
@@ -170,7 +170,7 @@ static int compare_routes(const char *cmd, const zm_route_request *q, const zm_s
         json_begin(&j, stdout);
         json_obj(&j, NULL);
         char t[40];
-        iso_time_format(eta, t, sizeof t);
+        zm_iso_time_format(eta, t, sizeof t);
         json_str(&j, "common_arrival", t);
         json_arr(&j, "routes");
         for (int k = 0; k < NR; k++) {
@@ -201,7 +201,7 @@ static int compare_routes(const char *cmd, const zm_route_request *q, const zm_s
         json_end(&j);
     } else {
         char t[40];
-        iso_time_format(eta, t, sizeof t);
+        zm_iso_time_format(eta, t, sizeof t);
         printf("common arrival for the fuel comparison: %s\n", t);
         for (int k = 0; k < NR; k++) {
             if (have[k])
@@ -323,8 +323,8 @@ static void forecast_cover(const zm_forecast *fc, int with_box, char *buf, size_
     double ts, te;
     char a[40] = "?", b[40] = "?";
     if (zm_forecast_time_range(fc, &ts, &te) == ZM_OK) {
-        iso_time_format(ts, a, sizeof a);
-        iso_time_format(te, b, sizeof b);
+        zm_iso_time_format(ts, a, sizeof a);
+        zm_iso_time_format(te, b, sizeof b);
     }
     if (with_box)
         snprintf(buf, len, "lat %.2f..%.2f, %s, from %s to %s", la, lb, lon, a, b);
@@ -715,9 +715,9 @@ static int route_main(int argc, char **argv, int compare)
     if (zm_forecast_time_range(fc, &ts, &te) == ZM_OK &&
         (q.t_depart_s < ts || q.t_depart_s >= te)) {
         char a[40], b[40], c[40];
-        iso_time_format(q.t_depart_s, a, sizeof a);
-        iso_time_format(ts, b, sizeof b);
-        iso_time_format(te, c, sizeof c);
+        zm_iso_time_format(q.t_depart_s, a, sizeof a);
+        zm_iso_time_format(ts, b, sizeof b);
+        zm_iso_time_format(te, c, sizeof c);
         fprintf(stderr, "zermelo %s: departure %s lies outside the forecast (%s to %s)\n", cmd, a,
                 b, c);
         code = EXIT_RANGE;
@@ -748,7 +748,7 @@ static int route_main(int argc, char **argv, int compare)
     /* A deadline must lie within the forecast: no route is planned past it. */
     if (eta > 0 && zm_forecast_time_range(fc, &ts, &te) == ZM_OK && eta > te) {
         char a[40], cover[200];
-        iso_time_format(eta, a, sizeof a);
+        zm_iso_time_format(eta, a, sizeof a);
         forecast_cover(fc, 0, cover, sizeof cover);
         fprintf(stderr,
                 "zermelo %s: --eta %s lies after the forecast's end (it runs %s); give an "
@@ -894,7 +894,7 @@ static int route_main(int argc, char **argv, int compare)
         }
         if (vmax > 0 && q.t_depart_s + dist_m / vmax > te) {
             char a[40], cover[200];
-            iso_time_format(q.t_depart_s + dist_m / vmax, a, sizeof a);
+            zm_iso_time_format(q.t_depart_s + dist_m / vmax, a, sizeof a);
             forecast_cover(fc, 0, cover, sizeof cover);
             fprintf(stderr,
                     "zermelo %s: no route can arrive within the forecast: the shortest way "

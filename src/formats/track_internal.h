@@ -5,6 +5,7 @@
 #ifndef ZERMELO_TRACK_INTERNAL_H
 #define ZERMELO_TRACK_INTERNAL_H
 
+#include "zermelo/isotime.h"
 #include "zermelo/track.h"
 
 typedef struct track_builder {
