@@ -10,6 +10,7 @@
 #include "zermelo/ship.h"
 #include "zermelo/table.h"
 #include "zermelo/types.h"
+#include "zermelo/wind_profile.h" /* zm_wind_height_factor */
 
 #ifdef __cplusplus
 extern "C" {
@@ -68,11 +69,6 @@ int zm_blendermann(const zm_windage *w, double rel_angle_rad, double *cx, double
  * ZM_RHO_AIR. No allocation. */
 int zm_wind_loads(const zm_windage *w, double rel_speed_mps, double rel_angle_rad,
                   double ship_speed_mps, zm_force *out, zm_error *err);
-
-/* Factor converting a wind speed at height from_m to height to_m by the 1/7
- * power law of ISO 15016:2015: (to_m/from_m)^(1/7). NaN unless both heights
- * are finite and positive. */
-double zm_wind_height_factor(double from_m, double to_m);
 
 /* Relative (apparent) wind from a true, ground-referenced wind of
  * true_speed_mps coming from true_from_rel_rad relative to the bow (0 = from

@@ -36,6 +36,7 @@
 #include "zermelo/waves.h"
 #include "zermelo/voyage.h"
 #include "zermelo/wind.h"
+#include "zermelo/wind_profile.h"
 
 #define ZM_VERSION "0.1.0"
 

@@ -318,14 +318,6 @@ int zm_wind_loads(const zm_windage *w, double rel_speed_mps, double rel_angle_ra
     return ZM_OK;
 }
 
-double zm_wind_height_factor(double from_m, double to_m)
-{
-    if (!(isfinite(from_m) && from_m > 0 && isfinite(to_m) && to_m > 0))
-        return NAN;
-    /* ISO 15016:2015: V(z) = V(z_a) (z / z_a)^(1/7). */
-    return pow(to_m / from_m, 1.0 / 7.0);
-}
-
 void zm_wind_relative(double true_speed_mps, double true_from_rel_rad, double ship_u_mps,
                       double ship_v_mps, double *rel_speed_mps, double *rel_from_rel_rad)
 {

@@ -15,7 +15,7 @@
 #include <strings.h>
 #include <sys/types.h>
 
-#include "zermelo/wind.h"
+#include "zermelo/wind_profile.h"
 
 #define PI 3.14159265358979323846
 #define DEG_TO_RAD (PI / 180.0)
