@@ -183,13 +183,6 @@ typedef struct zm_audit_calibration {
 int zm_audit_calibrate(const zm_audit_config *cfg, const zm_audit_report *r,
                        zm_audit_calibration *out, zm_error *err);
 
-/* Writes a copy of the ship file src_path to dst_path (atomically; never
- * the same file) with its [corrections] section replaced by c (or added at
- * the end), the rest of the text unchanged. ZM_EINVAL when dst_path names
- * src_path; ZM_EIO naming the file otherwise. */
-int zm_ship_write_corrected(const char *src_path, const char *dst_path, const zm_corrections *c,
-                            const char *comment, zm_error *err);
-
 #ifdef __cplusplus
 }
 #endif

@@ -71,18 +71,13 @@ double zm_encounter_frequency(double omega, double speed_mps, double rel_rad);
 int zm_encounter_branches(double omega_e_abs, double speed_mps, double rel_rad, double omega[3],
                           double jac[3]);
 
-/* Transfer functions from a CSV table (strip theory, panel codes), one row
- * per frequency and heading, columns found by name: omega_rad_s (wave
- * frequency), heading_deg (0 = head .. 180 = following; symmetric ship),
- * heave_m_m, heave_phase_deg, pitch_deg_m, pitch_phase_deg, roll_deg_m, in
- * the conventions above (phases relative to the wave at midship, exp(i
- * omega_e t), heave up, pitch bow up). Rows grouped by heading in increasing
- * order from 0 to 180, each group with the same increasing frequencies.
- * Errors (ZM_EIO, ZM_EPARSE, ZM_ENOMEM) name the file, line and item. */
+/* Transfer functions from a table (strip theory, panel codes), in the
+ * conventions above (phases relative to the wave at midship, exp(i omega_e
+ * t), heave up, pitch bow up); the file is read by zermelo/rao_file.h, and
+ * zm_rao_table_load (zermelo/rao_load.h) does both. */
 typedef struct zm_rao_table zm_rao_table;
-int zm_rao_table_load(const char *path, zm_rao_table **out, zm_error *err);
-/* The table from plain arrays in SI (what zm_rao_table_load, in
- * src/formats/rao_table.c, builds from its file): nfreq >= 2 increasing
+/* The table from plain arrays in SI (what zm_rao_file_read, in
+ * src/formats/rao_table.c, reads from its file): nfreq >= 2 increasing
  * positive frequencies omega [rad/s], nhead >= 2 increasing headings [rad]
  * from 0 (head) to pi (following), and per point r = ih nfreq + i the heave
  * amplitude [m/m] and phase [rad], pitch amplitude [rad/m] and phase [rad],
@@ -118,7 +113,7 @@ typedef struct zm_seakeeping_config {
 } zm_seakeeping_config;
 
 /* cfg->table is NULL: a caller that wants the ship's RAO table loads
- * ship->seakeeping.rao_table_path with zm_rao_table_load and sets it.
+ * ship->seakeeping.rao_table_path with zm_rao_table_load (rao_load.h) and sets it.
  * From the ship file, [seakeeping] values where given, else: FP and
  * freeboard of the condition; slamming station 0.1 Lpp aft of the FP; bridge
  * at 0.4 Lpp aft of midship (assumed, aft-bridge ship) and the windage

@@ -15,6 +15,8 @@
 #include "zermelo/leg.h"
 #include "zermelo/manoeuvring.h"
 #include "zermelo/propeller.h"
+#include "zermelo/rao_file.h"
+#include "zermelo/rao_load.h"
 #include "zermelo/refine.h"
 #include "zermelo/resistance.h"
 #include "zermelo/response.h"
@@ -33,11 +35,10 @@
 #include "zermelo/tempfiles.h"
 #include "zermelo/track.h"
 #include "zermelo/types.h"
+#include "zermelo/version.h"
 #include "zermelo/waves.h"
 #include "zermelo/voyage.h"
 #include "zermelo/wind.h"
 #include "zermelo/wind_profile.h"
-
-#define ZM_VERSION "0.1.0"
 
 #endif

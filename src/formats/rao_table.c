@@ -1,7 +1,7 @@
-/* RAO tables from CSV files (strip theory, panel codes): the file's
- * columns, grouping and numbers checked with line numbers, then the table
- * built by the physics from plain arrays (zm_rao_table_create, rao.c). The
- * layout: ships/README.md and zermelo/seakeeping.h.
+/* RAO table files, CSV (strip theory, panel codes): the file's columns,
+ * grouping and numbers checked with line numbers and read into plain arrays
+ * in SI (zermelo/rao_file.h), from which the physics builds the table
+ * (zm_rao_table_create, rao.c). The layout: ships/README.md.
  * SPDX-License-Identifier: MIT */
 #include <errno.h>
 #include <ctype.h>
@@ -12,7 +12,7 @@
 #include <strings.h>
 
 #include "../core/parse.h"
-#include "zermelo/seakeeping.h"
+#include "zermelo/rao_file.h"
 
 #define RAO_COLS 7
 static const char *const rao_cols[RAO_COLS] = {"omega_rad_s",     "heading_deg", "heave_m_m",
@@ -34,9 +34,9 @@ static char *field(char *s, char **out)
     return next;
 }
 
-int zm_rao_table_load(const char *path, zm_rao_table **out, zm_error *err)
+int zm_rao_file_read(const char *path, zm_rao_data *out, zm_error *err)
 {
-    *out = NULL;
+    memset(out, 0, sizeof *out);
     FILE *f = fopen(path, "r");
     if (!f)
         return zm_error_set(err, ZM_EIO, "%s: cannot open RAO table: %s", path, strerror(errno));
@@ -158,7 +158,8 @@ int zm_rao_table_load(const char *path, zm_rao_table **out, zm_error *err)
                           path, nfreq, nhead, rows[1], rows[(n - 1) * RAO_COLS + 1]);
         goto done;
     }
-    /* the table's arrays in SI (the physics builds the table from them) */
+    /* the table's arrays in SI (the physics builds the table from them; one
+     * allocation, owned by out->omega) */
     double *a = malloc(sizeof(double) * ((size_t)nfreq + (size_t)nhead + 5 * (size_t)n));
     if (!a) {
         rc = zm_error_set(err, ZM_ENOMEM, "%s: out of memory", path);
@@ -179,15 +180,26 @@ int zm_rao_table_load(const char *path, zm_rao_table **out, zm_error *err)
         pitch_ph[r] = row[5] * deg;
         roll[r] = row[6] * deg;
     }
-    zm_error e2 = {0};
-    rc = zm_rao_table_create(nfreq, nhead, omega, head, heave, heave_ph, pitch, pitch_ph, roll, out,
-                             &e2);
-    if (rc != ZM_OK) /* a value the table cannot take: the file's fault */
-        rc = zm_error_set(err, rc == ZM_ENOMEM ? ZM_ENOMEM : ZM_EPARSE, "%s: %s", path, e2.msg);
-    free(a);
+    out->nfreq = nfreq;
+    out->nhead = nhead;
+    out->omega = omega;
+    out->heading_rad = head;
+    out->heave_m_m = heave;
+    out->heave_phase_rad = heave_ph;
+    out->pitch_rad_m = pitch;
+    out->pitch_phase_rad = pitch_ph;
+    out->roll_rad_m = roll;
 done:
     fclose(f);
     free(rows);
     free(rowline);
     return rc;
+}
+
+void zm_rao_data_free(zm_rao_data *d)
+{
+    if (!d)
+        return;
+    free(d->omega);
+    memset(d, 0, sizeof *d);
 }

@@ -6,7 +6,7 @@
 
 #include "atomic_file.h"
 #include "zermelo/route_io.h"
-#include "zermelo/zermelo.h"
+#include "zermelo/version.h"
 
 #define KNOT GSL_CONST_MKSA_KNOT /* kn -> m/s */
 

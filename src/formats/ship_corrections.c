@@ -11,7 +11,7 @@
 #include <sys/stat.h>
 
 #include "atomic_file.h"
-#include "zermelo/audit.h"
+#include "zermelo/ship_file.h"
 
 /* 1 if the line (up to its end) is a section header; *is_corr if it is
  * [corrections]. */

@@ -4,7 +4,7 @@
  * SPDX-License-Identifier: MIT */
 #include "../core/parse.h"
 #include "zermelo/ship_file.h"
-#include "zermelo/seakeeping.h" /* RAO tables of [seakeeping] */
+#include "zermelo/rao_file.h" /* RAO tables of [seakeeping] */
 
 #include <ctype.h>
 #include <errno.h>
@@ -1291,11 +1291,11 @@ static int resolve_seakeeping(ctx *c, zm_ship *ship)
         if (n < 0 || (size_t)n >= sizeof d->rao_table_path)
             return bad(c, ZM_EIO, &v[K_RAOTAB], "table path too long");
         zm_error te;
-        zm_rao_table *rt;
-        int rc = zm_rao_table_load(d->rao_table_path, &rt, &te);
+        zm_rao_data rd;
+        int rc = zm_rao_file_read(d->rao_table_path, &rd, &te);
         if (rc)
             return bad(c, rc, &v[K_RAOTAB], "%s", te.msg);
-        zm_rao_table_destroy(rt);
+        zm_rao_data_free(&rd);
     }
     return ZM_OK;
 }

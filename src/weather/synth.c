@@ -12,7 +12,8 @@
 #include <unistd.h>
 
 #include "zermelo/synth.h"
-#include "zermelo/zermelo.h"
+#include "zermelo/tempfiles.h"
+#include "zermelo/version.h"
 
 #define G_MPS2 9.80665           /* standard gravity (CGPM 1901) */
 #define R_EARTH_M 6371008.8      /* mean Earth radius (IUGG) */
