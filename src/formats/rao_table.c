@@ -34,6 +34,43 @@ static char *field(char *s, char **out)
     return next;
 }
 
+/* The checked rows (omega, heading, heave, its phase, pitch, its phase,
+ * roll in the file's units) as the table's arrays in SI. */
+static int to_si(const double *rows, int n, int nfreq, int nhead, const char *path,
+                 zm_rao_data *out, zm_error *err)
+{
+    /* the table's arrays in SI (the physics builds the table from them; one
+     * allocation, owned by out->omega) */
+    double *a = malloc(sizeof(double) * ((size_t)nfreq + (size_t)nhead + 5 * (size_t)n));
+    if (!a)
+        return zm_error_set(err, ZM_ENOMEM, "%s: out of memory", path);
+    double *omega = a, *head = omega + nfreq, *heave = head + nhead, *heave_ph = heave + n;
+    double *pitch = heave_ph + n, *pitch_ph = pitch + n, *roll = pitch_ph + n;
+    const double deg = M_PI / 180.0;
+    for (int r = 0; r < n; r++) {
+        const double *row = rows + r * RAO_COLS;
+        if (r < nfreq)
+            omega[r] = row[0];
+        if (r % nfreq == 0)
+            head[r / nfreq] = row[1] * deg;
+        heave[r] = row[2];
+        heave_ph[r] = row[3] * deg;
+        pitch[r] = row[4] * deg;
+        pitch_ph[r] = row[5] * deg;
+        roll[r] = row[6] * deg;
+    }
+    out->nfreq = nfreq;
+    out->nhead = nhead;
+    out->omega = omega;
+    out->heading_rad = head;
+    out->heave_m_m = heave;
+    out->heave_phase_rad = heave_ph;
+    out->pitch_rad_m = pitch;
+    out->pitch_phase_rad = pitch_ph;
+    out->roll_rad_m = roll;
+    return ZM_OK;
+}
+
 int zm_rao_file_read(const char *path, zm_rao_data *out, zm_error *err)
 {
     memset(out, 0, sizeof *out);
@@ -158,37 +195,7 @@ int zm_rao_file_read(const char *path, zm_rao_data *out, zm_error *err)
                           path, nfreq, nhead, rows[1], rows[(n - 1) * RAO_COLS + 1]);
         goto done;
     }
-    /* the table's arrays in SI (the physics builds the table from them; one
-     * allocation, owned by out->omega) */
-    double *a = malloc(sizeof(double) * ((size_t)nfreq + (size_t)nhead + 5 * (size_t)n));
-    if (!a) {
-        rc = zm_error_set(err, ZM_ENOMEM, "%s: out of memory", path);
-        goto done;
-    }
-    double *omega = a, *head = omega + nfreq, *heave = head + nhead, *heave_ph = heave + n;
-    double *pitch = heave_ph + n, *pitch_ph = pitch + n, *roll = pitch_ph + n;
-    const double deg = M_PI / 180.0;
-    for (int r = 0; r < n; r++) {
-        const double *row = rows + r * RAO_COLS;
-        if (r < nfreq)
-            omega[r] = row[0];
-        if (r % nfreq == 0)
-            head[r / nfreq] = row[1] * deg;
-        heave[r] = row[2];
-        heave_ph[r] = row[3] * deg;
-        pitch[r] = row[4] * deg;
-        pitch_ph[r] = row[5] * deg;
-        roll[r] = row[6] * deg;
-    }
-    out->nfreq = nfreq;
-    out->nhead = nhead;
-    out->omega = omega;
-    out->heading_rad = head;
-    out->heave_m_m = heave;
-    out->heave_phase_rad = heave_ph;
-    out->pitch_rad_m = pitch;
-    out->pitch_phase_rad = pitch_ph;
-    out->roll_rad_m = roll;
+    rc = to_si(rows, n, nfreq, nhead, path, out, err);
 done:
     fclose(f);
     free(rows);

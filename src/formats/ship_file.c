@@ -897,6 +897,53 @@ static int resolve_ship(ctx *c, zm_ship *ship, int *blendermann_default)
     return ZM_OK;
 }
 
+/* A checked condition's values (resolve_condition) stored in the hull and
+ * windage of out. */
+static void store_condition(const val *v, const section *cs, const zm_table *wind,
+                            zm_condition *out)
+{
+    snprintf(out->name, sizeof out->name, "%s", cs->cname);
+    zm_hull *h = &out->hull;
+    h->lpp_m = v[K_LPP].v;
+    h->lwl_m = v[K_LWL].v;
+    h->loa_m = v[K_LOA].v;
+    h->beam_m = v[K_BEAM].v;
+    h->draught_fore_m = v[K_TF].v;
+    h->draught_aft_m = v[K_TA].v;
+    h->displacement_m3 = v[K_DISP].v;
+    h->lcb_pct = v[K_LCB].v;
+    h->cm = v[K_CM].v;
+    h->cwp = v[K_CWP].v;
+    h->bulb_area_m2 = v[K_ABT].v;
+    h->bulb_centre_m = v[K_HB].v;
+    h->transom_area_m2 = v[K_AT].v;
+    h->wetted_surface_m2 = v[K_S].v;
+    h->half_entrance_rad = v[K_IE].v;
+    h->stern_coefficient = v[K_CSTERN].v;
+    h->appendage_area_m2 = v[K_SAPP].v;
+    h->appendage_k2 = v[K_K2].v;
+    h->roughness_m = v[K_KS].v;
+    h->entrance_length_m = v[K_LE].v;
+    h->run_length_m = v[K_LR].v;
+    h->kyy = v[K_KYY].v;
+    h->kxx = v[K_KXX].v;
+    h->gm_m = v[K_GM].v;
+    h->screws = (int)v[K_SCREWS].raw;
+    out->freeboard_fp_m = v[K_FB].v;
+    zm_windage *w = &out->windage;
+    w->loa_m = v[K_LOA].v;
+    w->beam_m = v[K_BEAM].v;
+    w->frontal_area_m2 = v[K_AXV].v;
+    w->lateral_area_m2 = v[K_AYV].v;
+    w->superstructure_lateral_area_m2 = v[K_AOD].v;
+    w->lateral_centroid_x_m = v[K_CMC].v;
+    w->lateral_centroid_height_m = v[K_HC].v;
+    w->bridge_height_m = v[K_HBR].v;
+    w->blendermann_type = (int)v[K_BTYPE].raw;
+    w->wind_height_m = v[K_ZREF].v;
+    w->coefficients = wind;
+}
+
 static int resolve_condition(ctx *c, zm_ship *ship, const section *cs, int blendermann_default,
                              zm_condition *out)
 {
@@ -1008,46 +1055,7 @@ static int resolve_condition(ctx *c, zm_ship *ship, const section *cs, int blend
         warnv(c, &v[K_GM], "GM %g m <= 0: the ship is unstable and seakeeping will refuse it",
               v[K_GM].v);
 
-    snprintf(out->name, sizeof out->name, "%s", cs->cname);
-    zm_hull *h = &out->hull;
-    h->lpp_m = lpp;
-    h->lwl_m = lwl;
-    h->loa_m = loa;
-    h->beam_m = b;
-    h->draught_fore_m = tf;
-    h->draught_aft_m = ta;
-    h->displacement_m3 = v[K_DISP].v;
-    h->lcb_pct = v[K_LCB].v;
-    h->cm = v[K_CM].v;
-    h->cwp = v[K_CWP].v;
-    h->bulb_area_m2 = v[K_ABT].v;
-    h->bulb_centre_m = v[K_HB].v;
-    h->transom_area_m2 = v[K_AT].v;
-    h->wetted_surface_m2 = v[K_S].v;
-    h->half_entrance_rad = v[K_IE].v;
-    h->stern_coefficient = v[K_CSTERN].v;
-    h->appendage_area_m2 = v[K_SAPP].v;
-    h->appendage_k2 = v[K_K2].v;
-    h->roughness_m = v[K_KS].v;
-    h->entrance_length_m = v[K_LE].v;
-    h->run_length_m = v[K_LR].v;
-    h->kyy = v[K_KYY].v;
-    h->kxx = v[K_KXX].v;
-    h->gm_m = v[K_GM].v;
-    h->screws = (int)v[K_SCREWS].raw;
-    out->freeboard_fp_m = v[K_FB].v;
-    zm_windage *w = &out->windage;
-    w->loa_m = loa;
-    w->beam_m = b;
-    w->frontal_area_m2 = v[K_AXV].v;
-    w->lateral_area_m2 = v[K_AYV].v;
-    w->superstructure_lateral_area_m2 = v[K_AOD].v;
-    w->lateral_centroid_x_m = v[K_CMC].v;
-    w->lateral_centroid_height_m = v[K_HC].v;
-    w->bridge_height_m = v[K_HBR].v;
-    w->blendermann_type = (int)v[K_BTYPE].raw;
-    w->wind_height_m = v[K_ZREF].v;
-    w->coefficients = wind;
+    store_condition(v, cs, wind, out);
     return ZM_OK;
 }
 

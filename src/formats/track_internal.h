@@ -1,6 +1,6 @@
 /* Shared by the track readers (internal, not API): points are handed one
  * by one to a builder that checks ranges, order and gaps and, in skip_bad
- * mode, turns each problem into a note naming its line.
+ * mode, turns each problem into a note naming its line (track_build.c).
  * SPDX-License-Identifier: MIT */
 #ifndef ZERMELO_TRACK_INTERNAL_H
 #define ZERMELO_TRACK_INTERNAL_H

@@ -111,6 +111,57 @@ static void local_name(const char *s, const char *e, char *out)
     out[n] = '\0';
 }
 
+/* Reads the attributes of a start tag at *pp (after its name) up to and
+ * including its '>' or '/>' (*self = 1) into a, counting lines. ZM_OK, or
+ * the problem (a note in skip_bad mode: the caller stops either way). */
+static int read_attrs(const char **pp, int *line, const char *name, xml_attrs *a, int *self,
+                      track_builder *b)
+{
+    const char *p = *pp;
+    int ln = *line, rc = ZM_OK;
+    a->n = 0;
+    for (;;) {
+        while (*p == ' ' || *p == '\t' || *p == '\r' || *p == '\n')
+            ln += *p++ == '\n';
+        if (*p == '>') {
+            p++;
+            break;
+        }
+        if (p[0] == '/' && p[1] == '>') {
+            p += 2;
+            *self = 1;
+            break;
+        }
+        const char *an = p;
+        while (is_name_char(*p))
+            p++;
+        if (p == an || *p != '=' || (p[1] != '"' && p[1] != '\'')) {
+            rc = tb_problem(b, ZM_TRACK_SYNTAX, ln, "malformed attribute in <%s>", name);
+            break;
+        }
+        char q = p[1];
+        const char *vs = p + 2, *ve = strchr(vs, q);
+        if (!ve) {
+            rc = tb_problem(b, ZM_TRACK_SYNTAX, ln, "unterminated attribute in <%s>", name);
+            break;
+        }
+        if (a->n < MAX_ATTR) {
+            local_name(an, p, a->name[a->n]);
+            if (decode(vs, (size_t)(ve - vs), a->value[a->n], MAX_VALUE)) {
+                rc = tb_problem(b, ZM_TRACK_SYNTAX, ln, "bad entity in an attribute of <%s>",
+                                name);
+                break;
+            }
+            a->n++;
+        }
+        ln += lines_in(vs, ve);
+        p = ve + 1;
+    }
+    *pp = p;
+    *line = ln;
+    return rc;
+}
+
 static int xml_scan(const char *text, const xml_handler *h, track_builder *b)
 {
     const char *p = text;
@@ -198,46 +249,8 @@ static int xml_scan(const char *text, const xml_handler *h, track_builder *b)
             text_start = p;
             continue;
         }
-        a->n = 0;
         int self = 0;
-        for (;;) {
-            while (*p == ' ' || *p == '\t' || *p == '\r' || *p == '\n')
-                line += *p++ == '\n';
-            if (*p == '>') {
-                p++;
-                break;
-            }
-            if (p[0] == '/' && p[1] == '>') {
-                p += 2;
-                self = 1;
-                break;
-            }
-            const char *an = p;
-            while (is_name_char(*p))
-                p++;
-            if (p == an || *p != '=' || (p[1] != '"' && p[1] != '\'')) {
-                rc = tb_problem(b, ZM_TRACK_SYNTAX, line, "malformed attribute in <%s>", name);
-                break;
-            }
-            char q = p[1];
-            const char *vs = p + 2, *ve = strchr(vs, q);
-            if (!ve) {
-                rc = tb_problem(b, ZM_TRACK_SYNTAX, line, "unterminated attribute in <%s>",
-                                name);
-                break;
-            }
-            if (a->n < MAX_ATTR) {
-                local_name(an, p, a->name[a->n]);
-                if (decode(vs, (size_t)(ve - vs), a->value[a->n], MAX_VALUE)) {
-                    rc = tb_problem(b, ZM_TRACK_SYNTAX, line, "bad entity in an attribute of <%s>",
-                                    name);
-                    break;
-                }
-                a->n++;
-            }
-            line += lines_in(vs, ve);
-            p = ve + 1;
-        }
+        rc = read_attrs(&p, &line, name, a, &self, b);
         if (rc)
             break;
         if (!self) {
