@@ -1,4 +1,4 @@
-/* Small value types and physical constants shared by the physics modules.
+/* Small value types and the physical constants and units every layer shares.
  * Axes (ship-fixed): x forward, y to starboard, z down; yaw moment mz
  * positive when it turns the bow to starboard. Relative angles of wind and
  * waves: 0 = coming from dead ahead, +pi/2 = from starboard beam, pi = from astern.
@@ -7,15 +7,31 @@
 #ifndef ZERMELO_TYPES_H
 #define ZERMELO_TYPES_H
 
+#include <gsl/gsl_const_mksa.h>
+
 #ifdef __cplusplus
 extern "C" {
 #endif
 
-/* Standard gravity used throughout [m/s^2] (Holtrop & Mennen 1982 use 9.81;
- * the difference to 9.80665 is below 0.02 % in every result). */
+/* Physical constants and units: the one definition of each (SI). GSL's
+ * constants where GSL has them (gsl_const_mksa.h). */
+/* Gravity of the physics [m/s^2]: 9.81, the value Holtrop & Mennen (1982)
+ * and the wave-load methods' papers compute with (the difference to the
+ * standard 9.80665 is below 0.02 % in every result); the accelerations of
+ * ship files' seakeeping limits given in g convert with it too. */
 #define ZM_G 9.81
+/* Standard gravity [m/s^2] (3rd CGPM 1901; GSL_CONST_MKSA_GRAV_ACCEL): the
+ * synthetic forecasts' fetch laws and `zermelo speed`'s accelerations in g. */
+#define ZM_G_STANDARD GSL_CONST_MKSA_GRAV_ACCEL
 /* Air density at 15 degC, 1013 hPa [kg/m^3] (ISO 15016:2015). */
 #define ZM_RHO_AIR 1.225
+/* Sea water density [kg/m^3] when a ship file gives none: sea water at
+ * 15 degC, as in Holtrop & Mennen's (1982) example (zm_water below). */
+#define ZM_RHO_SEA_WATER 1025.0
+/* The international nautical mile [m] (1852 m exactly). */
+#define ZM_NMILE_M GSL_CONST_MKSA_NAUTICAL_MILE
+/* One knot [m/s]: a nautical mile per hour (GSL's value, 5.14444444444e-1). */
+#define ZM_KNOT_MPS GSL_CONST_MKSA_KNOT
 
 /* A force and moment in ship axes. */
 typedef struct zm_force {

@@ -20,6 +20,9 @@ enum {
     EXIT_DAMAGED = 7       /* a forecast or track file is damaged: its reader crashed or hung */
 };
 
+/* Knots per m/s for printing. Its 15 digits of 1852/3600 are not GSL's 12
+ * (ZM_KNOT_MPS, types.h): the two differ by 9e-13 relative, and the printed
+ * numbers are kept bit for bit; one constant for both is a later change. */
 #define KN_PER_MPS (1.0 / 0.514444444444444)
 #define DEG_PER_RAD (180.0 / M_PI)
 

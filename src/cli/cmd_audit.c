@@ -11,7 +11,7 @@
 #include "cli.h"
 #include "time_option.h"
 
-#define NM_M 1852.0
+#define NM_M ZM_NMILE_M
 
 static const char *weather_class(int heavy) { return heavy ? "heavy" : "calm"; }
 

@@ -12,7 +12,7 @@
 #include "cli.h"
 #include "time_option.h"
 
-#define NM_M 1852.0
+#define NM_M ZM_NMILE_M
 
 static int parse_pos(const char *cmd, const char *opt, const char *text, double *lat,
                      double *lon)

@@ -81,8 +81,8 @@ static void print_human(const zm_ship *ship, const zm_condition *c, const zm_spe
     printf("    roll %.2f deg, pitch %.2f deg, heave %.2f m (significant)\n",
            v->roll_sig_rad * DEG_PER_RAD, v->pitch_sig_rad * DEG_PER_RAD, v->heave_sig_m);
     printf("    vertical acceleration FP %.3f g, bridge %.3f g; lateral bridge %.3f g (RMS)\n",
-           v->acc_vert_fp_rms_mps2 / 9.80665, v->acc_vert_bridge_rms_mps2 / 9.80665,
-           v->acc_lat_bridge_rms_mps2 / 9.80665);
+           v->acc_vert_fp_rms_mps2 / ZM_G_STANDARD, v->acc_vert_bridge_rms_mps2 / ZM_G_STANDARD,
+           v->acc_lat_bridge_rms_mps2 / ZM_G_STANDARD);
     printf("    slamming %.4f, deck wetness %.4f per wave\n", v->slamming_prob,
            v->deck_wetness_prob);
 }
@@ -118,9 +118,9 @@ static void json_seakeeping(json_w *j, const sk_block *b)
     json_num(j, "roll_sig_deg", v->roll_sig_rad * DEG_PER_RAD, 3);
     json_num(j, "pitch_sig_deg", v->pitch_sig_rad * DEG_PER_RAD, 3);
     json_num(j, "heave_sig_m", v->heave_sig_m, 3);
-    json_num(j, "acc_vert_fp_rms_g", v->acc_vert_fp_rms_mps2 / 9.80665, 4);
-    json_num(j, "acc_vert_bridge_rms_g", v->acc_vert_bridge_rms_mps2 / 9.80665, 4);
-    json_num(j, "acc_lat_bridge_rms_g", v->acc_lat_bridge_rms_mps2 / 9.80665, 4);
+    json_num(j, "acc_vert_fp_rms_g", v->acc_vert_fp_rms_mps2 / ZM_G_STANDARD, 4);
+    json_num(j, "acc_vert_bridge_rms_g", v->acc_vert_bridge_rms_mps2 / ZM_G_STANDARD, 4);
+    json_num(j, "acc_lat_bridge_rms_g", v->acc_lat_bridge_rms_mps2 / ZM_G_STANDARD, 4);
     json_num(j, "deck_wetness_prob", v->deck_wetness_prob, 5);
     json_num(j, "slamming_prob", v->slamming_prob, 5);
     json_str(j, "status", zm_sk_status_name(b->res.worst));

@@ -3,12 +3,11 @@
  * the weather met), in knots and degrees, and a last row for the arrival
  * (time and position only, safety "arrival").
  * SPDX-License-Identifier: MIT */
-#include <gsl/gsl_const_mksa.h>
 #include <string.h>
 
 #include "zermelo/route_io.h"
+#include "zermelo/types.h"
 
-#define KNOT GSL_CONST_MKSA_KNOT /* kn -> m/s */
 
 static const char *safety_name(zm_leg_safety s)
 {
@@ -56,7 +55,7 @@ int zm_route_write_csv(FILE *f, const zm_voyage *v, zm_error *err)
                 "%.1f,%.3f,%.3f,%s,",
                 t, wait_h, l->lat_start_deg, zm_route_lon_deg(l->lon_start_deg, 7),
                 zm_route_dir_deg(l->heading_rad, 1), zm_route_dir_deg(l->cog_rad, 1),
-                l->stw_mps / KNOT, l->sog_mps / KNOT, l->prop_rev_s * 60.0, l->power_w / 1e3,
+                l->stw_mps / ZM_KNOT_MPS, l->sog_mps / ZM_KNOT_MPS, l->prop_rev_s * 60.0, l->power_w / 1e3,
                 l->fuel_kg - l->wait_fuel_kg, l->wait_fuel_kg, l->hs_m, l->t1_s, zm_route_dir_deg(l->wave_from_rad, 1),
                 l->wind_speed_mps, zm_route_dir_deg(l->wind_from_rad, 1), l->current_east_mps,
                 l->current_north_mps, safety_name(l->safety));

@@ -2,14 +2,12 @@
  * MultiLineString at the antimeridian (RFC 7946 3.1.9), with the voyage
  * totals, then one Point per waypoint with the leg leaving it.
  * SPDX-License-Identifier: MIT */
-#include <gsl/gsl_const_mksa.h>
 #include <math.h>
 #include <stdlib.h>
 
 #include "zermelo/route_io.h"
+#include "zermelo/types.h"
 
-#define KNOT GSL_CONST_MKSA_KNOT         /* kn -> m/s */
-#define NMILE GSL_CONST_MKSA_NAUTICAL_MILE /* nm -> m */
 #define LON_DEC 7                        /* 1e-7 deg: about 1 cm */
 
 typedef struct tpoint {
@@ -162,8 +160,8 @@ static void put_leg(FILE *f, const zm_leg *l)
             "\"wave_from_deg\": %.1f, \"wind_mps\": %.2f, \"wind_from_deg\": %.1f, "
             "\"current_east_mps\": %.3f, \"current_north_mps\": %.3f, \"safety\": \"%s\", "
             "\"safety_detail\": ",
-            zm_route_dir_deg(l->heading_rad, 1), zm_route_dir_deg(l->cog_rad, 1), l->stw_mps / KNOT,
-            l->sog_mps / KNOT, l->prop_rev_s * 60.0, l->power_w / 1e3, l->fuel_kg - l->wait_fuel_kg,
+            zm_route_dir_deg(l->heading_rad, 1), zm_route_dir_deg(l->cog_rad, 1), l->stw_mps / ZM_KNOT_MPS,
+            l->sog_mps / ZM_KNOT_MPS, l->prop_rev_s * 60.0, l->power_w / 1e3, l->fuel_kg - l->wait_fuel_kg,
             l->hs_m, l->t1_s,
             zm_route_dir_deg(l->wave_from_rad, 1), l->wind_speed_mps,
             zm_route_dir_deg(l->wind_from_rad, 1), l->current_east_mps, l->current_north_mps,
@@ -196,7 +194,7 @@ static int write_all(FILE *f, const zm_voyage *v, const track *tr, zm_error *err
             ", \"distance_nm\": %.3f, \"duration_h\": %.4f, \"wait_h\": %.4f, "
             "\"wait_at_departure_h\": %.4f, \"fuel_t\": %.4f, \"wait_fuel_t\": %.4f, "
             "\"co2_t\": %.4f, \"max_hs_m\": %.2f, \"max_wind_mps\": %.2f, \"warnings\": [",
-            v->distance_m / NMILE, (v->t_arrive_s - v->t_depart_s) / 3600.0,
+            v->distance_m / ZM_NMILE_M, (v->t_arrive_s - v->t_depart_s) / 3600.0,
             (wait_dep_s + wait_way_s) / 3600, wait_dep_s / 3600, v->fuel_kg / 1e3,
             wait_fuel_kg / 1e3, v->co2_kg / 1e3, v->max_hs_m, v->max_wind_mps);
     int nw = v->warnings.count < ZM_MAX_WARNINGS ? v->warnings.count : ZM_MAX_WARNINGS;

@@ -2,13 +2,12 @@
  * departure; per point rte_properties with the leg's planned speed and ETD),
  * the names OpenCPN's nav_object_database.cpp reads.
  * SPDX-License-Identifier: MIT */
-#include <gsl/gsl_const_mksa.h>
 
 #include "atomic_file.h"
 #include "zermelo/route_io.h"
+#include "zermelo/types.h"
 #include "zermelo/version.h"
 
-#define KNOT GSL_CONST_MKSA_KNOT /* kn -> m/s */
 
 static void put_elem(FILE *f, const char *indent, const char *tag, const char *text)
 {
@@ -38,7 +37,7 @@ int zm_route_write_gpx(FILE *f, const zm_voyage *v, zm_error *err)
         return zm_error_prefix(err, "departure: ");
     double dur_s = v->t_arrive_s - v->t_depart_s;
     /* OpenCPN's route speed: the mean over ground that gives the arrival. */
-    double mean_kn = dur_s > 0 ? v->distance_m / dur_s / KNOT : 0;
+    double mean_kn = dur_s > 0 ? v->distance_m / dur_s / ZM_KNOT_MPS : 0;
     fputs("<?xml version=\"1.0\" encoding=\"UTF-8\"?>\n"
           "<gpx version=\"1.1\" creator=\"Zermelo " ZM_VERSION "\" "
           "xmlns=\"http://www.topografix.com/GPX/1/1\" "
@@ -75,7 +74,7 @@ int zm_route_write_gpx(FILE *f, const zm_voyage *v, zm_error *err)
         /* OpenCPN keeps on each point the speed of the leg arriving at it
          * (Route::UpdateSegmentDistance uses the second point's). */
         if (in)
-            fprintf(f, " planned_speed=\"%.3f\"", in->sog_mps / KNOT);
+            fprintf(f, " planned_speed=\"%.3f\"", in->sog_mps / ZM_KNOT_MPS);
         if (out) {
             if ((rc = zm_route_time_utc(out->t_start_s, etd, err)) != ZM_OK)
                 return zm_error_prefix(err, "waypoint %d: ", k);

@@ -3,15 +3,13 @@
  * calculated schedule carrying the weather-routing attributes RTZ defines;
  * what RTZ has no attribute for (waves, seakeeping) goes in extensions.
  * SPDX-License-Identifier: MIT */
-#include <gsl/gsl_const_mksa.h>
 #include <math.h>
 
 #include "atomic_file.h"
 #include "zermelo/route_io.h"
+#include "zermelo/types.h"
 #include "zermelo/version.h"
 
-#define KNOT GSL_CONST_MKSA_KNOT           /* kn -> m/s */
-#define NMILE GSL_CONST_MKSA_NAUTICAL_MILE /* nm -> m */
 
 static const char *const safety_name[] = {"safe", "warning", "danger"};
 
@@ -73,8 +71,8 @@ static int put_schedule_element(FILE *f, const zm_voyage *v, int k, zm_error *er
         fprintf(f,
                 " speed=\"%.2f\" windSpeed=\"%.1f\" windDirection=\"%.1f\" currentSpeed=\"%.2f\" "
                 "currentDirection=\"%.1f\" rpm=\"%.0f\" fuel=\"%.3f\"",
-                in->sog_mps / KNOT, in->wind_speed_mps / KNOT,
-                zm_route_dir_deg(in->wind_from_rad, 1), cur_mps / KNOT,
+                in->sog_mps / ZM_KNOT_MPS, in->wind_speed_mps / ZM_KNOT_MPS,
+                zm_route_dir_deg(in->wind_from_rad, 1), cur_mps / ZM_KNOT_MPS,
                 zm_route_dir_deg(cur_to_rad, 1), floor(in->prop_rev_s * 60.0 + 0.5),
                 (in->fuel_kg - in->wait_fuel_kg) / 1e3);
     }
@@ -102,7 +100,7 @@ static int put_schedule_element(FILE *f, const zm_voyage *v, int k, zm_error *er
                 "safety=\"%s\"",
                 in->hs_m, in->t1_s, zm_route_dir_deg(in->wave_from_rad, 1),
                 zm_route_dir_deg(in->heading_rad, 1), zm_route_dir_deg(in->cog_rad, 1),
-                in->stw_mps / KNOT, in->power_w / 1e3, in->distance_m / NMILE,
+                in->stw_mps / ZM_KNOT_MPS, in->power_w / 1e3, in->distance_m / ZM_NMILE_M,
                 safety_name[in->safety]);
         put_attr(f, "safety_detail", in->safety_detail);
         put_attr(f, "reduced_because", in->reduced_because);
@@ -141,7 +139,7 @@ int zm_route_write_rtz(FILE *f, const zm_voyage *v, zm_error *err)
             "version=\"1\" departure=\"%s\" arrival=\"%s\" distance_nm=\"%.3f\" "
             "duration_h=\"%.4f\" fuel_t=\"%.4f\" co2_t=\"%.4f\" max_hs_m=\"%.2f\" "
             "max_wind_mps=\"%.2f\"/>\n    </extensions>\n  </routeInfo>\n  <waypoints>\n",
-            dep, arr, v->distance_m / NMILE, (v->t_arrive_s - v->t_depart_s) / 3600.0,
+            dep, arr, v->distance_m / ZM_NMILE_M, (v->t_arrive_s - v->t_depart_s) / 3600.0,
             v->fuel_kg / 1e3, v->co2_kg / 1e3, v->max_hs_m, v->max_wind_mps);
     for (int k = 1; k <= n + 1; k++) {
         const zm_leg *out = k <= n ? &v->legs[k - 1] : NULL;

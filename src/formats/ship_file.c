@@ -8,7 +8,6 @@
 
 #include <ctype.h>
 #include <errno.h>
-#include <gsl/gsl_const_mksa.h>
 #include <gsl/gsl_math.h>
 #include <ini.h>
 #include <stdarg.h>
@@ -18,14 +17,12 @@
 #include <strings.h>
 
 /* Unit conversions of the file's units to SI. */
-#define KNOT GSL_CONST_MKSA_KNOT /* kn -> m/s (1852/3600) */
 #define DEG (M_PI / 180.0)       /* deg -> rad */
 #define KILO 1e3                 /* kW -> W, kN -> N */
 #define RPM (1.0 / 60.0)         /* rpm -> rev/s */
 #define PCT 1e-2                 /* % -> fraction */
 #define G_KWH (1e-3 / 3.6e6)     /* g/kWh -> kg/J */
 #define MICRO 1e-6               /* um -> m */
-#define GACC 9.81                /* g -> m/s^2 (ZM_G, types.h) */
 
 /* NAN and INFINITY are float constants: cast, for clang's -Wdouble-promotion. */
 #define UNSET ((double)ZM_UNSET)
@@ -48,7 +45,7 @@ enum { V_NUM, V_INT, V_STR, V_TABLE };
     X(K_NAME, "name", S_SHIP, V_STR, 1)                                                            \
     X(K_TYPE, "type", S_SHIP, V_STR, 1)                                                            \
     X(K_DWT, "deadweight_t", S_SHIP, V_NUM, 1)                                                     \
-    X(K_VSERV, "service_speed_kn", S_SHIP, V_NUM, KNOT)                                            \
+    X(K_VSERV, "service_speed_kn", S_SHIP, V_NUM, ZM_KNOT_MPS)                                            \
     X(K_DEFCOND, "default_condition", S_SHIP, V_STR, 1)                                            \
     X(K_RESMETH, "resistance_method", S_SHIP, V_STR, 1)                                            \
     X(K_RESCURVE, "resistance_curve", S_SHIP, V_TABLE, 1)                                          \
@@ -141,12 +138,12 @@ enum { V_NUM, V_INT, V_STR, V_TABLE };
     X(K_CRIT, "criteria", S_SEAK, V_STR, 1)                                                        \
     X(K_RAOTAB, "rao_table", S_SEAK, V_STR, 1)                                                     \
     /* warning/limit pairs in the order of ZM_CRIT_* (seakeeping.h) */                             \
-    X(K_AFPW, "acc_vert_fp_warning_g", S_SEAK, V_NUM, GACC)                                        \
-    X(K_AFPL, "acc_vert_fp_limit_g", S_SEAK, V_NUM, GACC)                                          \
-    X(K_ABRW, "acc_vert_bridge_warning_g", S_SEAK, V_NUM, GACC)                                    \
-    X(K_ABRL, "acc_vert_bridge_limit_g", S_SEAK, V_NUM, GACC)                                      \
-    X(K_ALATW, "acc_lat_bridge_warning_g", S_SEAK, V_NUM, GACC)                                    \
-    X(K_ALATL, "acc_lat_bridge_limit_g", S_SEAK, V_NUM, GACC)                                      \
+    X(K_AFPW, "acc_vert_fp_warning_g", S_SEAK, V_NUM, ZM_G)                                        \
+    X(K_AFPL, "acc_vert_fp_limit_g", S_SEAK, V_NUM, ZM_G)                                          \
+    X(K_ABRW, "acc_vert_bridge_warning_g", S_SEAK, V_NUM, ZM_G)                                    \
+    X(K_ABRL, "acc_vert_bridge_limit_g", S_SEAK, V_NUM, ZM_G)                                      \
+    X(K_ALATW, "acc_lat_bridge_warning_g", S_SEAK, V_NUM, ZM_G)                                    \
+    X(K_ALATL, "acc_lat_bridge_limit_g", S_SEAK, V_NUM, ZM_G)                                      \
     X(K_ROLLW, "roll_warning_deg", S_SEAK, V_NUM, DEG)                                             \
     X(K_ROLLL, "roll_limit_deg", S_SEAK, V_NUM, DEG)                                               \
     X(K_SLAMW, "slamming_warning", S_SEAK, V_NUM, 1)                                               \
@@ -764,7 +761,7 @@ static int load_table(ctx *c, zm_ship *ship, const val *v, int kind, zm_table **
                 return bad(c, ZM_ERANGE, v,
                            "table %s: data row %d: speed and resistance must not be negative", full,
                            i + 1);
-            row[0] *= KNOT;
+            row[0] *= ZM_KNOT_MPS;
             row[1] *= KILO;
             break;
         case T_SFOC:
@@ -842,7 +839,7 @@ static int resolve_ship(ctx *c, zm_ship *ship, int *blendermann_default)
     TRY(get(c, NULL, K_SPECTRUM, 0, UNSET, &v[K_SPECTRUM]));
     TRY(get(c, NULL, K_SPREADING, 0, UNSET, &v[K_SPREADING]));
     /* Sea water at 15 degC (ITTC 7.5-02-01-03), as in types.h. */
-    TRY(get(c, NULL, K_RHO, 0, 1025.0, &v[K_RHO]));
+    TRY(get(c, NULL, K_RHO, 0, ZM_RHO_SEA_WATER, &v[K_RHO]));
     TRY(get(c, NULL, K_NU, 0, 1.18831e-6, &v[K_NU]));
 
     TRY(copy_name(c, &v[K_NAME], ship->name, sizeof ship->name));

@@ -8,12 +8,10 @@
 #include <string.h>
 #include <strings.h>
 
-#include <gsl/gsl_const_mksa.h>
 
 #include "../core/parse.h"
 #include "track_internal.h"
 
-#define KNOT GSL_CONST_MKSA_KNOT
 #define MAX_COLS 64
 #define MAX_LINE 8192
 
@@ -29,8 +27,8 @@ static const struct {
     double to_si;
 } names[] = {
     {"time", C_TIME, 1},           {"lat", C_LAT, 1},
-    {"lon", C_LON, 1},             {"stw_kn", C_STW, KNOT},
-    {"stw_mps", C_STW, 1},         {"sog_kn", C_SOG, KNOT},
+    {"lon", C_LON, 1},             {"stw_kn", C_STW, ZM_KNOT_MPS},
+    {"stw_mps", C_STW, 1},         {"sog_kn", C_SOG, ZM_KNOT_MPS},
     {"sog_mps", C_SOG, 1},         {"heading_deg", C_HEADING, M_PI / 180},
     {"rpm", C_RPM, 1.0 / 60},      {"power_kw", C_POWER, 1e3},
     {"power_w", C_POWER, 1},       {"power_mw", C_POWER, 1e6},

@@ -20,11 +20,9 @@
 #include <stdlib.h>
 #include <string.h>
 
-#include <gsl/gsl_const_mksa.h>
 
 #include "track_internal.h"
 
-#define KNOT GSL_CONST_MKSA_KNOT
 #define MAX_DEPTH 64
 
 typedef enum { J_NULL, J_BOOL, J_NUM, J_STR, J_ARR, J_OBJ } jtype;
@@ -346,7 +344,7 @@ static int read_route_points(track_builder *b, const jv *features)
         static const struct {
             const char *key;
             double to_si;
-        } m[6] = {{"stw_kn", KNOT},     {"sog_kn", KNOT},     {"heading_deg", M_PI / 180},
+        } m[6] = {{"stw_kn", ZM_KNOT_MPS},     {"sog_kn", ZM_KNOT_MPS},     {"heading_deg", M_PI / 180},
                   {"rpm", 1.0 / 60},    {"power_kw", 1e3},    {"fuel_kg", 1}};
         int bad = 0;
         for (int i = 0; i < 6 && !bad; i++)

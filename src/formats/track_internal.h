@@ -7,6 +7,7 @@
 
 #include "zermelo/isotime.h"
 #include "zermelo/track.h"
+#include "zermelo/types.h"
 
 typedef struct track_builder {
     zm_track *t;

@@ -13,12 +13,10 @@
 #include <string.h>
 #include <strings.h>
 
-#include <gsl/gsl_const_mksa.h>
 
 #include "../core/parse.h"
 #include "track_internal.h"
 
-#define KNOT GSL_CONST_MKSA_KNOT
 #define MAX_ATTR 32
 #define MAX_NAME 64
 #define MAX_VALUE 256
@@ -562,8 +560,8 @@ static int rtz_emit(rtz_ctx *c)
         p.lat_deg = w->lat;
         p.lon_deg = w->lon;
         p.t_s = !isnan(s->eta) ? s->eta : s->etd;
-        p.sog_mps = s->speed_kn * KNOT;
-        p.stw_mps = s->stw_kn * KNOT;
+        p.sog_mps = s->speed_kn * ZM_KNOT_MPS;
+        p.stw_mps = s->stw_kn * ZM_KNOT_MPS;
         p.prop_rev_s = s->rpm / 60;
         p.power_w = s->power_kw * 1e3;
         p.fuel_kg = s->fuel_t * 1e3;

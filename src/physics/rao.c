@@ -108,7 +108,7 @@ int zm_rao_model_init(zm_rao_model *m, const zm_hull *h, const zm_water *water,
     m->cb = cb;
     m->cwp = cwp;
     m->gm_m = h->gm_m;
-    m->rho_kg_m3 = water && water->rho_kg_m3 > 0 ? water->rho_kg_m3 : 1025.0;
+    m->rho_kg_m3 = water && water->rho_kg_m3 > 0 ? water->rho_kg_m3 : ZM_RHO_SEA_WATER;
     m->mu_visc = isnan(mu_visc) ? 0.05 : mu_visc;
     if (!(m->mu_visc >= 0 && m->mu_visc < 1))
         return zm_error_set(err, ZM_EINVAL,

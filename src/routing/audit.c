@@ -13,7 +13,7 @@
 #include "zermelo/route.h"
 #include "zermelo/speed.h"
 
-#define NM_M 1852.0
+#define NM_M ZM_NMILE_M
 
 const char *zm_audit_basis_name(zm_audit_basis b)
 {

@@ -16,7 +16,7 @@
 #include "segments.h"
 
 #define DEG (M_PI / 180.0)
-#define NM_M 1852.0
+#define NM_M ZM_NMILE_M
 
 /* A point of an isochrone: where and when the ship is, how it got there. */
 typedef struct iso_node {

@@ -13,9 +13,10 @@
 
 #include "zermelo/synth.h"
 #include "zermelo/tempfiles.h"
+#include "zermelo/types.h"
 #include "zermelo/version.h"
 
-#define G_MPS2 9.80665           /* standard gravity (CGPM 1901) */
+#define G_MPS2 ZM_G_STANDARD /* standard gravity (CGPM 1901), types.h */
 #define R_EARTH_M 6371008.8      /* mean Earth radius (IUGG) */
 #define DEG (M_PI / 180.0)
 #define T1_PER_TM02 1.086        /* ITTC spectrum: Tz = 0.921 T1 (physics.md 3.1 [PUB]) */
