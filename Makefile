@@ -22,7 +22,8 @@ CHECK_SANITIZE ?= 1
 PKGS     := gsl inih netcdf hdf5 libdeflate udunits proj nlopt
 PKG_OK   := $(shell pkg-config --exists $(PKGS) 2>/dev/null && echo yes)
 PKG_CFLAGS := $(shell pkg-config --cflags $(PKGS) 2>/dev/null)
-# ecCodes: Debian's eccodes.pc is broken (formats.md 5), link it directly.
+# ecCodes: Debian 12's eccodes.pc (libeccodes-dev 2.28) points at directories
+# that do not exist; the header is in the multiarch include path: link it directly.
 PKG_LIBS   := $(shell pkg-config --libs $(PKGS) 2>/dev/null) -leccodes
 TEST_CFLAGS := $(shell pkg-config --cflags criterion 2>/dev/null)
 TEST_LIBS   := $(shell pkg-config --libs criterion 2>/dev/null)

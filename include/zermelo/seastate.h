@@ -1,5 +1,5 @@
 /* The sea state at one point and time: the single value type through which
- * everything the physics needs from the weather passes (architecture.md).
+ * everything the physics needs from the weather passes (docs/architecture.md).
  * Directions are true, clockwise from north, in rad: waves and wind "from",
  * current as east/north components of the velocity it flows "to".
  * Layer: core

@@ -29,7 +29,7 @@
 #define INF ((double)INFINITY)
 
 /* Minimum over L of the IMO GHG-3 SFOC curve 0.455 L^2 - 0.710 L + 1.280
- * (Jalkanen et al. 2012; physics.md 7.2), at L = 0.710/0.910: 1.28 -
+ * (Jalkanen et al. 2012; IMO Third GHG Study 2014), at L = 0.710/0.910: 1.28 -
  * 0.710^2/(4 0.455) = 1.00302. Used to give SFOC_base from a measured curve. */
 #define GHG3_MIN (1.280 - 0.710 * 0.710 / (4.0 * 0.455))
 
@@ -171,9 +171,10 @@ static const struct keydef {
 };
 
 /* Ship types of [ship] type and the row of Blendermann's (1994) table used
- * when blendermann_type is not given (physics.md 2.3: 1 car carrier, 2 cargo
- * vessel loaded, 4 container ship loaded, 8 ferry, 10 LNG tanker, 12
- * passenger liner, 15 tanker loaded). */
+ * when blendermann_type is not given (rows as numbered at
+ * ZM_BLENDERMANN_TYPES, zermelo/ship.h: 1 car carrier, 2 cargo vessel
+ * loaded, 4 container ship loaded, 8 ferry, 10 LNG tanker, 12 passenger
+ * liner, 15 tanker loaded). */
 static const struct {
     const char *name;
     int blendermann;
@@ -1190,7 +1191,7 @@ static int resolve_engine(ctx *c, zm_ship *ship)
     TRY(get(c, NULL, K_GEAR, 0, 1, &v[K_GEAR]));
     TRY(get(c, NULL, K_ETAS, 0, 0.99, &v[K_ETAS]));
     TRY(get(c, NULL, K_SERV, 0, 85, &v[K_SERV]));
-    TRY(get(c, NULL, K_MAXN, 0, 105, &v[K_MAXN])); /* MAN B&W load diagram, physics.md 7.1 */
+    TRY(get(c, NULL, K_MAXN, 0, 105, &v[K_MAXN])); /* line 3, MAN B&W "Engine load diagram" */
     TRY(get(c, NULL, K_OVN, 0, 107, &v[K_OVN]));
     TRY(get(c, NULL, K_OVP, 0, 110, &v[K_OVP]));
     /* Break points of lines 4, 5 and 8 and the minimum speed: the guides draw

@@ -1,7 +1,8 @@
 /* Raster land mask from GMT's binned GSHHG files (netCDF), with a distance-
  * to-coast field, point, segment and snapping queries. Our own reader of the
- * format described in formats.md 3.2 (levels per bin corner, shoreline
- * segments in 1/65535 of a bin): each bin is rasterised by a scanline.
+ * binned format of GSHHG (Wessel & Smith 1996) as GMT stores and reads it
+ * (GMT's src/gmt_shore.c: levels per bin corner, shoreline segments in
+ * 1/65535 of a bin): each bin is rasterised by a scanline.
  * SPDX-License-Identifier: MIT */
 #include "zermelo/geography.h"
 
@@ -158,7 +159,7 @@ static int gshhg_load(gshhg *g, const char *path, double lat_lo, double lat_hi, 
         goto fail;
     }
     g->bsize = bin_min / 60.0;
-    g->scale = g->bsize / 65535.0; /* formats.md 3.2: 1/65535 of a bin side */
+    g->scale = g->bsize / 65535.0; /* GMT gmt_shore.c: 1/65535 of a bin side */
     size_t nb = (size_t)g->nbins;
     /* Node levels for the ice-front Antarctica (GMT's default; the _ANT
      * variant is for the grounding line). */
