@@ -2,8 +2,10 @@
 # SPDX-License-Identifier: MIT
 #
 #   make            library + command-line program in $(BUILD)/
-#   make check      install deps, build, run every test, then again under ASan+UBSan
-#                   (CHECK_SANITIZE=0: the plain run only)
+#   make check      check the tree's structure, install deps, build, run every
+#                   test, then again under ASan+UBSan (CHECK_SANITIZE=0: the
+#                   plain run only)
+#   make structure  only the structure check (scripts/check-structure)
 #   make demo       install deps, build, run the bundled example
 #   make bench      report solver throughput (not a test)
 #   make SANITIZE=address,undefined BUILD=build-san test
@@ -57,7 +59,7 @@ LIB   := $(BUILD)/libzermelo.a
 CLI   := $(BUILD)/zermelo
 TESTS := $(BUILD)/zermelo-tests
 
-.PHONY: all deps check test demo bench clean format format-check tsan pkg-present
+.PHONY: all deps check structure test demo bench clean format format-check tsan pkg-present
 all: $(LIB) $(CLI)
 
 deps:
@@ -104,10 +106,18 @@ test: $(TESTS) $(CLI)
 	@echo "== tests ($(if $(SANITIZE),sanitize=$(SANITIZE),plain)) in $(BUILD)"
 	ZERMELO_CACHE_DIR=$(CURDIR)/$(BUILD)/test-cache OMP_NUM_THREADS=1 ASAN_OPTIONS=detect_leaks=1 LSAN_OPTIONS=suppressions=$(CURDIR)/tests/lsan.supp UBSAN_OPTIONS=print_stacktrace=1 ./$(TESTS) --jobs=2
 
-# What CI and the README call: plain build and tests, then the sanitizer
-# build (skipped with CHECK_SANITIZE=0, as scripts/fresh-machine-check does).
-# Each run is a new make, which reads pkg-config after deps.
-check: deps
+# The shape of the source tree (scripts/check-structure, docs/architecture.md):
+# layers of includes, declarations in their layer, function lengths,
+# citations. Needs only bash, sed, awk, grep and coreutils.
+structure:
+	@echo "== structure (scripts/check-structure)"
+	scripts/check-structure
+
+# What CI and the README call: the structure first (it fails fast), plain
+# build and tests, then the sanitizer build (skipped with CHECK_SANITIZE=0, as
+# scripts/fresh-machine-check does). Each run is a new make, which reads
+# pkg-config after deps.
+check: structure deps
 	$(MAKE) --no-print-directory test
 	@echo "== the READMEs' examples (scripts/readme-examples $(BUILD))"
 	scripts/readme-examples $(BUILD)
