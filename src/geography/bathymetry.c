@@ -131,6 +131,61 @@ static bool node_range(double x0, double dx, size_t n, double lo, double hi, siz
     return true;
 }
 
+/* The elevation variable: var_name, or the first 2-D one of ZVARS. */
+static int find_var(int nc, const char *path, const char *var_name, int *var, zm_error *err)
+{
+    *var = -1;
+    int ndims = 0;
+    if (var_name) {
+        if (nc_inq_varid(nc, var_name, var) != NC_NOERR)
+            return zm_error_set(err, ZM_EPARSE, "%s: no variable '%s'", path, var_name);
+        return ZM_OK;
+    }
+    for (int k = 0; ZVARS[k] && *var < 0; k++) {
+        int v;
+        if (nc_inq_varid(nc, ZVARS[k], &v) == NC_NOERR &&
+            nc_inq_varndims(nc, v, &ndims) == NC_NOERR && ndims == 2)
+            *var = v;
+    }
+    if (*var < 0)
+        return zm_error_set(err, ZM_EPARSE,
+                            "%s: no 2-D elevation variable (z, elevation, Band1, topo, height, "
+                            "depth, ROSE); name it explicitly",
+                            path);
+    return ZM_OK;
+}
+
+/* The box's longitudes lon_min..lon_max in the grid's own range: on a
+ * global grid from its western edge lon_lo; on a regional one as given, or
+ * shifted by a turn, whichever overlaps the grid (a box larger than the
+ * grid is cut to it). */
+static void box_lons(bool global, double lon_lo, double dlon, size_t nlo, double lon_min_deg,
+                     double lon_max_deg, double *qlo_out, double *qhi_out)
+{
+    double qlo, qhi;
+    if (global) {
+        qlo = fmod(lon_min_deg - lon_lo, 360.0);
+        if (qlo < 0.0)
+            qlo += 360.0;
+        qlo += lon_lo;
+        qhi = qlo + (lon_max_deg - lon_min_deg);
+    } else {
+        double g0 = lon_lo, g1 = lon_lo + (double)nlo * dlon;
+        qlo = lon_min_deg;
+        qhi = lon_max_deg;
+        for (int k = -1; k <= 1; k++) {
+            double a = lon_min_deg + 360.0 * k, e = lon_max_deg + 360.0 * k;
+            if (e > g0 && a < g1) {
+                qlo = a;
+                qhi = e;
+                break;
+            }
+        }
+    }
+    *qlo_out = qlo;
+    *qhi_out = qhi;
+}
+
 int zm_bathymetry_open(zm_bathymetry **out, const char *path, const char *var_name,
                        double lat_min_deg, double lat_max_deg, double lon_min_deg,
                        double lon_max_deg, zm_error *err)
@@ -153,26 +208,9 @@ int zm_bathymetry_open(zm_bathymetry **out, const char *path, const char *var_na
     if ((st = nc_open(path, NC_NOWRITE, &nc)) != NC_NOERR)
         return nc_fail(err, ZM_EIO, path, "cannot open bathymetry file", st);
     int ndims = 0;
-    if (var_name) {
-        if (nc_inq_varid(nc, var_name, &var) != NC_NOERR) {
-            nc_close(nc);
-            return zm_error_set(err, ZM_EPARSE, "%s: no variable '%s'", path, var_name);
-        }
-    } else {
-        for (int k = 0; ZVARS[k] && var < 0; k++) {
-            int v;
-            if (nc_inq_varid(nc, ZVARS[k], &v) == NC_NOERR && nc_inq_varndims(nc, v, &ndims) ==
-                                                                     NC_NOERR &&
-                ndims == 2)
-                var = v;
-        }
-        if (var < 0) {
-            nc_close(nc);
-            return zm_error_set(err, ZM_EPARSE,
-                                "%s: no 2-D elevation variable (z, elevation, Band1, topo, height, "
-                                "depth, ROSE); name it explicitly",
-                                path);
-        }
+    if ((rc = find_var(nc, path, var_name, &var, err)) != ZM_OK) {
+        nc_close(nc);
+        return rc;
     }
     char vname[NC_MAX_NAME + 1];
     nc_inq_varname(nc, var, vname);
@@ -225,27 +263,7 @@ int zm_bathymetry_open(zm_bathymetry **out, const char *path, const char *var_na
     double lon_lo = lon0 - 0.5 * dlon; /* grid's western edge */
     bool global = (double)nlo * dlon >= 360.0 - 1e-6;
     double qlo, qhi;
-    if (global) {
-        qlo = fmod(lon_min_deg - lon_lo, 360.0);
-        if (qlo < 0.0)
-            qlo += 360.0;
-        qlo += lon_lo;
-        qhi = qlo + (lon_max_deg - lon_min_deg);
-    } else {
-        /* a regional grid: the box as given, or shifted by a turn, whichever
-         * overlaps the grid (a box larger than the grid is cut to it) */
-        double g0 = lon_lo, g1 = lon_lo + (double)nlo * dlon;
-        qlo = lon_min_deg;
-        qhi = lon_max_deg;
-        for (int k = -1; k <= 1; k++) {
-            double a = lon_min_deg + 360.0 * k, e = lon_max_deg + 360.0 * k;
-            if (e > g0 && a < g1) {
-                qlo = a;
-                qhi = e;
-                break;
-            }
-        }
-    }
+    box_lons(global, lon_lo, dlon, nlo, lon_min_deg, lon_max_deg, &qlo, &qhi);
     if (global && qhi > lon_lo + (double)nlo * dlon) {
         rc = zm_error_set(err, ZM_ERANGE,
                           "%s: box %g..%g crosses the grid's longitude seam at %g, not supported",

@@ -707,6 +707,64 @@ static bool readable(const char *p, struct stat *st)
     return stat(p, st) == 0;
 }
 
+/* The GSHHG file to read: the resolution asked for (o->resolution), or
+ * for 0 the one that suits cells of d degrees among those installed (a
+ * warning when it is not the best); its path and stat in path and st. */
+static int choose_resolution(const zm_landmask_opts *o, const char *dir, double d, char *res_out,
+                             char *path, size_t path_len, struct stat *st, zm_warnings *warn,
+                             zm_error *err)
+{
+    char res = o->resolution;
+    if (res) {
+        if (!strchr(RES_ORDER, res))
+            return zm_error_set(err, ZM_EINVAL,
+                                "land mask: GSHHG resolution must be one of c, l, i, h, f or 0 "
+                                "(auto), got '%c'",
+                                res);
+        gshhg_path(path, path_len, dir, res);
+        if (!readable(path, st))
+            return zm_error_set(err, ZM_EIO,
+                                "land mask: GSHHG resolution '%c' not found at %s (Debian "
+                                "package %s)",
+                                res, path, res_package(res));
+    } else {
+        double half_km = 0.5 * d * DEG_M / 1000.0;
+        int want = 3; /* 'h' unless something coarser is fine enough */
+        for (int k = 0; k < 4; k++)
+            if (RES_KM[k] <= half_km) {
+                want = k;
+                break;
+            }
+        if (RES_KM[3] > half_km)
+            want = 4; /* would need 'f' */
+        int got = -1;
+        for (int k = want; k < 5 && got < 0; k++) { /* finer first, then coarser */
+            gshhg_path(path, path_len, dir, RES_ORDER[k]);
+            if (readable(path, st))
+                got = k;
+        }
+        for (int k = want - 1; k >= 0 && got < 0; k--) {
+            gshhg_path(path, path_len, dir, RES_ORDER[k]);
+            if (readable(path, st))
+                got = k;
+        }
+        if (got < 0)
+            return zm_error_set(err, ZM_EIO,
+                                "land mask: no GSHHG file binned_GSHHS_?.nc in %s (Debian "
+                                "packages gmt-gshhg-low, gmt-gshhg-high)",
+                                dir);
+        if (got != want)
+            zm_warn(warn,
+                    "land mask: GSHHG resolution '%c' suits %.3g deg cells but is not installed "
+                    "(%s); using '%c'",
+                    RES_ORDER[want], d, res_package(RES_ORDER[want]), RES_ORDER[got]);
+        res = RES_ORDER[got];
+        gshhg_path(path, path_len, dir, res);
+    }
+    *res_out = res;
+    return ZM_OK;
+}
+
 int zm_landmask_create(zm_landmask **out, const zm_landmask_opts *o, zm_warnings *warn,
                        zm_error *err)
 {
@@ -740,56 +798,12 @@ int zm_landmask_create(zm_landmask **out, const zm_landmask_opts *o, zm_warnings
                             "land mask: %.0f x %.0f cells exceed the limit of %ld; use a coarser "
                             "cell or a smaller region",
                             nrd, ncd, ZM_LANDMASK_MAX_CELLS);
-    /* Resolution. */
-    char res = o->resolution;
+    char res = 0;
     char path[4096];
     struct stat st;
-    if (res) {
-        if (!strchr(RES_ORDER, res))
-            return zm_error_set(err, ZM_EINVAL,
-                                "land mask: GSHHG resolution must be one of c, l, i, h, f or 0 "
-                                "(auto), got '%c'",
-                                res);
-        gshhg_path(path, sizeof path, dir, res);
-        if (!readable(path, &st))
-            return zm_error_set(err, ZM_EIO,
-                                "land mask: GSHHG resolution '%c' not found at %s (Debian "
-                                "package %s)",
-                                res, path, res_package(res));
-    } else {
-        double half_km = 0.5 * d * DEG_M / 1000.0;
-        int want = 3; /* 'h' unless something coarser is fine enough */
-        for (int k = 0; k < 4; k++)
-            if (RES_KM[k] <= half_km) {
-                want = k;
-                break;
-            }
-        if (RES_KM[3] > half_km)
-            want = 4; /* would need 'f' */
-        int got = -1;
-        for (int k = want; k < 5 && got < 0; k++) { /* finer first, then coarser */
-            gshhg_path(path, sizeof path, dir, RES_ORDER[k]);
-            if (readable(path, &st))
-                got = k;
-        }
-        for (int k = want - 1; k >= 0 && got < 0; k--) {
-            gshhg_path(path, sizeof path, dir, RES_ORDER[k]);
-            if (readable(path, &st))
-                got = k;
-        }
-        if (got < 0)
-            return zm_error_set(err, ZM_EIO,
-                                "land mask: no GSHHG file binned_GSHHS_?.nc in %s (Debian "
-                                "packages gmt-gshhg-low, gmt-gshhg-high)",
-                                dir);
-        if (got != want)
-            zm_warn(warn,
-                    "land mask: GSHHG resolution '%c' suits %.3g deg cells but is not installed "
-                    "(%s); using '%c'",
-                    RES_ORDER[want], d, res_package(RES_ORDER[want]), RES_ORDER[got]);
-        res = RES_ORDER[got];
-        gshhg_path(path, sizeof path, dir, res);
-    }
+    int rc0 = choose_resolution(o, dir, d, &res, path, sizeof path, &st, warn, err);
+    if (rc0 != ZM_OK)
+        return rc0;
 
     zm_landmask *m = calloc(1, sizeof *m);
     if (!m)

@@ -456,13 +456,10 @@ static int make_grid(const ctx *c, double la1, double lo1, double la2, double lo
     return 0;
 }
 
-int zm_seapath_find(const zm_landmask *m, double lat1_deg, double lon1_deg, double lat2_deg,
-                    double lon2_deg, const zm_seapath_opts *o, zm_seapath *out, zm_error *err)
+/* The arguments of zm_seapath_find other than the mask and the path. */
+static int check_args(double lat1_deg, double lon1_deg, double lat2_deg, double lon2_deg,
+                      const zm_seapath_opts *o, zm_error *err)
 {
-    double t0 = now_s();
-    memset(out, 0, sizeof *out);
-    if (!m || !o)
-        return zm_error_set(err, ZM_EINVAL, "sea path: the land mask and options must be given");
     if (!(fabs(lat1_deg) <= 90) || !(fabs(lat2_deg) <= 90) || !isfinite(lon1_deg) ||
         !isfinite(lon2_deg))
         return zm_error_set(err, ZM_EINVAL,
@@ -475,15 +472,13 @@ int zm_seapath_find(const zm_landmask *m, double lat1_deg, double lon1_deg, doub
     if (!(o->grid_deg >= 0) || o->grid_deg > 10)
         return zm_error_set(err, ZM_EINVAL, "sea path: grid spacing must lie in [0, 10] deg, got %g",
                             o->grid_deg);
-    ctx c;
-    memset(&c, 0, sizeof c);
-    c.m = m;
-    c.safety_m = o->safety_m;
-    zm_landmask_get_info(m, &c.mi);
-    c.rlat0 = c.mi.lat0_deg;
-    c.rlat1 = c.mi.lat0_deg + c.mi.nrows * c.mi.cell_deg;
-    c.rlon0 = c.mi.lon0_deg;
-    c.rlon1 = c.mi.lon0_deg + c.mi.ncols * c.mi.cell_deg;
+    return ZM_OK;
+}
+
+/* The options' region (all four 0: none) cut from the mask's. */
+static int set_region(ctx *cp, const zm_seapath_opts *o, zm_error *err)
+{
+    ctx c = *cp;
     if (o->lat_min_deg != 0 || o->lat_max_deg != 0 || o->lon_min_deg != 0 ||
         o->lon_max_deg != 0) {
         if (!(o->lat_min_deg < o->lat_max_deg) || !(o->lon_min_deg < o->lon_max_deg) ||
@@ -500,9 +495,88 @@ int zm_seapath_find(const zm_landmask *m, double lat1_deg, double lon1_deg, doub
         if (!(c.rlat0 < c.rlat1) || !(c.rlon0 < c.rlon1))
             return zm_error_set(err, ZM_EINVAL, "sea path: the region does not overlap the mask");
     }
+    *cp = c;
+    return ZM_OK;
+}
+
+/* The box of the two ends, grown to hold the geodesic between them where
+ * it stays in the frame: lat_min, lat_max, lon_min, lon_max. */
+static void geodesic_box(double lat1_deg, double lo1, double lat2_deg, double lo2, double box[4])
+{
+    box[0] = fmin(lat1_deg, lat2_deg);
+    box[1] = fmax(lat1_deg, lat2_deg);
+    box[2] = fmin(lo1, lo2);
+    box[3] = fmax(lo1, lo2);
+    enum { NP = 65 };
+    double la[NP], lo[NP];
+    zm_error e2 = {0};
+    if (zm_geo_points(lat1_deg, lo1, lat2_deg, lo2, NP, la, lo, &e2) == ZM_OK &&
+        fabs(lo[NP - 1] - lo2) < 1e-6) /* the geodesic stays in the frame */
+        for (int k = 0; k < NP; k++) {
+            box[0] = fmin(box[0], la[k]);
+            box[1] = fmax(box[1], la[k]);
+            box[2] = fmin(box[2], lo[k]);
+            box[3] = fmax(box[3], lo[k]);
+        }
+}
+
+/* String pulling: from each point, the farthest later one in clear sight;
+ * the points kept are moved to the front of la, lo; returns their number. */
+static int pull_string(const ctx *c, double *la, double *lo, int npath)
+{
+    int n = 1;
+    for (int cur = 0; cur < npath - 1;) {
+        int j = npath - 1;
+        while (j > cur + 1 && !clear_strict(c, la[cur], lo[cur], la[j], lo[j]))
+            j--;
+        la[n] = la[j]; /* n <= j: overwriting in place is safe */
+        lo[n] = lo[j];
+        n++;
+        cur = j;
+    }
+    return n;
+}
+
+/* The path when the geodesic itself is clear: its two ends. */
+static int geodesic_path(zm_seapath *out, double lat1_deg, double lo1, double lat2_deg,
+                         double lo2, double lon2_deg, double shift, double t0, zm_error *err)
+{
+    double la[2] = {lat1_deg, lat2_deg}, lo[2] = {lo1, lo2};
+    if (set_points(out, la, lo, 2, shift)) {
+        zm_seapath_free(out);
+        return zm_error_set(err, ZM_ENOMEM, "sea path: out of memory");
+    }
+    /* the geodesic may go the other way round than the frame: keep the
+     * caller's destination longitude */
+    out->lon_deg[1] = lon2_deg;
+    out->length_m = out->geodesic_m;
+    out->wall_s = now_s() - t0;
+    return ZM_OK;
+}
+
+int zm_seapath_find(const zm_landmask *m, double lat1_deg, double lon1_deg, double lat2_deg,
+                    double lon2_deg, const zm_seapath_opts *o, zm_seapath *out, zm_error *err)
+{
+    double t0 = now_s();
+    memset(out, 0, sizeof *out);
+    if (!m || !o)
+        return zm_error_set(err, ZM_EINVAL, "sea path: the land mask and options must be given");
+    int rc;
+    if ((rc = check_args(lat1_deg, lon1_deg, lat2_deg, lon2_deg, o, err)))
+        return rc;
+    ctx c;
+    memset(&c, 0, sizeof c);
+    c.m = m;
+    c.safety_m = o->safety_m;
+    zm_landmask_get_info(m, &c.mi);
+    c.rlat0 = c.mi.lat0_deg;
+    c.rlat1 = c.mi.lat0_deg + c.mi.nrows * c.mi.cell_deg;
+    c.rlon0 = c.mi.lon0_deg;
+    c.rlon1 = c.mi.lon0_deg + c.mi.ncols * c.mi.cell_deg;
+    if ((rc = set_region(&c, o, err)))
+        return rc;
     const double lo1 = frame_lon(&c, lon1_deg), lo2 = frame_lon(&c, lon2_deg);
     const double shift = lon1_deg - lo1; /* back to the caller's longitudes */
-    int rc;
     if ((rc = check_end(&c, "departure", lat1_deg, lo1, err)) ||
         (rc = check_end(&c, "destination", lat2_deg, lo2, err)))
         return rc;
@@ -512,19 +586,8 @@ int zm_seapath_find(const zm_landmask *m, double lat1_deg, double lon1_deg, doub
     c.lo1 = lo1;
     c.la2 = lat2_deg;
     c.lo2 = lo2;
-    if (clear_strict(&c, lat1_deg, lo1, lat2_deg, lo2)) {
-        double la[2] = {lat1_deg, lat2_deg}, lo[2] = {lo1, lo2};
-        if (set_points(out, la, lo, 2, shift)) {
-            zm_seapath_free(out);
-            return zm_error_set(err, ZM_ENOMEM, "sea path: out of memory");
-        }
-        /* the geodesic may go the other way round than the frame: keep the
-         * caller's destination longitude */
-        out->lon_deg[1] = lon2_deg;
-        out->length_m = out->geodesic_m;
-        out->wall_s = now_s() - t0;
-        return ZM_OK;
-    }
+    if (clear_strict(&c, lat1_deg, lo1, lat2_deg, lo2))
+        return geodesic_path(out, lat1_deg, lo1, lat2_deg, lo2, lon2_deg, shift, t0, err);
     /* 2. reachability */
     if ((rc = flood(&c, lat1_deg, lo1, err)))
         goto fail;
@@ -539,21 +602,8 @@ int zm_seapath_find(const zm_landmask *m, double lat1_deg, double lon1_deg, doub
         goto fail;
     }
     /* 3. A* on grids: the box grows, then the spacing shrinks */
-    double box[4] = {fmin(lat1_deg, lat2_deg), fmax(lat1_deg, lat2_deg), fmin(lo1, lo2),
-                     fmax(lo1, lo2)};
-    {
-        enum { NP = 65 };
-        double la[NP], lo[NP];
-        zm_error e2 = {0};
-        if (zm_geo_points(lat1_deg, lo1, lat2_deg, lo2, NP, la, lo, &e2) == ZM_OK &&
-            fabs(lo[NP - 1] - lo2) < 1e-6) /* the geodesic stays in the frame */
-            for (int k = 0; k < NP; k++) {
-                box[0] = fmin(box[0], la[k]);
-                box[1] = fmax(box[1], la[k]);
-                box[2] = fmin(box[2], lo[k]);
-                box[3] = fmax(box[3], lo[k]);
-            }
-    }
+    double box[4];
+    geodesic_box(lat1_deg, lo1, lat2_deg, lo2, box);
     double span = fmax(box[1] - box[0], box[3] - box[2]);
     double hmin = 2 * c.mi.cell_deg;
     double h = o->grid_deg > 0 ? fmax(o->grid_deg, c.mi.cell_deg)
@@ -630,16 +680,7 @@ int zm_seapath_find(const zm_landmask *m, double lat1_deg, double lon1_deg, doub
     lo[npath - 1] = lo2;
     out->grid_m = glen;
     out->grid_used_deg = h;
-    int n = 1;
-    for (int cur = 0; cur < npath - 1;) {
-        int j = npath - 1;
-        while (j > cur + 1 && !clear_strict(&c, la[cur], lo[cur], la[j], lo[j]))
-            j--;
-        la[n] = la[j]; /* n <= j: overwriting in place is safe */
-        lo[n] = lo[j];
-        n++;
-        cur = j;
-    }
+    int n = pull_string(&c, la, lo, npath);
     free(path);
     out->pulled_m = poly_len(la, lo, n);
     /* 5. move the turning points */
