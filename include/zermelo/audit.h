@@ -9,6 +9,7 @@
  * The hindsight routes leave from the track's first point at its time and
  * aim for its last; minimum fuel must arrive by the track's arrival plus a
  * minute (track times are whole seconds).
+ * Layer: routing
  * SPDX-License-Identifier: MIT */
 #ifndef ZERMELO_AUDIT_H
 #define ZERMELO_AUDIT_H
@@ -181,13 +182,6 @@ typedef struct zm_audit_calibration {
 
 int zm_audit_calibrate(const zm_audit_config *cfg, const zm_audit_report *r,
                        zm_audit_calibration *out, zm_error *err);
-
-/* Writes a copy of the ship file src_path to dst_path (atomically; never
- * the same file) with its [corrections] section replaced by c (or added at
- * the end), the rest of the text unchanged. ZM_EINVAL when dst_path names
- * src_path; ZM_EIO naming the file otherwise. */
-int zm_ship_write_corrected(const char *src_path, const char *dst_path, const zm_corrections *c,
-                            const char *comment, zm_error *err);
 
 #ifdef __cplusplus
 }

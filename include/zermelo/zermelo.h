@@ -1,4 +1,5 @@
 /* Zermelo: ship weather-routing optimiser — umbrella header.
+ * Layer: cli
  * SPDX-License-Identifier: MIT */
 #ifndef ZERMELO_H
 #define ZERMELO_H
@@ -9,10 +10,13 @@
 #include "zermelo/forecast.h"
 #include "zermelo/geography.h"
 #include "zermelo/hull.h"
+#include "zermelo/isotime.h"
 #include "zermelo/isochrone.h"
 #include "zermelo/leg.h"
 #include "zermelo/manoeuvring.h"
 #include "zermelo/propeller.h"
+#include "zermelo/rao_file.h"
+#include "zermelo/rao_load.h"
 #include "zermelo/refine.h"
 #include "zermelo/resistance.h"
 #include "zermelo/response.h"
@@ -25,15 +29,16 @@
 #include "zermelo/seastate.h"
 #include "zermelo/speed.h"
 #include "zermelo/ship.h"
+#include "zermelo/ship_file.h"
 #include "zermelo/synth.h"
 #include "zermelo/table.h"
 #include "zermelo/tempfiles.h"
 #include "zermelo/track.h"
 #include "zermelo/types.h"
+#include "zermelo/version.h"
 #include "zermelo/waves.h"
 #include "zermelo/voyage.h"
 #include "zermelo/wind.h"
-
-#define ZM_VERSION "0.1.0"
+#include "zermelo/wind_profile.h"
 
 #endif

@@ -3,12 +3,11 @@
  * after the whole file is read, errors naming file, line, section and key.
  * SPDX-License-Identifier: MIT */
 #include "../core/parse.h"
-#include "zermelo/ship.h"
-#include "zermelo/seakeeping.h" /* RAO tables of [seakeeping] */
+#include "zermelo/ship_file.h"
+#include "zermelo/rao_file.h" /* RAO tables of [seakeeping] */
 
 #include <ctype.h>
 #include <errno.h>
-#include <gsl/gsl_const_mksa.h>
 #include <gsl/gsl_math.h>
 #include <ini.h>
 #include <stdarg.h>
@@ -18,21 +17,19 @@
 #include <strings.h>
 
 /* Unit conversions of the file's units to SI. */
-#define KNOT GSL_CONST_MKSA_KNOT /* kn -> m/s (1852/3600) */
 #define DEG (M_PI / 180.0)       /* deg -> rad */
 #define KILO 1e3                 /* kW -> W, kN -> N */
 #define RPM (1.0 / 60.0)         /* rpm -> rev/s */
 #define PCT 1e-2                 /* % -> fraction */
 #define G_KWH (1e-3 / 3.6e6)     /* g/kWh -> kg/J */
 #define MICRO 1e-6               /* um -> m */
-#define GACC 9.81                /* g -> m/s^2 (ZM_G, types.h) */
 
 /* NAN and INFINITY are float constants: cast, for clang's -Wdouble-promotion. */
 #define UNSET ((double)ZM_UNSET)
 #define INF ((double)INFINITY)
 
 /* Minimum over L of the IMO GHG-3 SFOC curve 0.455 L^2 - 0.710 L + 1.280
- * (Jalkanen et al. 2012; physics.md 7.2), at L = 0.710/0.910: 1.28 -
+ * (Jalkanen et al. 2012; IMO Third GHG Study 2014), at L = 0.710/0.910: 1.28 -
  * 0.710^2/(4 0.455) = 1.00302. Used to give SFOC_base from a measured curve. */
 #define GHG3_MIN (1.280 - 0.710 * 0.710 / (4.0 * 0.455))
 
@@ -48,7 +45,7 @@ enum { V_NUM, V_INT, V_STR, V_TABLE };
     X(K_NAME, "name", S_SHIP, V_STR, 1)                                                            \
     X(K_TYPE, "type", S_SHIP, V_STR, 1)                                                            \
     X(K_DWT, "deadweight_t", S_SHIP, V_NUM, 1)                                                     \
-    X(K_VSERV, "service_speed_kn", S_SHIP, V_NUM, KNOT)                                            \
+    X(K_VSERV, "service_speed_kn", S_SHIP, V_NUM, ZM_KNOT_MPS)                                            \
     X(K_DEFCOND, "default_condition", S_SHIP, V_STR, 1)                                            \
     X(K_RESMETH, "resistance_method", S_SHIP, V_STR, 1)                                            \
     X(K_RESCURVE, "resistance_curve", S_SHIP, V_TABLE, 1)                                          \
@@ -141,12 +138,12 @@ enum { V_NUM, V_INT, V_STR, V_TABLE };
     X(K_CRIT, "criteria", S_SEAK, V_STR, 1)                                                        \
     X(K_RAOTAB, "rao_table", S_SEAK, V_STR, 1)                                                     \
     /* warning/limit pairs in the order of ZM_CRIT_* (seakeeping.h) */                             \
-    X(K_AFPW, "acc_vert_fp_warning_g", S_SEAK, V_NUM, GACC)                                        \
-    X(K_AFPL, "acc_vert_fp_limit_g", S_SEAK, V_NUM, GACC)                                          \
-    X(K_ABRW, "acc_vert_bridge_warning_g", S_SEAK, V_NUM, GACC)                                    \
-    X(K_ABRL, "acc_vert_bridge_limit_g", S_SEAK, V_NUM, GACC)                                      \
-    X(K_ALATW, "acc_lat_bridge_warning_g", S_SEAK, V_NUM, GACC)                                    \
-    X(K_ALATL, "acc_lat_bridge_limit_g", S_SEAK, V_NUM, GACC)                                      \
+    X(K_AFPW, "acc_vert_fp_warning_g", S_SEAK, V_NUM, ZM_G)                                        \
+    X(K_AFPL, "acc_vert_fp_limit_g", S_SEAK, V_NUM, ZM_G)                                          \
+    X(K_ABRW, "acc_vert_bridge_warning_g", S_SEAK, V_NUM, ZM_G)                                    \
+    X(K_ABRL, "acc_vert_bridge_limit_g", S_SEAK, V_NUM, ZM_G)                                      \
+    X(K_ALATW, "acc_lat_bridge_warning_g", S_SEAK, V_NUM, ZM_G)                                    \
+    X(K_ALATL, "acc_lat_bridge_limit_g", S_SEAK, V_NUM, ZM_G)                                      \
     X(K_ROLLW, "roll_warning_deg", S_SEAK, V_NUM, DEG)                                             \
     X(K_ROLLL, "roll_limit_deg", S_SEAK, V_NUM, DEG)                                               \
     X(K_SLAMW, "slamming_warning", S_SEAK, V_NUM, 1)                                               \
@@ -174,9 +171,10 @@ static const struct keydef {
 };
 
 /* Ship types of [ship] type and the row of Blendermann's (1994) table used
- * when blendermann_type is not given (physics.md 2.3: 1 car carrier, 2 cargo
- * vessel loaded, 4 container ship loaded, 8 ferry, 10 LNG tanker, 12
- * passenger liner, 15 tanker loaded). */
+ * when blendermann_type is not given (rows as numbered at
+ * ZM_BLENDERMANN_TYPES, zermelo/ship.h: 1 car carrier, 2 cargo vessel
+ * loaded, 4 container ship loaded, 8 ferry, 10 LNG tanker, 12 passenger
+ * liner, 15 tanker loaded). */
 static const struct {
     const char *name;
     int blendermann;
@@ -764,7 +762,7 @@ static int load_table(ctx *c, zm_ship *ship, const val *v, int kind, zm_table **
                 return bad(c, ZM_ERANGE, v,
                            "table %s: data row %d: speed and resistance must not be negative", full,
                            i + 1);
-            row[0] *= KNOT;
+            row[0] *= ZM_KNOT_MPS;
             row[1] *= KILO;
             break;
         case T_SFOC:
@@ -842,7 +840,7 @@ static int resolve_ship(ctx *c, zm_ship *ship, int *blendermann_default)
     TRY(get(c, NULL, K_SPECTRUM, 0, UNSET, &v[K_SPECTRUM]));
     TRY(get(c, NULL, K_SPREADING, 0, UNSET, &v[K_SPREADING]));
     /* Sea water at 15 degC (ITTC 7.5-02-01-03), as in types.h. */
-    TRY(get(c, NULL, K_RHO, 0, 1025.0, &v[K_RHO]));
+    TRY(get(c, NULL, K_RHO, 0, ZM_RHO_SEA_WATER, &v[K_RHO]));
     TRY(get(c, NULL, K_NU, 0, 1.18831e-6, &v[K_NU]));
 
     TRY(copy_name(c, &v[K_NAME], ship->name, sizeof ship->name));
@@ -895,6 +893,53 @@ static int resolve_ship(ctx *c, zm_ship *ship, int *blendermann_default)
         warnv(c, &v[K_RESCURVE], "not used: resistance_method is %s",
               res[ship->resistance_method == ZM_RES_HOLTROP1982 ? 1 : 0]);
     return ZM_OK;
+}
+
+/* A checked condition's values (resolve_condition) stored in the hull and
+ * windage of out. */
+static void store_condition(const val *v, const section *cs, const zm_table *wind,
+                            zm_condition *out)
+{
+    snprintf(out->name, sizeof out->name, "%s", cs->cname);
+    zm_hull *h = &out->hull;
+    h->lpp_m = v[K_LPP].v;
+    h->lwl_m = v[K_LWL].v;
+    h->loa_m = v[K_LOA].v;
+    h->beam_m = v[K_BEAM].v;
+    h->draught_fore_m = v[K_TF].v;
+    h->draught_aft_m = v[K_TA].v;
+    h->displacement_m3 = v[K_DISP].v;
+    h->lcb_pct = v[K_LCB].v;
+    h->cm = v[K_CM].v;
+    h->cwp = v[K_CWP].v;
+    h->bulb_area_m2 = v[K_ABT].v;
+    h->bulb_centre_m = v[K_HB].v;
+    h->transom_area_m2 = v[K_AT].v;
+    h->wetted_surface_m2 = v[K_S].v;
+    h->half_entrance_rad = v[K_IE].v;
+    h->stern_coefficient = v[K_CSTERN].v;
+    h->appendage_area_m2 = v[K_SAPP].v;
+    h->appendage_k2 = v[K_K2].v;
+    h->roughness_m = v[K_KS].v;
+    h->entrance_length_m = v[K_LE].v;
+    h->run_length_m = v[K_LR].v;
+    h->kyy = v[K_KYY].v;
+    h->kxx = v[K_KXX].v;
+    h->gm_m = v[K_GM].v;
+    h->screws = (int)v[K_SCREWS].raw;
+    out->freeboard_fp_m = v[K_FB].v;
+    zm_windage *w = &out->windage;
+    w->loa_m = v[K_LOA].v;
+    w->beam_m = v[K_BEAM].v;
+    w->frontal_area_m2 = v[K_AXV].v;
+    w->lateral_area_m2 = v[K_AYV].v;
+    w->superstructure_lateral_area_m2 = v[K_AOD].v;
+    w->lateral_centroid_x_m = v[K_CMC].v;
+    w->lateral_centroid_height_m = v[K_HC].v;
+    w->bridge_height_m = v[K_HBR].v;
+    w->blendermann_type = (int)v[K_BTYPE].raw;
+    w->wind_height_m = v[K_ZREF].v;
+    w->coefficients = wind;
 }
 
 static int resolve_condition(ctx *c, zm_ship *ship, const section *cs, int blendermann_default,
@@ -1008,46 +1053,7 @@ static int resolve_condition(ctx *c, zm_ship *ship, const section *cs, int blend
         warnv(c, &v[K_GM], "GM %g m <= 0: the ship is unstable and seakeeping will refuse it",
               v[K_GM].v);
 
-    snprintf(out->name, sizeof out->name, "%s", cs->cname);
-    zm_hull *h = &out->hull;
-    h->lpp_m = lpp;
-    h->lwl_m = lwl;
-    h->loa_m = loa;
-    h->beam_m = b;
-    h->draught_fore_m = tf;
-    h->draught_aft_m = ta;
-    h->displacement_m3 = v[K_DISP].v;
-    h->lcb_pct = v[K_LCB].v;
-    h->cm = v[K_CM].v;
-    h->cwp = v[K_CWP].v;
-    h->bulb_area_m2 = v[K_ABT].v;
-    h->bulb_centre_m = v[K_HB].v;
-    h->transom_area_m2 = v[K_AT].v;
-    h->wetted_surface_m2 = v[K_S].v;
-    h->half_entrance_rad = v[K_IE].v;
-    h->stern_coefficient = v[K_CSTERN].v;
-    h->appendage_area_m2 = v[K_SAPP].v;
-    h->appendage_k2 = v[K_K2].v;
-    h->roughness_m = v[K_KS].v;
-    h->entrance_length_m = v[K_LE].v;
-    h->run_length_m = v[K_LR].v;
-    h->kyy = v[K_KYY].v;
-    h->kxx = v[K_KXX].v;
-    h->gm_m = v[K_GM].v;
-    h->screws = (int)v[K_SCREWS].raw;
-    out->freeboard_fp_m = v[K_FB].v;
-    zm_windage *w = &out->windage;
-    w->loa_m = loa;
-    w->beam_m = b;
-    w->frontal_area_m2 = v[K_AXV].v;
-    w->lateral_area_m2 = v[K_AYV].v;
-    w->superstructure_lateral_area_m2 = v[K_AOD].v;
-    w->lateral_centroid_x_m = v[K_CMC].v;
-    w->lateral_centroid_height_m = v[K_HC].v;
-    w->bridge_height_m = v[K_HBR].v;
-    w->blendermann_type = (int)v[K_BTYPE].raw;
-    w->wind_height_m = v[K_ZREF].v;
-    w->coefficients = wind;
+    store_condition(v, cs, wind, out);
     return ZM_OK;
 }
 
@@ -1185,7 +1191,7 @@ static int resolve_engine(ctx *c, zm_ship *ship)
     TRY(get(c, NULL, K_GEAR, 0, 1, &v[K_GEAR]));
     TRY(get(c, NULL, K_ETAS, 0, 0.99, &v[K_ETAS]));
     TRY(get(c, NULL, K_SERV, 0, 85, &v[K_SERV]));
-    TRY(get(c, NULL, K_MAXN, 0, 105, &v[K_MAXN])); /* MAN B&W load diagram, physics.md 7.1 */
+    TRY(get(c, NULL, K_MAXN, 0, 105, &v[K_MAXN])); /* line 3, MAN B&W "Engine load diagram" */
     TRY(get(c, NULL, K_OVN, 0, 107, &v[K_OVN]));
     TRY(get(c, NULL, K_OVP, 0, 110, &v[K_OVP]));
     /* Break points of lines 4, 5 and 8 and the minimum speed: the guides draw
@@ -1291,11 +1297,11 @@ static int resolve_seakeeping(ctx *c, zm_ship *ship)
         if (n < 0 || (size_t)n >= sizeof d->rao_table_path)
             return bad(c, ZM_EIO, &v[K_RAOTAB], "table path too long");
         zm_error te;
-        zm_rao_table *rt;
-        int rc = zm_rao_table_load(d->rao_table_path, &rt, &te);
+        zm_rao_data rd;
+        int rc = zm_rao_file_read(d->rao_table_path, &rd, &te);
         if (rc)
             return bad(c, rc, &v[K_RAOTAB], "%s", te.msg);
-        zm_rao_table_destroy(rt);
+        zm_rao_data_free(&rd);
     }
     return ZM_OK;
 }
@@ -1406,57 +1412,4 @@ done:
     }
     *out = ship;
     return ZM_OK;
-}
-
-int zm_ship_require(const zm_ship *ship, unsigned parts, const char *what, zm_error *err)
-{
-    if (!ship)
-        return zm_error_set(err, ZM_EINVAL, "no ship given");
-    unsigned m = ship->missing & parts;
-    if (!m)
-        return ZM_OK;
-    static const char *const name[3] = {"[propeller]", "[rudder]", "[engine]"};
-    char list[64] = "";
-    size_t len = 0;
-    int k = 0;
-    for (int i = 0; i < 3; i++)
-        if (m & (1u << i))
-            len += (size_t)snprintf(list + len, sizeof list - len, "%s%s", k++ ? ", " : "",
-                                    name[i]);
-    return zm_error_set(err, ZM_EINVAL, "%s: no %s section%s%s%s (the file has only what calm-water "
-                        "resistance needs)",
-                        ship->path[0] ? ship->path : "ship", list, k > 1 ? "s" : "",
-                        what ? ": needed by " : "", what ? what : "");
-}
-
-void zm_ship_destroy(zm_ship *ship)
-{
-    if (!ship)
-        return;
-    for (int i = 0; i < MAX_TABLES; i++)
-        zm_table_destroy(ship->owned_tables[i]);
-    free(ship);
-}
-
-int zm_ship_find_condition(const zm_ship *ship, const char *name, int *index, zm_error *err)
-{
-    if (!ship || !index)
-        return zm_error_set(err, ZM_EINVAL,
-                            "zm_ship_find_condition: ship and index must not be NULL");
-    if (!name) {
-        *index = ship->default_condition;
-        return ZM_OK;
-    }
-    for (int i = 0; i < ship->ncond; i++)
-        if (strcmp(ship->cond[i].name, name) == 0) {
-            *index = i;
-            return ZM_OK;
-        }
-    char list[300] = "";
-    size_t len = 0;
-    for (int i = 0; i < ship->ncond && len < sizeof list; i++)
-        len += (size_t)snprintf(list + len, sizeof list - len, "%s'%s'", i ? ", " : "",
-                                ship->cond[i].name);
-    return zm_error_set(err, ZM_EINVAL, "%s: no loading condition '%s' (conditions: %s)",
-                        ship->path, name, ship->ncond ? list : "none");
 }

@@ -1,8 +1,8 @@
 /* Raster land mask from GMT's binned GSHHG files (netCDF), with a distance-
  * to-coast field, point, segment and snapping queries. Our own reader of the
- * format as GMT's own reader reads it (gmt_shore.c in GMT 6; Wessel & Smith
- * 1996, GSHHG): levels per bin corner, shoreline segments in 1/65535 of a
- * bin: each bin is rasterised by a scanline.
+ * binned format of GSHHG (Wessel & Smith 1996) as GMT stores and reads it
+ * (GMT's src/gmt_shore.c: levels per bin corner, shoreline segments in
+ * 1/65535 of a bin): each bin is rasterised by a scanline.
  * SPDX-License-Identifier: MIT */
 #include "zermelo/geography.h"
 
@@ -159,7 +159,7 @@ static int gshhg_load(gshhg *g, const char *path, double lat_lo, double lat_hi, 
         goto fail;
     }
     g->bsize = bin_min / 60.0;
-    g->scale = g->bsize / 65535.0; /* 1/65535 of a bin side (GMT gmt_shore.c) */
+    g->scale = g->bsize / 65535.0; /* GMT gmt_shore.c: 1/65535 of a bin side */
     size_t nb = (size_t)g->nbins;
     /* Node levels for the ice-front Antarctica (GMT's default; the _ANT
      * variant is for the grounding line). */
@@ -707,20 +707,21 @@ static bool readable(const char *p, struct stat *st)
     return stat(p, st) == 0;
 }
 
-/* The GSHHG file of the land mask in dir: the resolution *res_io, or with
- * 0 the one that suits cells of d degrees (the nearest installed one, with
- * a warning when it is not the one that suits), its path and status. */
-static int choose_resolution(const char *dir, double d, char *res_io, char *path, size_t pathlen,
-                             struct stat *st, zm_warnings *warn, zm_error *err)
+/* The GSHHG file to read: the resolution asked for (o->resolution), or
+ * for 0 the one that suits cells of d degrees among those installed (a
+ * warning when it is not the best); its path and stat in path and st. */
+static int choose_resolution(const zm_landmask_opts *o, const char *dir, double d, char *res_out,
+                             char *path, size_t path_len, struct stat *st, zm_warnings *warn,
+                             zm_error *err)
 {
-    char res = *res_io;
+    char res = o->resolution;
     if (res) {
         if (!strchr(RES_ORDER, res))
             return zm_error_set(err, ZM_EINVAL,
                                 "land mask: GSHHG resolution must be one of c, l, i, h, f or 0 "
                                 "(auto), got '%c'",
                                 res);
-        gshhg_path(path, pathlen, dir, res);
+        gshhg_path(path, path_len, dir, res);
         if (!readable(path, st))
             return zm_error_set(err, ZM_EIO,
                                 "land mask: GSHHG resolution '%c' not found at %s (Debian "
@@ -738,12 +739,12 @@ static int choose_resolution(const char *dir, double d, char *res_io, char *path
             want = 4; /* would need 'f' */
         int got = -1;
         for (int k = want; k < 5 && got < 0; k++) { /* finer first, then coarser */
-            gshhg_path(path, pathlen, dir, RES_ORDER[k]);
+            gshhg_path(path, path_len, dir, RES_ORDER[k]);
             if (readable(path, st))
                 got = k;
         }
         for (int k = want - 1; k >= 0 && got < 0; k--) {
-            gshhg_path(path, pathlen, dir, RES_ORDER[k]);
+            gshhg_path(path, path_len, dir, RES_ORDER[k]);
             if (readable(path, st))
                 got = k;
         }
@@ -757,9 +758,10 @@ static int choose_resolution(const char *dir, double d, char *res_io, char *path
                     "land mask: GSHHG resolution '%c' suits %.3g deg cells but is not installed "
                     "(%s); using '%c'",
                     RES_ORDER[want], d, res_package(RES_ORDER[want]), RES_ORDER[got]);
-        *res_io = res = RES_ORDER[got];
-        gshhg_path(path, pathlen, dir, res);
+        res = RES_ORDER[got];
+        gshhg_path(path, path_len, dir, res);
     }
+    *res_out = res;
     return ZM_OK;
 }
 
@@ -796,13 +798,12 @@ int zm_landmask_create(zm_landmask **out, const zm_landmask_opts *o, zm_warnings
                             "land mask: %.0f x %.0f cells exceed the limit of %ld; use a coarser "
                             "cell or a smaller region",
                             nrd, ncd, ZM_LANDMASK_MAX_CELLS);
-    /* Resolution. */
-    char res = o->resolution;
+    char res = 0;
     char path[4096];
     struct stat st;
-    int rc = choose_resolution(dir, d, &res, path, sizeof path, &st, warn, err);
-    if (rc != ZM_OK)
-        return rc;
+    int rc0 = choose_resolution(o, dir, d, &res, path, sizeof path, &st, warn, err);
+    if (rc0 != ZM_OK)
+        return rc0;
 
     zm_landmask *m = calloc(1, sizeof *m);
     if (!m)
@@ -853,6 +854,7 @@ int zm_landmask_create(zm_landmask **out, const zm_landmask_opts *o, zm_warnings
     h.gshhg_mtime = (int64_t)st.st_mtime;
     h.res = res;
     h.shores = o->shore_cells_navigable ? 0 : 1;
+    int rc;
     if (o->cache_path && cache_load(m, o->cache_path, &h)) {
         m->info.from_cache = true;
     } else {

@@ -456,104 +456,10 @@ static int make_grid(const ctx *c, double la1, double lo1, double la2, double lo
     return 0;
 }
 
-/* Clips the search region of c to the caller's region of o, when one is
- * given (all four bounds 0: the whole land mask). */
-static int clip_region(ctx *c, const zm_seapath_opts *o, zm_error *err)
+/* The arguments of zm_seapath_find other than the mask and the path. */
+static int check_args(double lat1_deg, double lon1_deg, double lat2_deg, double lon2_deg,
+                      const zm_seapath_opts *o, zm_error *err)
 {
-    if (o->lat_min_deg != 0 || o->lat_max_deg != 0 || o->lon_min_deg != 0 ||
-        o->lon_max_deg != 0) {
-        if (!(o->lat_min_deg < o->lat_max_deg) || !(o->lon_min_deg < o->lon_max_deg) ||
-            !(o->lon_max_deg - o->lon_min_deg <= 360))
-            return zm_error_set(err, ZM_EINVAL,
-                                "sea path: region needs lat_min < lat_max and lon_min < lon_max "
-                                "(at most 360 deg apart), got %g..%g, %g..%g",
-                                o->lat_min_deg, o->lat_max_deg, o->lon_min_deg, o->lon_max_deg);
-        double a = frame_lon(c, o->lon_min_deg), b = a + (o->lon_max_deg - o->lon_min_deg);
-        c->rlat0 = fmax(c->rlat0, o->lat_min_deg);
-        c->rlat1 = fmin(c->rlat1, o->lat_max_deg);
-        c->rlon0 = fmax(c->rlon0, a);
-        c->rlon1 = fmin(c->rlon1, b);
-        if (!(c->rlat0 < c->rlat1) || !(c->rlon0 < c->rlon1))
-            return zm_error_set(err, ZM_EINVAL, "sea path: the region does not overlap the mask");
-    }
-    return ZM_OK;
-}
-
-/* Step 3 of zm_seapath_find: A* on grids over the box, the box growing
- * (margin mg) until the grid covers the search region or reaches its size
- * limit, then the spacing *h halving down to hmin, until a path is found
- * whose every edge is clear. The grid in g, the path's nodes in *path_out
- * (the caller frees them), its length in *glen_out. */
-static int grid_search(ctx *c, double lat1_deg, double lo1, double lat2_deg, double lo2,
-                       double box[4], double span, double hmin, double *h_io, grid *g,
-                       int **path_out, int *npath_out, double *glen_out, long *expansions,
-                       zm_error *err)
-{
-    double h = *h_io;
-    int *path = NULL, npath = 0;
-    double glen = 0;
-    int capped = 0, rc;
-    for (;;) {
-        int found = 0;
-        for (double mg = fmax(1.0, 0.1 * span);; mg *= 2) {
-            int s, t, covers;
-            if (make_grid(c, lat1_deg, lo1, lat2_deg, lo2, box, h, mg, g, &s, &t, &covers)) {
-                capped = 1; /* over MAX_NODES: the box stops growing */
-                break;
-            }
-            for (int fast = 1; fast >= 0; fast--) {
-                rc = astar(c, g, s, t, fast, &path, &npath, &glen, expansions, err);
-                if (rc == ZM_ENOTATTAINABLE)
-                    break;
-                if (rc)
-                    return rc;
-                /* every edge of the path walked; should the coast-distance
-                 * shortcut have passed one that the walk does not, search
-                 * again walking every edge */
-                int ok = 1;
-                for (int k = 0; k + 1 < npath && ok; k++)
-                    ok = clear(c, glat(g, path[k]), glon(g, path[k]), glat(g, path[k + 1]),
-                               glon(g, path[k + 1]));
-                if (ok) {
-                    found = 1;
-                    break;
-                }
-                free(path);
-                path = NULL;
-            }
-            if (found || covers)
-                break;
-        }
-        if (found)
-            break;
-        if (h <= hmin * 1.001 || (capped && path == NULL && *expansions == 0)) {
-            char p1[48], p2[48];
-            rc = zm_error_set(err, ZM_ENOTATTAINABLE,
-                              "sea path: no path of geodesic segments at least %.0f m from land "
-                              "found from %s to %s on grids down to %.3f deg, though the land "
-                              "mask's cells join them: %s",
-                              c->safety_m, pos(p1, sizeof p1, lat1_deg, lo1),
-                              pos(p2, sizeof p2, lat2_deg, lo2), h,
-                              capped ? "the search grid reached its size limit"
-                                     : "the passage is narrower than the grid");
-            return rc;
-        }
-        h = fmax(0.5 * h, hmin);
-    }
-    *h_io = h;
-    *path_out = path;
-    *npath_out = npath;
-    *glen_out = glen;
-    return ZM_OK;
-}
-
-int zm_seapath_find(const zm_landmask *m, double lat1_deg, double lon1_deg, double lat2_deg,
-                    double lon2_deg, const zm_seapath_opts *o, zm_seapath *out, zm_error *err)
-{
-    double t0 = now_s();
-    memset(out, 0, sizeof *out);
-    if (!m || !o)
-        return zm_error_set(err, ZM_EINVAL, "sea path: the land mask and options must be given");
     if (!(fabs(lat1_deg) <= 90) || !(fabs(lat2_deg) <= 90) || !isfinite(lon1_deg) ||
         !isfinite(lon2_deg))
         return zm_error_set(err, ZM_EINVAL,
@@ -566,6 +472,98 @@ int zm_seapath_find(const zm_landmask *m, double lat1_deg, double lon1_deg, doub
     if (!(o->grid_deg >= 0) || o->grid_deg > 10)
         return zm_error_set(err, ZM_EINVAL, "sea path: grid spacing must lie in [0, 10] deg, got %g",
                             o->grid_deg);
+    return ZM_OK;
+}
+
+/* The options' region (all four 0: none) cut from the mask's. */
+static int set_region(ctx *cp, const zm_seapath_opts *o, zm_error *err)
+{
+    ctx c = *cp;
+    if (o->lat_min_deg != 0 || o->lat_max_deg != 0 || o->lon_min_deg != 0 ||
+        o->lon_max_deg != 0) {
+        if (!(o->lat_min_deg < o->lat_max_deg) || !(o->lon_min_deg < o->lon_max_deg) ||
+            !(o->lon_max_deg - o->lon_min_deg <= 360))
+            return zm_error_set(err, ZM_EINVAL,
+                                "sea path: region needs lat_min < lat_max and lon_min < lon_max "
+                                "(at most 360 deg apart), got %g..%g, %g..%g",
+                                o->lat_min_deg, o->lat_max_deg, o->lon_min_deg, o->lon_max_deg);
+        double a = frame_lon(&c, o->lon_min_deg), b = a + (o->lon_max_deg - o->lon_min_deg);
+        c.rlat0 = fmax(c.rlat0, o->lat_min_deg);
+        c.rlat1 = fmin(c.rlat1, o->lat_max_deg);
+        c.rlon0 = fmax(c.rlon0, a);
+        c.rlon1 = fmin(c.rlon1, b);
+        if (!(c.rlat0 < c.rlat1) || !(c.rlon0 < c.rlon1))
+            return zm_error_set(err, ZM_EINVAL, "sea path: the region does not overlap the mask");
+    }
+    *cp = c;
+    return ZM_OK;
+}
+
+/* The box of the two ends, grown to hold the geodesic between them where
+ * it stays in the frame: lat_min, lat_max, lon_min, lon_max. */
+static void geodesic_box(double lat1_deg, double lo1, double lat2_deg, double lo2, double box[4])
+{
+    box[0] = fmin(lat1_deg, lat2_deg);
+    box[1] = fmax(lat1_deg, lat2_deg);
+    box[2] = fmin(lo1, lo2);
+    box[3] = fmax(lo1, lo2);
+    enum { NP = 65 };
+    double la[NP], lo[NP];
+    zm_error e2 = {0};
+    if (zm_geo_points(lat1_deg, lo1, lat2_deg, lo2, NP, la, lo, &e2) == ZM_OK &&
+        fabs(lo[NP - 1] - lo2) < 1e-6) /* the geodesic stays in the frame */
+        for (int k = 0; k < NP; k++) {
+            box[0] = fmin(box[0], la[k]);
+            box[1] = fmax(box[1], la[k]);
+            box[2] = fmin(box[2], lo[k]);
+            box[3] = fmax(box[3], lo[k]);
+        }
+}
+
+/* String pulling: from each point, the farthest later one in clear sight;
+ * the points kept are moved to the front of la, lo; returns their number. */
+static int pull_string(const ctx *c, double *la, double *lo, int npath)
+{
+    int n = 1;
+    for (int cur = 0; cur < npath - 1;) {
+        int j = npath - 1;
+        while (j > cur + 1 && !clear_strict(c, la[cur], lo[cur], la[j], lo[j]))
+            j--;
+        la[n] = la[j]; /* n <= j: overwriting in place is safe */
+        lo[n] = lo[j];
+        n++;
+        cur = j;
+    }
+    return n;
+}
+
+/* The path when the geodesic itself is clear: its two ends. */
+static int geodesic_path(zm_seapath *out, double lat1_deg, double lo1, double lat2_deg,
+                         double lo2, double lon2_deg, double shift, double t0, zm_error *err)
+{
+    double la[2] = {lat1_deg, lat2_deg}, lo[2] = {lo1, lo2};
+    if (set_points(out, la, lo, 2, shift)) {
+        zm_seapath_free(out);
+        return zm_error_set(err, ZM_ENOMEM, "sea path: out of memory");
+    }
+    /* the geodesic may go the other way round than the frame: keep the
+     * caller's destination longitude */
+    out->lon_deg[1] = lon2_deg;
+    out->length_m = out->geodesic_m;
+    out->wall_s = now_s() - t0;
+    return ZM_OK;
+}
+
+int zm_seapath_find(const zm_landmask *m, double lat1_deg, double lon1_deg, double lat2_deg,
+                    double lon2_deg, const zm_seapath_opts *o, zm_seapath *out, zm_error *err)
+{
+    double t0 = now_s();
+    memset(out, 0, sizeof *out);
+    if (!m || !o)
+        return zm_error_set(err, ZM_EINVAL, "sea path: the land mask and options must be given");
+    int rc;
+    if ((rc = check_args(lat1_deg, lon1_deg, lat2_deg, lon2_deg, o, err)))
+        return rc;
     ctx c;
     memset(&c, 0, sizeof c);
     c.m = m;
@@ -575,8 +573,7 @@ int zm_seapath_find(const zm_landmask *m, double lat1_deg, double lon1_deg, doub
     c.rlat1 = c.mi.lat0_deg + c.mi.nrows * c.mi.cell_deg;
     c.rlon0 = c.mi.lon0_deg;
     c.rlon1 = c.mi.lon0_deg + c.mi.ncols * c.mi.cell_deg;
-    int rc;
-    if ((rc = clip_region(&c, o, err)))
+    if ((rc = set_region(&c, o, err)))
         return rc;
     const double lo1 = frame_lon(&c, lon1_deg), lo2 = frame_lon(&c, lon2_deg);
     const double shift = lon1_deg - lo1; /* back to the caller's longitudes */
@@ -589,19 +586,8 @@ int zm_seapath_find(const zm_landmask *m, double lat1_deg, double lon1_deg, doub
     c.lo1 = lo1;
     c.la2 = lat2_deg;
     c.lo2 = lo2;
-    if (clear_strict(&c, lat1_deg, lo1, lat2_deg, lo2)) {
-        double la[2] = {lat1_deg, lat2_deg}, lo[2] = {lo1, lo2};
-        if (set_points(out, la, lo, 2, shift)) {
-            zm_seapath_free(out);
-            return zm_error_set(err, ZM_ENOMEM, "sea path: out of memory");
-        }
-        /* the geodesic may go the other way round than the frame: keep the
-         * caller's destination longitude */
-        out->lon_deg[1] = lon2_deg;
-        out->length_m = out->geodesic_m;
-        out->wall_s = now_s() - t0;
-        return ZM_OK;
-    }
+    if (clear_strict(&c, lat1_deg, lo1, lat2_deg, lo2))
+        return geodesic_path(out, lat1_deg, lo1, lat2_deg, lo2, lon2_deg, shift, t0, err);
     /* 2. reachability */
     if ((rc = flood(&c, lat1_deg, lo1, err)))
         goto fail;
@@ -616,21 +602,8 @@ int zm_seapath_find(const zm_landmask *m, double lat1_deg, double lon1_deg, doub
         goto fail;
     }
     /* 3. A* on grids: the box grows, then the spacing shrinks */
-    double box[4] = {fmin(lat1_deg, lat2_deg), fmax(lat1_deg, lat2_deg), fmin(lo1, lo2),
-                     fmax(lo1, lo2)};
-    {
-        enum { NP = 65 };
-        double la[NP], lo[NP];
-        zm_error e2 = {0};
-        if (zm_geo_points(lat1_deg, lo1, lat2_deg, lo2, NP, la, lo, &e2) == ZM_OK &&
-            fabs(lo[NP - 1] - lo2) < 1e-6) /* the geodesic stays in the frame */
-            for (int k = 0; k < NP; k++) {
-                box[0] = fmin(box[0], la[k]);
-                box[1] = fmax(box[1], la[k]);
-                box[2] = fmin(box[2], lo[k]);
-                box[3] = fmax(box[3], lo[k]);
-            }
-    }
+    double box[4];
+    geodesic_box(lat1_deg, lo1, lat2_deg, lo2, box);
     double span = fmax(box[1] - box[0], box[3] - box[2]);
     double hmin = 2 * c.mi.cell_deg;
     double h = o->grid_deg > 0 ? fmax(o->grid_deg, c.mi.cell_deg)
@@ -638,9 +611,54 @@ int zm_seapath_find(const zm_landmask *m, double lat1_deg, double lon1_deg, doub
     int *path = NULL, npath = 0;
     double glen = 0;
     grid g;
-    if ((rc = grid_search(&c, lat1_deg, lo1, lat2_deg, lo2, box, span, hmin, &h, &g, &path,
-                          &npath, &glen, &out->expansions, err)))
-        goto fail;
+    int capped = 0;
+    for (;;) {
+        int found = 0;
+        for (double mg = fmax(1.0, 0.1 * span);; mg *= 2) {
+            int s, t, covers;
+            if (make_grid(&c, lat1_deg, lo1, lat2_deg, lo2, box, h, mg, &g, &s, &t, &covers)) {
+                capped = 1; /* over MAX_NODES: the box stops growing */
+                break;
+            }
+            for (int fast = 1; fast >= 0; fast--) {
+                rc = astar(&c, &g, s, t, fast, &path, &npath, &glen, &out->expansions, err);
+                if (rc == ZM_ENOTATTAINABLE)
+                    break;
+                if (rc)
+                    goto fail;
+                /* every edge of the path walked; should the coast-distance
+                 * shortcut have passed one that the walk does not, search
+                 * again walking every edge */
+                int ok = 1;
+                for (int k = 0; k + 1 < npath && ok; k++)
+                    ok = clear(&c, glat(&g, path[k]), glon(&g, path[k]), glat(&g, path[k + 1]),
+                               glon(&g, path[k + 1]));
+                if (ok) {
+                    found = 1;
+                    break;
+                }
+                free(path);
+                path = NULL;
+            }
+            if (found || covers)
+                break;
+        }
+        if (found)
+            break;
+        if (h <= hmin * 1.001 || (capped && path == NULL && out->expansions == 0)) {
+            char p1[48], p2[48];
+            rc = zm_error_set(err, ZM_ENOTATTAINABLE,
+                              "sea path: no path of geodesic segments at least %.0f m from land "
+                              "found from %s to %s on grids down to %.3f deg, though the land "
+                              "mask's cells join them: %s",
+                              c.safety_m, pos(p1, sizeof p1, lat1_deg, lo1),
+                              pos(p2, sizeof p2, lat2_deg, lo2), h,
+                              capped ? "the search grid reached its size limit"
+                                     : "the passage is narrower than the grid");
+            goto fail;
+        }
+        h = fmax(0.5 * h, hmin);
+    }
     free(c.reach);
     c.reach = NULL;
     /* 4. string pulling */
@@ -662,16 +680,7 @@ int zm_seapath_find(const zm_landmask *m, double lat1_deg, double lon1_deg, doub
     lo[npath - 1] = lo2;
     out->grid_m = glen;
     out->grid_used_deg = h;
-    int n = 1;
-    for (int cur = 0; cur < npath - 1;) {
-        int j = npath - 1;
-        while (j > cur + 1 && !clear_strict(&c, la[cur], lo[cur], la[j], lo[j]))
-            j--;
-        la[n] = la[j]; /* n <= j: overwriting in place is safe */
-        lo[n] = lo[j];
-        n++;
-        cur = j;
-    }
+    int n = pull_string(&c, la, lo, npath);
     free(path);
     out->pulled_m = poly_len(la, lo, n);
     /* 5. move the turning points */

@@ -12,9 +12,11 @@
 #include <unistd.h>
 
 #include "zermelo/synth.h"
-#include "zermelo/zermelo.h" /* ZM_VERSION */
+#include "zermelo/tempfiles.h"
+#include "zermelo/types.h"
+#include "zermelo/version.h"
 
-#define G_MPS2 9.80665           /* standard gravity (CGPM 1901) */
+#define G_MPS2 ZM_G_STANDARD /* standard gravity (CGPM 1901), types.h */
 #define R_EARTH_M 6371008.8      /* mean Earth radius (IUGG) */
 #define DEG (M_PI / 180.0)
 /* ITTC (1978) two-parameter spectrum: Tz = 0.921 T1 (Journee and Massie
