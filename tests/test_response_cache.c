@@ -1,4 +1,4 @@
-/* The response models' file cache (src/physics/response_cache.c): a set
+/* The response models' file cache (src/routing/model_cache.c over the store of src/formats/response_cache.c): a set
  * read back evaluates bit for bit as built; the key changes with the ship,
  * condition and settings; bad files (truncated, a flipped byte, another
  * version, another key, bad magic) are rejected naming the file and rebuilt
@@ -392,16 +392,6 @@ static zm_forecast *weather(void)
 /* The leg evaluator with a cache directory: a stale file is reported
  * (naming it) and the models rebuilt and saved; the next evaluator reads
  * them, and its legs are the built evaluator's bit for bit. */
-/* The leg evaluator's builder through the cache (what the command line
- * passes as zm_leg_config.build_models): the last set's outcome in info. */
-static zm_response_cache_info last_info;
-static int cached_builder(void *user, const zm_ship *ship, int condition,
-                          const zm_engine_setting *settings, int n, zm_response **out,
-                          zm_error *err)
-{
-    return zm_response_build_set_cached(ship, condition, settings, n, user, out, &last_info, err);
-}
-
 Test(response_cache, leg_evaluator_rebuilds_a_bad_file, .init = setup, .fini = teardown,
      .timeout = 240)
 {
@@ -415,8 +405,9 @@ Test(response_cache, leg_evaluator_rebuilds_a_bad_file, .init = setup, .fini = t
     cfg.substep_m = 10 * 1852.0;
     cfg.nsettings = 1;
     cfg.settings[0] = zm_speed_default_setting(s);
-    cfg.build_models = cached_builder;
-    cfg.build_models_user = dir;
+    zm_model_cache mc;
+    cr_assert_eq(zm_model_cache_init(&mc, dir, NULL), ZM_OK);
+    cfg.models = &mc;
     char path[1024];
     zm_error err = {0};
     cr_assert_eq(
@@ -430,13 +421,13 @@ Test(response_cache, leg_evaluator_rebuilds_a_bad_file, .init = setup, .fini = t
     fclose(f);
     zm_leg_evaluator *e1 = NULL, *e2 = NULL;
     cr_assert_eq(zm_leg_evaluator_create(&cfg, &e1, &err), ZM_OK, "%s", err.msg);
-    zm_response_cache_info info1 = last_info;
+    zm_response_cache_info info1 = mc.last;
     const zm_response_cache_info *i1 = &info1;
     cr_assert(!i1->from_cache && i1->saved);
     cr_assert(strstr(i1->note, path) && strstr(i1->note, "version") && strstr(i1->note, "rebuilt"),
               "%s", i1->note);
     cr_assert_eq(zm_leg_evaluator_create(&cfg, &e2, &err), ZM_OK, "%s", err.msg);
-    const zm_response_cache_info *i2 = &last_info;
+    const zm_response_cache_info *i2 = &mc.last;
     cr_assert(i2->from_cache, "%s", i2->note);
     cr_assert_str_empty(i2->note);
     cr_assert(same_double(zm_leg_evaluator_max_sog(e1), zm_leg_evaluator_max_sog(e2)));

@@ -51,12 +51,9 @@ typedef struct zm_audit_config {
     int hindsight;                /* 1: compute the hindsight routes */
     double resolution_deg;        /* their grid (<= 0: 0.5) */
     int neighbourhood;            /* 16 or 32 (0: 16) */
-    /* the response models' builder of its leg evaluators (zm_leg_config;
-     * NULL: zm_response_build_set) */
-    int (*build_models)(void *user, const zm_ship *ship, int condition,
-                        const zm_engine_setting *settings, int n, zm_response **out,
-                        zm_error *err);
-    void *build_models_user;
+    /* where its leg evaluators' response models come from
+     * (zm_leg_config.models; NULL: built) */
+    struct zm_model_cache *models;
 } zm_audit_config;
 
 /* What a leg's model values rest on. */

@@ -71,13 +71,10 @@ typedef struct zm_leg_config {
                             beyond the rudder, for 94 % of them (leg.c): what
                             the route planner uses. 0: the full solver decides
                             (the audit, which must sail the legs it is given) */
-    /* Builds the settings' response models (NULL: zm_response_build_set);
-     * the command line passes one that reads and writes its file cache
-     * (zermelo/response_cache.h), which the library layers below it do not
-     * know. Same contract as zm_response_build_set; user is passed on. */
-    int (*build_models)(void *user, const zm_ship *ship, int condition,
-                        const zm_engine_setting *settings, int n, zm_response **out, zm_error *err);
-    void *build_models_user;
+    /* Where the settings' response models come from: through this cache
+     * (zermelo/model_cache.h: read back or built and saved), or, NULL,
+     * built (zm_response_build_set). */
+    struct zm_model_cache *models;
 } zm_leg_config;
 
 /* The settings of voluntary speed reduction, fastest first: base and the
@@ -88,8 +85,8 @@ int zm_leg_reduced_settings(const zm_engine_setting *base, zm_engine_setting out
 
 typedef struct zm_leg_evaluator zm_leg_evaluator;
 
-/* Builds the response models of every setting (about a second each; with
- * cfg->build_models as that builds or reads them).
+/* Builds the response models of every setting (about a second each; or
+ * reads them through cfg->models).
  * The config's pointers must outlive the evaluator. */
 int zm_leg_evaluator_create(const zm_leg_config *cfg, zm_leg_evaluator **out, zm_error *err);
 void zm_leg_evaluator_destroy(zm_leg_evaluator *ev);

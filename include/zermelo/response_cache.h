@@ -1,6 +1,9 @@
-/* The response models' file cache (src/formats/response_cache.c): the
- * images of zm_response_encode (format and key: zermelo/response.h) kept
- * one file per set in a directory, read back instead of rebuilt.
+/* The response models' file store (src/formats/response_cache.c): images
+ * (bytes, made and checked by zm_response_encode/zm_response_decode of
+ * zermelo/response.h) kept one file per set in a directory, named by the
+ * set's key, written atomically, read back whole, pruned to a size. What a
+ * file holds is not looked at here; building or reading a set of models
+ * through the store is zermelo/model_cache.h's.
  * SPDX-License-Identifier: MIT */
 #ifndef ZERMELO_RESPONSE_CACHE_H
 #define ZERMELO_RESPONSE_CACHE_H
@@ -9,67 +12,44 @@
 #include <stdint.h>
 
 #include "zermelo/error.h"
-#include "zermelo/response.h"
 
 #ifdef __cplusplus
 extern "C" {
 #endif
 
-#define ZM_RESPONSE_CACHE_ABSENT 1 /* zm_response_cache_load: no such file (not an error) */
-
-/* The cache file of these models in directory dir, into path[cap]. */
-int zm_response_cache_path(const char *dir, const zm_ship *ship, int condition,
-                           const zm_engine_setting *settings, int n, char *path, size_t cap,
-                           zm_error *err);
-
-/* Saves models[0..n-1], built for ship, condition and settings[0..n-1] by
- * one zm_response_build_set (ZM_EINVAL, naming path, if a model was built
- * for something else or they do not share a wave table), to path
- * atomically. ZM_EIO naming path and the reason when it cannot be
- * written; nothing is left behind then. */
-int zm_response_cache_save(const char *path, const zm_ship *ship, int condition,
-                           const zm_engine_setting *settings, int n, zm_response *const *models,
-                           zm_error *err);
-
-/* Reads the models of ship, condition and settings[0..n-1] from path into
- * out[0..n-1] (destroy each with zm_response_destroy; they refer to ship,
- * which must outlive them). ZM_RESPONSE_CACHE_ABSENT (positive) when there
- * is no such file; ZM_EPARSE with a message naming path and the fault when
- * the file is not a cache file (bad magic), of another format version,
- * written for other models (wrong key), truncated or longer than declared,
- * or fails its checksum; ZM_EIO when it cannot be read; ZM_ENOMEM. On any
- * outcome but ZM_OK out[] is NULL. */
-int zm_response_cache_load(const char *path, const zm_ship *ship, int condition,
-                           const zm_engine_setting *settings, int n, zm_response **out,
-                           zm_error *err);
-
-/* Where a set of models came from (zm_response_build_set_cached). */
-typedef struct zm_response_cache_info {
-    int nmodels;
-    int from_cache;                  /* 1: read from path */
-    int saved;                       /* 1: built and saved to path */
-    int pruned;                      /* older cache files removed after the save */
-    double wall_s;                   /* time to read, or to build and save */
-    char path[1024];                 /* the cache file; "" without a cache directory */
-    char note[2 * ZM_ERROR_MSG_LEN]; /* why a file was not used or could not be saved
-                                    (naming it and the fault), "" otherwise */
-} zm_response_cache_info;
+#define ZM_RESPONSE_CACHE_ABSENT 1 /* zm_response_file_read: no such file (not an error) */
 
 /* The cache files of a directory take at most this many bytes (about 34
  * sets of five models): after a save, the least recently used files
  * (response-*.zmr; a file read back counts as used) are removed. */
 #define ZM_RESPONSE_CACHE_MAX_BYTES ((uint64_t)512 << 20)
 
-/* zm_response_build_set through the cache in directory dir (NULL or "":
- * no cache, a plain build): the set is read from its file when that is
- * valid; otherwise built and saved (replacing a stale or corrupt file), and
- * the directory pruned to ZM_RESPONSE_CACHE_MAX_BYTES. A
- * cache that fails (a corrupt file, a directory that cannot be written) is
- * never an error: info->note says what happened, and the models are built.
- * info may be NULL. Errors are those of zm_response_build_set. */
-int zm_response_build_set_cached(const zm_ship *ship, int condition,
-                                 const zm_engine_setting *settings, int n, const char *dir,
-                                 zm_response **out, zm_response_cache_info *info, zm_error *err);
+/* The file of the set with this key (zm_response_cache_key's 16 hex
+ * digits) in directory dir, "<dir>/response-<key>.zmr", into path[cap].
+ * ZM_EINVAL naming dir when it does not fit. */
+int zm_response_file_path(const char *dir, const char *key, char *path, size_t cap, zm_error *err);
+
+/* Writes bytes[0..len-1] to path atomically (temporary file, fsync,
+ * rename: a reader never sees a partial file). ZM_EIO naming path and the
+ * reason when it cannot be written; nothing is left behind then. */
+int zm_response_file_write(const char *path, const unsigned char *bytes, size_t len, zm_error *err);
+
+/* Reads the whole file path into *bytes (malloc'ed, the caller frees it)
+ * of *len bytes. ZM_RESPONSE_CACHE_ABSENT (positive) when there is no such
+ * file; ZM_EPARSE naming path when it is not a regular file or larger than
+ * any image (1 GiB); ZM_EIO when it cannot be read; ZM_ENOMEM. On any
+ * outcome but ZM_OK *bytes is NULL. */
+int zm_response_file_read(const char *path, unsigned char **bytes, size_t *len, zm_error *err);
+
+/* Marks path as just used (its modification time: the last to be pruned);
+ * a failure only ages it. */
+void zm_response_file_touch(const char *path);
+
+/* Removes the least recently used cache files (response-*.zmr, by
+ * modification time) of dir until they take at most max_bytes, never keep
+ * (the file just written). Returns how many were removed; files it cannot
+ * stat or remove are left. */
+int zm_response_file_prune(const char *dir, const char *keep, uint64_t max_bytes);
 
 #ifdef __cplusplus
 }

@@ -89,25 +89,14 @@ int cli_load_ship_parts(const char *cmd, const char *path, const char *condition
  * created or written: the models are then built as without a cache. */
 const char *cli_cache_dir(const char *cmd, int off, char *buf, size_t cap);
 
-/* The response models through the file cache: cli_build_models is the
- * leg evaluator's builder (zm_leg_config.build_models) with a cli_models
- * as its user, which keeps what the last build did. */
-typedef struct cli_models {
-    const char *dir;            /* cli_cache_dir's (in dir_buf), NULL: no cache */
-    char dir_buf[1024];
-    zm_response_cache_info last; /* the last set's */
-    int sets, from_cache;       /* sets asked for, of them read back */
-    char notes[1024];           /* the cache's trouble over all sets, "" if none */
-} cli_models;
-/* Empty, with the cache directory of cli_cache_dir (off: none). */
-void cli_models_init(cli_models *m, const char *cmd, int off);
-int cli_build_models(void *user, const zm_ship *ship, int condition,
-                     const zm_engine_setting *settings, int n, zm_response **out, zm_error *err);
+/* The response models' cache (zermelo/model_cache.h) in cli_cache_dir's
+ * directory (off: none), empty. */
+void cli_models_init(zm_model_cache *m, const char *cmd, int off);
 
 /* After the models were built: the cache's trouble (a file not used or not
  * saved) as a warning on stderr; with stats, where the last set came from,
  * on stdout ("models: ..."). */
-void cli_report_models(const char *cmd, const cli_models *m, int stats);
+void cli_report_models(const char *cmd, const zm_model_cache *m, int stats);
 
 /* Parses an engine setting "rpm=N", "power=P%", "power=PkW", "sfoc=G",
  * "fuel=Fkg/h", "speed=Vkn". */

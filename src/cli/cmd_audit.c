@@ -601,10 +601,9 @@ int cmd_audit(int argc, char **argv)
     ac.hindsight = !cli_get(o, n, "no-hindsight")->count;
     ac.resolution_deg = res_deg;
     ac.neighbourhood = 32;
-    cli_models models;
+    zm_model_cache models;
     cli_models_init(&models, cmd, cli_get(o, n, "no-cache")->count);
-    ac.build_models = cli_build_models;
-    ac.build_models_user = &models;
+    ac.models = &models;
     rc = zm_audit_run(&ac, &t, &rep, &prob, &err);
     if (rc) {
         code = cli_fail(cmd, rc, &err);

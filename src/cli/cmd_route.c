@@ -14,15 +14,15 @@
 
 #define NM_M 1852.0
 
-static int parse_pos(const char *cmd, const char *opt, const char *text, double *lat,
-                     double *lon)
+static int parse_pos(const char *cmd, const char *opt, const char *text, double *lat, double *lon)
 {
     int rc = cli_pair(cmd, opt, text, lat, lon);
     if (rc)
         return rc;
     if (fabs(*lat) > 85 || fabs(*lon) > 360) {
-        fprintf(stderr, "zermelo %s: --%s %s: latitude must lie within 85 S-85 N, longitude "
-                        "within -360..360\n",
+        fprintf(stderr,
+                "zermelo %s: --%s %s: latitude must lie within 85 S-85 N, longitude "
+                "within -360..360\n",
                 cmd, opt, text);
         return EXIT_RANGE;
     }
@@ -70,7 +70,10 @@ static void json_voyage(json_w *j, const char *key, const zm_voyage *v, int with
             json_num(j, "fuel_kg", l->fuel_kg, 2);
             json_num(j, "hs_m", l->hs_m, 2);
             json_num(j, "wait_h", l->wait_s / 3600, 2);
-            json_str(j, "status", l->wait_s > 0 ? "waited" : l->reduced_because[0] ? "reduced" : "ok");
+            json_str(j, "status",
+                     l->wait_s > 0           ? "waited"
+                     : l->reduced_because[0] ? "reduced"
+                                             : "ok");
             json_obj_end(j);
         }
         json_arr_end(j);
@@ -138,8 +141,7 @@ static int compare_routes(const char *cmd, const zm_route_request *q, const zm_s
     zm_error err = {0};
     zm_route_stats st;
     /* 0: great circle at the setting; 4: rhumb line at the setting; 1: minimum time */
-    have[0] = baseline_for(q, ship, ZM_BASELINE_GREAT_CIRCLE, 0, &v[0], why[0],
-                           sizeof why[0]);
+    have[0] = baseline_for(q, ship, ZM_BASELINE_GREAT_CIRCLE, 0, &v[0], why[0], sizeof why[0]);
     have[4] = baseline_for(q, ship, ZM_BASELINE_RHUMB, 0, &v[4], why[4], sizeof why[4]);
     int rc = zm_route_min_time(q, &v[1], &st, &err);
     if (rc) {
@@ -157,8 +159,7 @@ static int compare_routes(const char *cmd, const zm_route_request *q, const zm_s
     have[2] = zm_route_min_fuel(q, eta, &v[2], &st, &err) == ZM_OK;
     if (!have[2])
         snprintf(why[2], sizeof why[2], "%s", err.msg);
-    have[3] = baseline_for(q, ship, ZM_BASELINE_GREAT_CIRCLE, eta, &v[3], why[3],
-                           sizeof why[3]);
+    have[3] = baseline_for(q, ship, ZM_BASELINE_GREAT_CIRCLE, eta, &v[3], why[3], sizeof why[3]);
     snprintf(v[3].name, sizeof v[3].name, "great circle, same arrival");
     const char *names[NR] = {"great circle", "minimum time", "minimum fuel",
                              "great circle, same arrival", "rhumb line"};
@@ -239,8 +240,8 @@ static int progress_shown;
 
 static void show_progress(void *user, const char *what, double fraction)
 {
-    fprintf(stderr, "\r\033[Kzermelo %s: searching a %s: %3.0f %% of the distance", (const char *)user,
-            what, 100 * fraction);
+    fprintf(stderr, "\r\033[Kzermelo %s: searching a %s: %3.0f %% of the distance",
+            (const char *)user, what, 100 * fraction);
     fflush(stderr);
     progress_shown = 1;
 }
@@ -269,8 +270,8 @@ static int pareto_front(const char *cmd, const zm_route_request *q, int npoints,
     if (stats)
         printf("search: %.2f deg grid %d x %d, %d searches, %ld nodes expanded, %ld edges "
                "evaluated, %.2f s wall\n",
-               q->resolution_deg, st.nlat, st.nlon, st.searches, st.expansions,
-               st.edges_evaluated, st.wall_s);
+               q->resolution_deg, st.nlat, st.nlon, st.searches, st.expansions, st.edges_evaluated,
+               st.wall_s);
     if (json) {
         json_w j;
         json_begin(&j, stdout);
@@ -293,45 +294,6 @@ static int pareto_front(const char *cmd, const zm_route_request *q, int npoints,
     return EXIT_OK;
 }
 
-/* What the forecast covers, for messages: with_box, the box common to its
- * wave (and wind, current) fields as read (around the route: where the file
- * reaches farther, the box ends at the route's margin), and its time span. */
-static void forecast_cover(const zm_forecast *fc, int with_box, char *buf, size_t len)
-{
-    static const zm_field_role roles[] = {ZM_ROLE_HS,     ZM_ROLE_T1,        ZM_ROLE_WAVE_FROM,
-                                          ZM_ROLE_WIND_U, ZM_ROLE_WIND_V,    ZM_ROLE_CURRENT_U,
-                                          ZM_ROLE_CURRENT_V};
-    double la = -90, lb = 90, oa = -INFINITY, ob = INFINITY;
-    int all_lon = 1;
-    for (size_t k = 0; k < sizeof roles / sizeof roles[0]; k++) {
-        const zm_field *f = zm_forecast_field(fc, roles[k]);
-        if (!f)
-            continue;
-        la = fmax(la, f->lat0_deg);
-        lb = fmin(lb, f->lat0_deg + (f->nlat - 1) * f->dlat_deg);
-        if (!f->periodic) {
-            all_lon = 0;
-            oa = fmax(oa, f->lon0_deg);
-            ob = fmin(ob, f->lon0_deg + (f->nlon - 1) * f->dlon_deg);
-        }
-    }
-    char lon[64];
-    if (all_lon)
-        snprintf(lon, sizeof lon, "all longitudes");
-    else
-        snprintf(lon, sizeof lon, "lon %.2f..%.2f", oa, ob);
-    double ts, te;
-    char a[40] = "?", b[40] = "?";
-    if (zm_forecast_time_range(fc, &ts, &te) == ZM_OK) {
-        iso_time_format(ts, a, sizeof a);
-        iso_time_format(te, b, sizeof b);
-    }
-    if (with_box)
-        snprintf(buf, len, "lat %.2f..%.2f, %s, from %s to %s", la, lb, lon, a, b);
-    else
-        snprintf(buf, len, "from %s to %s", a, b);
-}
-
 static double seconds_since(const struct timespec *t0)
 {
     struct timespec t1;
@@ -339,34 +301,76 @@ static double seconds_since(const struct timespec *t0)
     return (double)(t1.tv_sec - t0->tv_sec) + 1e-9 * (double)(t1.tv_nsec - t0->tv_nsec);
 }
 
-static int route_main(int argc, char **argv, int compare)
+/* ---- options ------------------------------------------------------------- */
+
+static const cli_opt route_options[] = {{"ship", 1, 0, 0, {0}, 0},
+                                        {"condition", 1, 0, 0, {0}, 0},
+                                        {"forecast", 1, 1, 0, {0}, 0},
+                                        {"from", 1, 0, 0, {0}, 0},
+                                        {"to", 1, 0, 0, {0}, 0},
+                                        {"depart", 1, 0, 0, {0}, 0},
+                                        {"engine", 1, 0, 0, {0}, 0},
+                                        {"resolution", 1, 0, 0, {0}, 0},
+                                        {"neighbourhood", 1, 0, 0, {0}, 0},
+                                        {"max-hs", 1, 0, 0, {0}, 0},
+                                        {"max-wind", 1, 0, 0, {0}, 0},
+                                        {"coast-distance", 1, 0, 0, {0}, 0},
+                                        {"out", 1, 1, 0, {0}, 0},
+                                        {"json", 0, 0, 0, {0}, 0},
+                                        {"quiet", 0, 0, 0, {0}, 0},
+                                        {"objective", 1, 0, 0, {0}, 0},
+                                        {"no-land", 0, 0, 0, {0}, 0},
+                                        {"no-seakeeping", 0, 0, 0, {0}, 0},
+                                        {"criteria", 1, 0, 0, {0}, 0},
+                                        {"var", 1, 1, 0, {0}, 0},
+                                        {"vars", 1, 0, 0, {0}, 0},
+                                        {"stats", 0, 0, 0, {0}, 0},
+                                        {"bathymetry", 1, 0, 0, {0}, 0},
+                                        {"ukc", 1, 0, 0, {0}, 0},
+                                        {"eta", 1, 0, 0, {0}, 0},
+                                        {"threads", 1, 0, 0, {0}, 0},
+                                        {"via", 1, 1, 0, {0}, 0},
+                                        {"pareto-points", 1, 0, 0, {0}, 0},
+                                        {"max-wait", 1, 0, 0, {0}, 0},
+                                        {"method", 1, 0, 0, {0}, 0},
+                                        {"refine", 0, 0, 0, {0}, 0},
+                                        {"no-cache", 0, 0, 0, {0}, 0},
+                                        {"snap-limit", 1, 0, 0, {0}, 0},
+                                        CLI_T1_FROM_HS_OPT};
+enum { NROUTE_OPTS = (int)(sizeof route_options / sizeof route_options[0]) };
+
+/* What route and compare were asked: the options as given, and read. */
+typedef struct route_opts {
+    const char *cmd;
+    int compare;
+    cli_opt o[NROUTE_OPTS];
+    int fuel_objective, pareto, isochrone;
+    double npareto;
+    double eta;         /* the deadline (fuel) or the common arrival (compare, --eta); 0: none */
+    zm_route_request q; /* positions, waypoints and the search's settings (ev: later) */
+    double max_hs, max_wind, coast_nm, snap_nm, ukc;
+    cli_opt *out;
+} route_opts;
+
+static cli_opt *opt(route_opts *ro, const char *name)
 {
-    const char *cmd = compare ? "compare" : "route";
-    struct timespec t_start;
-    clock_gettime(CLOCK_MONOTONIC, &t_start);
-    cli_opt o[] = {{"ship", 1, 0, 0, {0}, 0},         {"condition", 1, 0, 0, {0}, 0},
-                   {"forecast", 1, 1, 0, {0}, 0},     {"from", 1, 0, 0, {0}, 0},
-                   {"to", 1, 0, 0, {0}, 0},           {"depart", 1, 0, 0, {0}, 0},
-                   {"engine", 1, 0, 0, {0}, 0},       {"resolution", 1, 0, 0, {0}, 0},
-                   {"neighbourhood", 1, 0, 0, {0}, 0}, {"max-hs", 1, 0, 0, {0}, 0},
-                   {"max-wind", 1, 0, 0, {0}, 0},     {"coast-distance", 1, 0, 0, {0}, 0},
-                   {"out", 1, 1, 0, {0}, 0},          {"json", 0, 0, 0, {0}, 0},
-                   {"quiet", 0, 0, 0, {0}, 0},        {"objective", 1, 0, 0, {0}, 0},
-                   {"no-land", 0, 0, 0, {0}, 0},      {"no-seakeeping", 0, 0, 0, {0}, 0},
-                   {"criteria", 1, 0, 0, {0}, 0},
-                   {"var", 1, 1, 0, {0}, 0},          {"vars", 1, 0, 0, {0}, 0},
-                   {"stats", 0, 0, 0, {0}, 0},        {"bathymetry", 1, 0, 0, {0}, 0},
-                   {"ukc", 1, 0, 0, {0}, 0},          {"eta", 1, 0, 0, {0}, 0},
-                   {"threads", 1, 0, 0, {0}, 0},      {"via", 1, 1, 0, {0}, 0},
-                   {"pareto-points", 1, 0, 0, {0}, 0}, {"max-wait", 1, 0, 0, {0}, 0},
-                   {"method", 1, 0, 0, {0}, 0},       {"refine", 0, 0, 0, {0}, 0},
-                   {"no-cache", 0, 0, 0, {0}, 0},     {"snap-limit", 1, 0, 0, {0}, 0},
-                   CLI_T1_FROM_HS_OPT};
-    int n = (int)(sizeof o / sizeof o[0]), help;
-    int rc = cli_parse(cmd, argc, argv, o, n, &help);
-    if (rc)
-        return rc;
-    if (help && compare) {
+    return cli_get(ro->o, NROUTE_OPTS, name);
+}
+static int given(route_opts *ro, const char *name)
+{
+    return opt(ro, name)->count > 0;
+}
+
+/* Option NAME's number into *v where given. */
+static int number(route_opts *ro, const char *name, double *v)
+{
+    const char *t = opt(ro, name)->value;
+    return t ? cli_number(ro->cmd, name, t, v) : EXIT_OK;
+}
+
+static void print_help(int compare)
+{
+    if (compare) {
         printf("usage: zermelo compare --ship FILE [--condition NAME] --forecast F [...]\n"
                "         --from LAT,LON --to LAT,LON --depart ISO-TIME [--eta ISO-TIME]\n"
                "         [the other options of zermelo route] [--json]\n"
@@ -375,141 +379,153 @@ static int route_main(int argc, char **argv, int compare)
                "with the great circle at the constant setting that arrives by then as the\n"
                "fuel baseline, side by side with the savings. JSON key 'routes': a list of\n"
                "summaries, each with 'name'.\n" CLI_T1_FROM_HS_HELP);
-        return EXIT_OK;
+        return;
     }
-    if (help) {
-        printf("usage: zermelo route --ship FILE [--condition NAME] --forecast F [--forecast F2 ...]\n"
-               "         --from LAT,LON --to LAT,LON --depart ISO-TIME [--engine SETTING]\n"
-               "         [--objective time | --objective fuel --eta ISO-TIME |\n"
-               "          --objective pareto [--pareto-points N]] [--via LAT,LON ...]\n"
-               "         [--resolution DEG] [--neighbourhood 16|32]\n"
-               "         [--max-hs M] [--max-wind MPS] [--coast-distance NM] [--no-land]\n"
-               "         [--no-seakeeping] [--criteria merchant|naval|fast] [--var ROLE=NAME ...]\n"
-               "         [--vars FILE] [--stats]\n"
-               "         [--bathymetry FILE.nc [--ukc M]] [--method graph|isochrone] [--refine]\n"
-               "         [--max-wait H] [--out FILE.csv|.geojson|.gpx|.rtz ...] [--json] [--quiet]\n"
-               "         [--threads N] [--no-cache] [--snap-limit NM] [--t1-from-hs]\n"
-               "--objective time (default): the earliest arrival at the engine setting (default:\n"
-               "the ship's service rating). --objective fuel: the least fuel arriving by --eta,\n"
-               "the setting chosen leg by leg among 100, 80, 60, 45 and 30 %% of it (Lagrangian\n"
-               "relaxation of the deadline, regula falsi on the weight of time). --objective pareto:\n"
-               "the front of arrival time against fuel (N routes, default 6, each minimising\n"
-               "fuel + lambda time). --via: waypoints to pass in order. Baselines: the great\n"
-               "circle and the rhumb line through the same waypoints. --max-wait H (default 24):\n"
-               "where weather blocks a leg at every setting, the ship may wait at its start (in\n"
-               "3 h steps, hove-to at the lowest setting's fuel rate) up to H hours; 0: never.\n"
-               "--snap-limit NM (default 5): a point on land, in a lake or too near the coast is\n"
-               "moved to navigable water at most this far; every point must lie in the\n"
-               "departure's sea.\n"
-               "Minimum-time route at the engine setting (default: the ship's service rating)\n"
-               "through the forecast, avoiding land (GSHHG) with a safety distance (default\n"
-               "2 nm), on a grid of RESOLUTION degrees (default 0.25) with 32 directions, and the\n"
-               "great-circle baseline at the same setting. Legs where a seakeeping criterion of\n"
-               "the ship's set (--criteria: a NORDFORSK set instead) would be beyond its limit are retried at 80, 60, 45 and 30 %% of\n"
-               "the setting (voluntary speed reduction) and pruned when none is safe. Positions\n"
-               "in degrees (north, east positive); times ISO 8601 UTC. --bathymetry (ETOPO/GEBCO\n"
-               "NetCDF, z positive up) avoids water shallower than the deepest draught plus the\n"
-               "under-keel clearance --ukc (default 2 m). --stats prints the search's\n"
-               "size, wall time and peak memory (make bench uses it). --threads N: threads\n"
-               "evaluating the edges of each grid node (default: OMP_NUM_THREADS, else every\n"
-               "processor online; the route does not depend on it). The response models of the\n"
-               "settings are built in parallel as OpenMP allows. --method isochrone: minimum time by\n"
-               "modified isochrones with sector pruning (Hagiwara 1989), continuous headings,\n"
-               "steps and sectors derived from RESOLUTION; --method graph (default): the grid\n"
-               "search.\n"
-               "The response models are read from a file cache when built before for the same\n"
-               "ship, condition, settings and program ($ZERMELO_CACHE_DIR, else\n"
-               "$XDG_CACHE_HOME/zermelo, else ~/.cache/zermelo; --stats says which);\n"
-               "--no-cache: build them.\n"
-               "--refine: continuous refinement of the grid route (NLopt Subplex): turning points\n"
-               "moved across the track and, for --objective fuel, a continuous setting per leg;\n"
-               "kept only if every leg stays feasible and the objective improves (JSON key\n"
-               "'refinement').\n" CLI_T1_FROM_HS_HELP);
-        return EXIT_OK;
-    }
-    cli_opt *obj = cli_get(o, n, "objective");
-    int fuel_objective = obj->value && strcmp(obj->value, "fuel") == 0;
-    int pareto = obj->value && strcmp(obj->value, "pareto") == 0;
-    if (obj->value && !fuel_objective && !pareto && strcmp(obj->value, "time") != 0) {
+    printf("usage: zermelo route --ship FILE [--condition NAME] --forecast F [--forecast F2 ...]\n"
+           "         --from LAT,LON --to LAT,LON --depart ISO-TIME [--engine SETTING]\n"
+           "         [--objective time | --objective fuel --eta ISO-TIME |\n"
+           "          --objective pareto [--pareto-points N]] [--via LAT,LON ...]\n"
+           "         [--resolution DEG] [--neighbourhood 16|32]\n"
+           "         [--max-hs M] [--max-wind MPS] [--coast-distance NM] [--no-land]\n"
+           "         [--no-seakeeping] [--criteria merchant|naval|fast] [--var ROLE=NAME ...]\n"
+           "         [--vars FILE] [--stats]\n"
+           "         [--bathymetry FILE.nc [--ukc M]] [--method graph|isochrone] [--refine]\n"
+           "         [--max-wait H] [--out FILE.csv|.geojson|.gpx|.rtz ...] [--json] [--quiet]\n"
+           "         [--threads N] [--no-cache] [--snap-limit NM] [--t1-from-hs]\n"
+           "--objective time (default): the earliest arrival at the engine setting (default:\n"
+           "the ship's service rating). --objective fuel: the least fuel arriving by --eta,\n"
+           "the setting chosen leg by leg among 100, 80, 60, 45 and 30 %% of it (Lagrangian\n"
+           "relaxation of the deadline, regula falsi on the weight of time). --objective pareto:\n"
+           "the front of arrival time against fuel (N routes, default 6, each minimising\n"
+           "fuel + lambda time). --via: waypoints to pass in order. Baselines: the great\n"
+           "circle and the rhumb line through the same waypoints. --max-wait H (default 24):\n"
+           "where weather blocks a leg at every setting, the ship may wait at its start (in\n"
+           "3 h steps, hove-to at the lowest setting's fuel rate) up to H hours; 0: never.\n"
+           "--snap-limit NM (default 5): a point on land, in a lake or too near the coast is\n"
+           "moved to navigable water at most this far; every point must lie in the\n"
+           "departure's sea.\n"
+           "Minimum-time route at the engine setting (default: the ship's service rating)\n"
+           "through the forecast, avoiding land (GSHHG) with a safety distance (default\n"
+           "2 nm), on a grid of RESOLUTION degrees (default 0.25) with 32 directions, and the\n"
+           "great-circle baseline at the same setting. Legs where a seakeeping criterion of\n"
+           "the ship's set (--criteria: a NORDFORSK set instead) would be beyond its limit are "
+           "retried at 80, 60, 45 and 30 %% of\n"
+           "the setting (voluntary speed reduction) and pruned when none is safe. Positions\n"
+           "in degrees (north, east positive); times ISO 8601 UTC. --bathymetry (ETOPO/GEBCO\n"
+           "NetCDF, z positive up) avoids water shallower than the deepest draught plus the\n"
+           "under-keel clearance --ukc (default 2 m). --stats prints the search's\n"
+           "size, wall time and peak memory (make bench uses it). --threads N: threads\n"
+           "evaluating the edges of each grid node (default: OMP_NUM_THREADS, else every\n"
+           "processor online; the route does not depend on it). The response models of the\n"
+           "settings are built in parallel as OpenMP allows. --method isochrone: minimum time by\n"
+           "modified isochrones with sector pruning (Hagiwara 1989), continuous headings,\n"
+           "steps and sectors derived from RESOLUTION; --method graph (default): the grid\n"
+           "search.\n"
+           "The response models are read from a file cache when built before for the same\n"
+           "ship, condition, settings and program ($ZERMELO_CACHE_DIR, else\n"
+           "$XDG_CACHE_HOME/zermelo, else ~/.cache/zermelo; --stats says which);\n"
+           "--no-cache: build them.\n"
+           "--refine: continuous refinement of the grid route (NLopt Subplex): turning points\n"
+           "moved across the track and, for --objective fuel, a continuous setting per leg;\n"
+           "kept only if every leg stays feasible and the objective improves (JSON key\n"
+           "'refinement').\n" CLI_T1_FROM_HS_HELP);
+}
+
+/* --objective, --pareto-points, --method and --eta, which go together. */
+static int parse_objective(route_opts *ro)
+{
+    const char *cmd = ro->cmd;
+    cli_opt *obj = opt(ro, "objective");
+    int rc, compare = ro->compare;
+    ro->fuel_objective = obj->value && strcmp(obj->value, "fuel") == 0;
+    ro->pareto = obj->value && strcmp(obj->value, "pareto") == 0;
+    if (obj->value && !ro->fuel_objective && !ro->pareto && strcmp(obj->value, "time") != 0) {
         fprintf(stderr, "zermelo %s: --objective must be 'time', 'fuel' or 'pareto', got '%s'\n",
                 cmd, obj->value);
         return EXIT_USAGE;
     }
-    double npareto = 6;
-    if (cli_get(o, n, "pareto-points")->value &&
-        (rc = cli_number(cmd, "pareto-points", cli_get(o, n, "pareto-points")->value, &npareto)))
+    ro->npareto = 6;
+    if ((rc = number(ro, "pareto-points", &ro->npareto)))
         return rc;
-    if (!(npareto >= 2 && npareto <= 64 && npareto == floor(npareto))) {
+    if (!(ro->npareto >= 2 && ro->npareto <= 64 && ro->npareto == floor(ro->npareto))) {
         fprintf(stderr, "zermelo %s: --pareto-points must be a whole number 2-64\n", cmd);
         return EXIT_USAGE;
     }
-    if (pareto && (compare || cli_get(o, n, "out")->count)) {
-        fprintf(stderr, "zermelo %s: --objective pareto gives several routes: it takes neither "
-                        "--out nor compare\n",
+    if (ro->pareto && (compare || given(ro, "out"))) {
+        fprintf(stderr,
+                "zermelo %s: --objective pareto gives several routes: it takes neither "
+                "--out nor compare\n",
                 cmd);
         return EXIT_USAGE;
     }
-    const char *method = cli_get(o, n, "method")->value;
-    int isochrone = method && strcmp(method, "isochrone") == 0;
-    if (method && !isochrone && strcmp(method, "graph") != 0) {
+    const char *method = opt(ro, "method")->value;
+    ro->isochrone = method && strcmp(method, "isochrone") == 0;
+    if (method && !ro->isochrone && strcmp(method, "graph") != 0) {
         fprintf(stderr, "zermelo %s: --method must be 'graph' or 'isochrone', got '%s'\n", cmd,
                 method);
         return EXIT_USAGE;
     }
-    if (isochrone && (fuel_objective || pareto || compare)) {
-        fprintf(stderr, "zermelo %s: --method isochrone plans minimum time only (route "
-                        "--objective time); minimum fuel, the Pareto front and compare use the "
-                        "grid search\n",
+    if (ro->isochrone && (ro->fuel_objective || ro->pareto || compare)) {
+        fprintf(stderr,
+                "zermelo %s: --method isochrone plans minimum time only (route "
+                "--objective time); minimum fuel, the Pareto front and compare use the "
+                "grid search\n",
                 cmd);
         return EXIT_USAGE;
     }
-    double eta = 0;
-    if (!compare && fuel_objective != (cli_get(o, n, "eta")->value != NULL)) {
+    const char *eta = opt(ro, "eta")->value;
+    if (!compare && ro->fuel_objective != (eta != NULL)) {
         fprintf(stderr, "zermelo %s: --objective fuel and --eta ISO-TIME go together\n", cmd);
         return EXIT_USAGE;
     }
-    if ((fuel_objective || compare) && cli_get(o, n, "eta")->value &&
-        (rc = cli_time(cmd, "eta", cli_get(o, n, "eta")->value, &eta)))
+    if ((ro->fuel_objective || compare) && eta && (rc = cli_time(cmd, "eta", eta, &ro->eta)))
         return rc;
-    const char *need[] = {"forecast", "from", "to", "depart"};
+    return EXIT_OK;
+}
+
+/* --from, --to, --depart and --via. */
+static int parse_voyage(route_opts *ro)
+{
+    const char *cmd = ro->cmd, *need[] = {"forecast", "from", "to", "depart"};
+    zm_route_request *q = &ro->q;
+    int rc;
     for (int i = 0; i < 4; i++)
-        if (!cli_get(o, n, need[i])->value) {
+        if (!opt(ro, need[i])->value) {
             fprintf(stderr, "zermelo %s: --%s is required\n", cmd, need[i]);
             return EXIT_USAGE;
         }
-    zm_route_request q;
-    memset(&q, 0, sizeof q);
-    if ((rc = parse_pos(cmd, "from", cli_get(o, n, "from")->value, &q.lat_from_deg,
-                        &q.lon_from_deg)) ||
-        (rc = parse_pos(cmd, "to", cli_get(o, n, "to")->value, &q.lat_to_deg, &q.lon_to_deg)))
+    if ((rc = parse_pos(cmd, "from", opt(ro, "from")->value, &q->lat_from_deg, &q->lon_from_deg)) ||
+        (rc = parse_pos(cmd, "to", opt(ro, "to")->value, &q->lat_to_deg, &q->lon_to_deg)))
         return rc;
-    if ((rc = cli_time(cmd, "depart", cli_get(o, n, "depart")->value, &q.t_depart_s)))
+    if ((rc = cli_time(cmd, "depart", opt(ro, "depart")->value, &q->t_depart_s)))
         return rc;
-    cli_opt *via = cli_get(o, n, "via");
+    cli_opt *via = opt(ro, "via");
     if (via->count > ZM_ROUTE_MAX_VIA) {
         fprintf(stderr, "zermelo %s: at most %d --via waypoints, got %d\n", cmd, ZM_ROUTE_MAX_VIA,
                 via->count);
         return EXIT_USAGE;
     }
     for (int k = 0; k < via->count; k++)
-        if ((rc = parse_pos(cmd, "via", via->values[k], &q.via_lat_deg[k], &q.via_lon_deg[k])))
+        if ((rc = parse_pos(cmd, "via", via->values[k], &q->via_lat_deg[k], &q->via_lon_deg[k])))
             return rc;
-    q.nvia = via->count;
-    q.resolution_deg = 0.25;
-    if (cli_get(o, n, "resolution")->value &&
-        (rc = cli_number(cmd, "resolution", cli_get(o, n, "resolution")->value,
-                         &q.resolution_deg)))
+    q->nvia = via->count;
+    return EXIT_OK;
+}
+
+/* The grid, the operator's limits and the coast distance. */
+static int parse_grid_and_limits(route_opts *ro)
+{
+    const char *cmd = ro->cmd;
+    zm_route_request *q = &ro->q;
+    int rc;
+    q->resolution_deg = 0.25;
+    if ((rc = number(ro, "resolution", &q->resolution_deg)))
         return rc;
-    double nb = 32, max_hs = 0, max_wind = 0, coast_nm = 2;
-    if ((cli_get(o, n, "neighbourhood")->value &&
-         (rc = cli_number(cmd, "neighbourhood", cli_get(o, n, "neighbourhood")->value, &nb))) ||
-        (cli_get(o, n, "max-hs")->value &&
-         (rc = cli_number(cmd, "max-hs", cli_get(o, n, "max-hs")->value, &max_hs))) ||
-        (cli_get(o, n, "max-wind")->value &&
-         (rc = cli_number(cmd, "max-wind", cli_get(o, n, "max-wind")->value, &max_wind))) ||
-        (cli_get(o, n, "coast-distance")->value &&
-         (rc = cli_number(cmd, "coast-distance", cli_get(o, n, "coast-distance")->value,
-                          &coast_nm))))
+    double nb = 32;
+    ro->coast_nm = 2;
+    if ((rc = number(ro, "neighbourhood", &nb)) || (rc = number(ro, "max-hs", &ro->max_hs)) ||
+        (rc = number(ro, "max-wind", &ro->max_wind)) ||
+        (rc = number(ro, "coast-distance", &ro->coast_nm)))
         return rc;
     if (nb != 16 && nb != 32) {
         fprintf(stderr, "zermelo %s: --neighbourhood must be 16 or 32\n", cmd);
@@ -517,31 +533,39 @@ static int route_main(int argc, char **argv, int compare)
     }
     /* Limits as given: no value means "no limit" (0 is not a way to say it),
      * so that a mistyped limit is never taken as none. */
-    if (!(q.resolution_deg > 0.005 && q.resolution_deg <= 5)) {
+    if (!(q->resolution_deg > 0.005 && q->resolution_deg <= 5)) {
         fprintf(stderr, "zermelo %s: option '--resolution': must lie in (0.005, 5] deg, got %g\n",
-                cmd, q.resolution_deg);
+                cmd, q->resolution_deg);
         return EXIT_USAGE;
     }
-    if (cli_get(o, n, "max-hs")->value && !(max_hs > 0)) {
+    if (given(ro, "max-hs") && !(ro->max_hs > 0)) {
         fprintf(stderr,
                 "zermelo %s: option '--max-hs': must be above 0 m, got %g (leave the option out "
                 "for no limit)\n",
-                cmd, max_hs);
+                cmd, ro->max_hs);
         return EXIT_USAGE;
     }
-    if (cli_get(o, n, "max-wind")->value && !(max_wind > 0)) {
+    if (given(ro, "max-wind") && !(ro->max_wind > 0)) {
         fprintf(stderr,
                 "zermelo %s: option '--max-wind': must be above 0 m/s, got %g (leave the option "
                 "out for no limit)\n",
-                cmd, max_wind);
+                cmd, ro->max_wind);
         return EXIT_USAGE;
     }
-    if (!(coast_nm >= 0 && coast_nm <= 100)) {
+    if (!(ro->coast_nm >= 0 && ro->coast_nm <= 100)) {
         fprintf(stderr, "zermelo %s: option '--coast-distance': must lie in 0-100 nm, got %g\n",
-                cmd, coast_nm);
+                cmd, ro->coast_nm);
         return EXIT_USAGE;
     }
-    q.neighbourhood = (int)nb;
+    q->neighbourhood = (int)nb;
+    return EXIT_OK;
+}
+
+/* --threads, --max-wait, --snap-limit, --ukc and the --out paths. */
+static int parse_run(route_opts *ro)
+{
+    const char *cmd = ro->cmd;
+    int rc;
     /* default: OMP_NUM_THREADS where set (as for the response-model builds),
      * else every processor online */
     double nthreads = 1;
@@ -552,515 +576,473 @@ static int route_main(int argc, char **argv, int compare)
     else if (online >= 1)
         nthreads = (double)online;
     nthreads = fmin(nthreads, ZM_SEARCH_MAX_THREADS);
-    if (cli_get(o, n, "threads")->value &&
-        (rc = cli_number(cmd, "threads", cli_get(o, n, "threads")->value, &nthreads)))
+    if ((rc = number(ro, "threads", &nthreads)))
         return rc;
     if (!(nthreads >= 1 && nthreads <= ZM_SEARCH_MAX_THREADS && nthreads == floor(nthreads))) {
         fprintf(stderr, "zermelo %s: --threads must be a whole number 1-%d\n", cmd,
                 ZM_SEARCH_MAX_THREADS);
         return EXIT_USAGE;
     }
-    q.threads = (int)nthreads;
+    ro->q.threads = (int)nthreads;
     double max_wait_h = 24;
-    if (cli_get(o, n, "max-wait")->value &&
-        (rc = cli_number(cmd, "max-wait", cli_get(o, n, "max-wait")->value, &max_wait_h)))
+    if ((rc = number(ro, "max-wait", &max_wait_h)))
         return rc;
     if (!(max_wait_h >= 0 && max_wait_h <= 240)) {
         fprintf(stderr, "zermelo %s: --max-wait must lie in 0-240 h, got %g\n", cmd, max_wait_h);
         return EXIT_RANGE;
     }
-    q.max_wait_s = max_wait_h * 3600;
+    ro->q.max_wait_s = max_wait_h * 3600;
     /* how far a point on land, in a lake or too near the coast may be moved
      * to navigable water */
-    double snap_nm = 5;
-    if (cli_get(o, n, "snap-limit")->value &&
-        (rc = cli_number(cmd, "snap-limit", cli_get(o, n, "snap-limit")->value, &snap_nm)))
+    ro->snap_nm = 5;
+    if ((rc = number(ro, "snap-limit", &ro->snap_nm)))
         return rc;
-    if (!(snap_nm >= 0 && snap_nm <= 500)) {
-        fprintf(stderr, "zermelo %s: --snap-limit must lie in 0-500 nm, got %g\n", cmd, snap_nm);
+    if (!(ro->snap_nm >= 0 && ro->snap_nm <= 500)) {
+        fprintf(stderr, "zermelo %s: --snap-limit must lie in 0-500 nm, got %g\n", cmd,
+                ro->snap_nm);
         return EXIT_RANGE;
     }
+    if (given(ro, "bathymetry")) {
+        ro->ukc = 2;
+        if ((rc = number(ro, "ukc", &ro->ukc)))
+            return rc;
+        if (!(ro->ukc >= 0)) {
+            fprintf(stderr, "zermelo %s: --ukc must be >= 0 m, got %g\n", cmd, ro->ukc);
+            return EXIT_RANGE;
+        }
+    } else if (given(ro, "ukc")) {
+        fprintf(stderr, "zermelo %s: --ukc needs --bathymetry FILE\n", cmd);
+        return EXIT_USAGE;
+    }
     /* Output paths (format, directory) are checked before any work is done. */
-    cli_opt *out = cli_get(o, n, "out");
-    for (int i = 0; i < out->count; i++) {
+    ro->out = opt(ro, "out");
+    for (int i = 0; i < ro->out->count; i++) {
         zm_error perr = {0};
-        if ((rc = zm_route_check_path(out->values[i], &perr))) {
+        if ((rc = zm_route_check_path(ro->out->values[i], &perr))) {
             fprintf(stderr, "zermelo %s: --out %s\n", cmd, perr.msg);
             return rc == ZM_EINVAL ? EXIT_USAGE : EXIT_INPUT;
         }
     }
+    return EXIT_OK;
+}
 
-    zm_ship *ship = NULL;
-    int ci;
-    if ((rc = cli_load_ship(cmd, cli_get(o, n, "ship")->value, cli_get(o, n, "condition")->value,
-                            &ship, &ci)))
+/* The options of route (compare) into ro; *help when --help was answered. */
+static int parse_route_opts(int argc, char **argv, int compare, route_opts *ro, int *help)
+{
+    memset(ro, 0, sizeof *ro);
+    ro->cmd = compare ? "compare" : "route";
+    ro->compare = compare;
+    memcpy(ro->o, route_options, sizeof ro->o);
+    int rc = cli_parse(ro->cmd, argc, argv, ro->o, NROUTE_OPTS, help);
+    if (rc)
         return rc;
-    zm_leg_config cfg;
-    memset(&cfg, 0, sizeof cfg);
-    cfg.ship = ship;
-    cfg.condition = ci;
-    cfg.nsettings = 1;
-    if ((rc = cli_get(o, n, "engine")->value
-                  ? cli_engine_setting(cmd, cli_get(o, n, "engine")->value, ship, &cfg.settings[0])
-                  : (cfg.settings[0] = zm_speed_default_setting(ship), EXIT_OK))) {
-        zm_ship_destroy(ship);
-        return rc;
+    if (*help) {
+        print_help(compare);
+        return EXIT_OK;
     }
-    if (cli_get(o, n, "engine")->value) { /* the router keeps to the continuous range */
+    if ((rc = parse_objective(ro)) || (rc = parse_voyage(ro)) || (rc = parse_grid_and_limits(ro)) ||
+        (rc = parse_run(ro)))
+        return rc;
+    return EXIT_OK;
+}
+
+/* ---- set-up -------------------------------------------------------------- */
+
+/* The ship and the leg evaluator's configuration: its settings (the
+ * --engine setting and the voluntary speed reductions below it), limits
+ * and seakeeping criteria. On failure *ship is NULL. */
+static int leg_setup(route_opts *ro, zm_ship **ship, zm_leg_config *cfg)
+{
+    const char *cmd = ro->cmd, *engine = opt(ro, "engine")->value;
+    int ci, rc;
+    if ((rc = cli_load_ship(cmd, opt(ro, "ship")->value, opt(ro, "condition")->value, ship, &ci)))
+        return rc;
+    memset(cfg, 0, sizeof *cfg);
+    cfg->ship = *ship;
+    cfg->condition = ci;
+    cfg->nsettings = 1;
+    if (engine)
+        rc = cli_engine_setting(cmd, engine, *ship, &cfg->settings[0]);
+    else
+        cfg->settings[0] = zm_speed_default_setting(*ship);
+    if (!rc && engine) { /* the router keeps to the continuous range */
         char what[160];
-        snprintf(what, sizeof what, "--engine '%s'", cli_get(o, n, "engine")->value);
-        if ((rc = cli_check_setting(cmd, what, ship, &cfg.settings[0]))) {
-            zm_ship_destroy(ship);
-            return rc;
-        }
+        snprintf(what, sizeof what, "--engine '%s'", engine);
+        rc = cli_check_setting(cmd, what, *ship, &cfg->settings[0]);
     }
-    if (cfg.settings[0].mode == ZM_MODE_SPEED) {
-        fprintf(stderr, "zermelo %s: a constant-speed setting is not supported by the router yet; "
-                        "use power, rpm, sfoc or fuel\n",
+    if (!rc && cfg->settings[0].mode == ZM_MODE_SPEED) {
+        fprintf(stderr,
+                "zermelo %s: a constant-speed setting is not supported by the router yet; "
+                "use power, rpm, sfoc or fuel\n",
                 cmd);
-        zm_ship_destroy(ship);
-        return EXIT_USAGE;
+        rc = EXIT_USAGE;
+    }
+    zm_criteria_set set;
+    zm_error cerr = {0};
+    if (!rc && opt(ro, "criteria")->value &&
+        zm_criteria_set_parse(opt(ro, "criteria")->value, &set, &cerr)) {
+        fprintf(stderr, "zermelo %s: --criteria: %s\n", cmd, cerr.msg);
+        rc = EXIT_USAGE;
+    }
+    if (rc) {
+        zm_ship_destroy(*ship);
+        *ship = NULL;
+        return rc;
     }
     /* Voluntary speed reduction: the same mode at lower values. */
-    {
-        zm_engine_setting base = cfg.settings[0];
-        cfg.nsettings = zm_leg_reduced_settings(&base, cfg.settings);
-    }
-    cfg.seakeeping = !cli_get(o, n, "no-seakeeping")->count;
-    cfg.block_unsettled = 1; /* the planner's policy (leg.h); the audit leaves it 0 */
-    if (cli_get(o, n, "criteria")->value) {
-        zm_criteria_set set;
-        zm_error cerr = {0};
-        if (zm_criteria_set_parse(cli_get(o, n, "criteria")->value, &set, &cerr)) {
-            fprintf(stderr, "zermelo %s: --criteria: %s\n", cmd, cerr.msg);
-            zm_ship_destroy(ship);
-            return EXIT_USAGE;
-        }
-        cfg.criteria_set = 1 + (int)set;
-    }
-    cfg.max_hs_m = max_hs;
-    cfg.max_wind_mps = max_wind;
-    cfg.coast_distance_m = coast_nm * NM_M;
-    cfg.substep_m = 10 * NM_M;
+    zm_engine_setting base = cfg->settings[0];
+    cfg->nsettings = zm_leg_reduced_settings(&base, cfg->settings);
+    cfg->seakeeping = !given(ro, "no-seakeeping");
+    cfg->block_unsettled = 1; /* the planner's policy (leg.h); the audit leaves it 0 */
+    if (opt(ro, "criteria")->value)
+        cfg->criteria_set = 1 + (int)set;
+    cfg->max_hs_m = ro->max_hs;
+    cfg->max_wind_mps = ro->max_wind;
+    cfg->coast_distance_m = ro->coast_nm * NM_M;
+    cfg->substep_m = 10 * NM_M;
+    cfg->ukc_m = ro->ukc;
+    return EXIT_OK;
+}
 
-    /* Region: the geodesic's box with the router's margin and 1 degree more. */
-    double la[65], lo[65];
-    zm_error err = {0};
-    zm_warnings warn = {0};
-    zm_forecast *fc = NULL;
-    zm_landmask *land = NULL;
-    zm_bathymetry *bathy = NULL;
-    zm_leg_evaluator *ev = NULL;
-    zm_voyage best, gc, rl;
-    memset(&best, 0, sizeof best);
-    memset(&gc, 0, sizeof gc);
-    memset(&rl, 0, sizeof rl);
-    int code = EXIT_OK;
-    /* the waypoints in order: departure, via points, destination */
-    double *wlat[ZM_ROUTE_MAX_VIA + 2], *wlon[ZM_ROUTE_MAX_VIA + 2];
-    int nw = 0;
-    wlat[nw] = &q.lat_from_deg;
-    wlon[nw++] = &q.lon_from_deg;
-    for (int k = 0; k < q.nvia; k++) {
-        wlat[nw] = &q.via_lat_deg[k];
-        wlon[nw++] = &q.via_lon_deg[k];
+/* What zm_surroundings_open did, on stderr in the order it happened (the
+ * forecast's warnings, the --t1-from-hs note, the land mask's warnings and
+ * the points moved, the models' cache); then its failure, if any, worded
+ * with the options. Returns the exit code. */
+static int report_setup(route_opts *ro, const zm_surroundings *s, int rc, const zm_error *err)
+{
+    const char *cmd = ro->cmd;
+    cli_print_warnings(cmd, &s->forecast_warnings);
+    if (s->forecast)
+        cli_t1_from_hs_note(cmd, s->forecast, given(ro, "t1-from-hs"));
+    cli_print_warnings(cmd, &s->land_warnings);
+    for (int k = 0; k < s->npoints; k++) {
+        const zm_setup_point *p = &s->point[k];
+        if (p->moved)
+            fprintf(stderr, "zermelo %s: warning: %s %.4f,%.4f is %s; moved %.1f nm to %.4f,%.4f\n",
+                    cmd, p->name, p->given_lat_deg, p->given_lon_deg, p->where, p->moved_m / NM_M,
+                    p->lat_deg, p->lon_deg);
     }
-    wlat[nw] = &q.lat_to_deg;
-    wlon[nw++] = &q.lon_to_deg;
-    double box[4] = {INFINITY, -INFINITY, INFINITY, -INFINITY};
-    for (int w = 0; w + 1 < nw; w++) {
-        rc = zm_geo_points(*wlat[w], *wlon[w], *wlat[w + 1], *wlon[w + 1], 65, la, lo, &err);
-        if (rc) {
-            code = cli_fail(cmd, rc, &err);
-            goto done;
-        }
-        /* longitudes unrolled from the departure */
-        double shift = w ? lo[0] - remainder(lo[0] - q.lon_from_deg, 360.0) - q.lon_from_deg : 0;
-        for (int k = 0; k < 65; k++) {
-            box[0] = fmin(box[0], la[k]);
-            box[1] = fmax(box[1], la[k]);
-            box[2] = fmin(box[2], lo[k] - shift);
-            box[3] = fmax(box[3], lo[k] - shift);
-        }
-    }
-    zm_forecast_options fo;
-    memset(&fo, 0, sizeof fo);
-    zm_var_override ov[16];
-    int nov = 0;
-    if ((code = cli_var_overrides(cmd, cli_get(o, n, "var"), cli_get(o, n, "vars"), ov, 16,
-                                  &nov)))
-        goto done;
-    fo.overrides = ov;
-    fo.noverrides = nov;
-    fo.t1_from_hs = cli_get(o, n, "t1-from-hs")->count > 0;
-    {
-        double a = box[0], b = box[1], c = box[2], d = box[3];
-        double m = fmax(2.0, 0.15 * fmax(b - a, d - c)) + 1;
-        fo.region.lat_min_deg = fmax(a - m, -89);
-        fo.region.lat_max_deg = fmin(b + m, 89);
-        fo.region.lon_min_deg = c - m;
-        fo.region.lon_max_deg = d + m;
-    }
-    cli_opt *fco = cli_get(o, n, "forecast");
-    rc = zm_forecast_open(fco->values, fco->count, &fo, &fc, &warn, &err);
-    cli_print_warnings(cmd, &warn);
-    if (rc) {
-        code = cli_fail(cmd, rc, &err);
-        goto done;
-    }
-    cli_t1_from_hs_note(cmd, fc, fo.t1_from_hs);
-    if ((code = cli_check_forecast(cmd, fc)) || (code = cli_need_wave_period(cmd, fc)))
-        goto done;
-    double ts, te;
-    if (zm_forecast_time_range(fc, &ts, &te) == ZM_OK &&
-        (q.t_depart_s < ts || q.t_depart_s >= te)) {
-        char a[40], b[40], c[40];
-        iso_time_format(q.t_depart_s, a, sizeof a);
-        iso_time_format(ts, b, sizeof b);
-        iso_time_format(te, c, sizeof c);
-        fprintf(stderr, "zermelo %s: departure %s lies outside the forecast (%s to %s)\n", cmd, a,
-                b, c);
-        code = EXIT_RANGE;
-        goto done;
-    }
-    /* Every point inside the forecast (it is read over the route's box with
-     * a margin of at least 3 degrees, so a point outside it is outside the
-     * file): at the departure time, no part of the sea state may be outside. */
-    for (int k = 0; k < nw; k++) {
-        zm_sample smp;
-        zm_forecast_sample(fc, q.t_depart_s, *wlat[k], *wlon[k], &smp);
-        if (smp.waves == ZM_SAMPLE_OUTSIDE || smp.wind == ZM_SAMPLE_OUTSIDE ||
-            smp.current == ZM_SAMPLE_OUTSIDE) {
-            char cover[200];
-            forecast_cover(fc, 1, cover, sizeof cover);
-            fprintf(stderr,
-                    "zermelo %s: %s %.4f,%.4f lies outside the forecast, which around the route "
-                    "covers %s\n",
-                    cmd,
-                    k == 0        ? "departure"
-                    : k == nw - 1 ? "destination"
-                                  : "a --via waypoint",
-                    *wlat[k], *wlon[k], cover);
-            code = EXIT_RANGE;
-            goto done;
-        }
-    }
-    /* A deadline must lie within the forecast: no route is planned past it. */
-    if (eta > 0 && zm_forecast_time_range(fc, &ts, &te) == ZM_OK && eta > te) {
-        char a[40], cover[200];
-        iso_time_format(eta, a, sizeof a);
-        forecast_cover(fc, 0, cover, sizeof cover);
+    if (s->ev)
+        cli_report_models(cmd, &s->models, given(ro, "stats"));
+    if (!rc)
+        return EXIT_OK;
+    char a[40], cover[200];
+    switch (s->fault) {
+    case ZM_SETUP_NO_WAVE_PERIOD: return cli_need_wave_period(cmd, s->forecast);
+    case ZM_SETUP_POINT_OUTSIDE:
+        zm_forecast_cover(s->forecast, 1, cover, sizeof cover);
+        fprintf(stderr,
+                "zermelo %s: %s %.4f,%.4f lies outside the forecast, which around the route "
+                "covers %s\n",
+                cmd,
+                s->fault_point == 0                ? "departure"
+                : s->fault_point == s->npoints - 1 ? "destination"
+                                                   : "a --via waypoint",
+                s->point[s->fault_point].given_lat_deg, s->point[s->fault_point].given_lon_deg,
+                cover);
+        return EXIT_RANGE;
+    case ZM_SETUP_DEADLINE_AFTER_END:
+        iso_time_format(ro->eta, a, sizeof a);
+        zm_forecast_cover(s->forecast, 0, cover, sizeof cover);
         fprintf(stderr,
                 "zermelo %s: --eta %s lies after the forecast's end (it runs %s); give an "
                 "arrival within it\n",
                 cmd, a, cover);
-        code = EXIT_RANGE;
-        goto done;
+        return EXIT_RANGE;
+    case ZM_SETUP_SNAP_TOO_FAR:
+        fprintf(stderr, "zermelo %s: %s (--snap-limit NM moves it farther)\n", cmd, err->msg);
+        return EXIT_RANGE;
+    default: return cli_fail(cmd, rc, err);
     }
-    if (!cli_get(o, n, "no-land")->count) {
-        zm_landmask_opts lm;
-        memset(&lm, 0, sizeof lm);
-        lm.lat_min_deg = fo.region.lat_min_deg;
-        lm.lat_max_deg = fo.region.lat_max_deg;
-        lm.lon_min_deg = fo.region.lon_min_deg;
-        lm.lon_max_deg = fo.region.lon_max_deg;
-        lm.cell_deg = fmin(0.05, q.resolution_deg / 4);
-        zm_warnings_clear(&warn);
-        rc = zm_landmask_create(&land, &lm, &warn, &err);
-        cli_print_warnings(cmd, &warn);
-        if (rc) {
-            code = cli_fail(cmd, rc, &err);
-            goto done;
-        }
-        cfg.land = land;
-        /* A departure, waypoint or destination on land, in a lake or too
-         * near the coast is moved to the nearest navigable water up to
-         * --snap-limit away; then every one must lie in the departure's sea. */
-        double safety_m = cfg.coast_distance_m, snap_m = snap_nm * NM_M;
-        double plat[ZM_ROUTE_MAX_VIA + 2], plon[ZM_ROUTE_MAX_VIA + 2];
-        char what[ZM_ROUTE_MAX_VIA + 2][32];
-        for (int k = 0; k < nw; k++) {
-            snprintf(what[k], sizeof what[k], k == 0 ? "departure" : k == nw - 1 ? "destination"
-                                                                                : "waypoint %d",
-                     k);
-            zm_geo_status gs = zm_landmask_classify(land, *wlat[k], *wlon[k], safety_m);
-            if (gs != ZM_GEO_WATER) {
-                static const char *const where[] = {"too near the coast", "on land", "in a lake",
-                                                    "on an island in a lake",
-                                                    "in a pond on such an island"};
-                int lv = zm_landmask_level(land, *wlat[k], *wlon[k]);
-                const char *is = gs == ZM_GEO_OUTSIDE ? "outside the land mask"
-                                 : lv >= 1 && lv <= 4 ? where[lv]
-                                 : gs == ZM_GEO_LAND  ? "on a coastline cell"
-                                                      : where[0];
-                double wl, wo, dm, search_m = fmax(snap_m, 200e3);
-                rc = zm_landmask_nearest_water(land, *wlat[k], *wlon[k], safety_m, search_m, &wl,
-                                               &wo, &dm, &err);
-                if (rc == ZM_ERANGE) {
-                    fprintf(stderr,
-                            "zermelo %s: %s %.4f,%.4f is %s, with no navigable water (at least "
-                            "%.1f nm from the coast) within %.0f nm\n",
-                            cmd, what[k], *wlat[k], *wlon[k], is, safety_m / NM_M,
-                            search_m / NM_M);
-                    code = EXIT_RANGE;
-                    goto done;
-                }
-                if (rc) {
-                    code = cli_fail(cmd, rc, &err);
-                    goto done;
-                }
-                if (dm > snap_m) {
-                    fprintf(stderr,
-                            "zermelo %s: %s %.4f,%.4f is %s: the nearest navigable water (at "
-                            "least %.1f nm from the coast) is %.1f nm away at %.4f,%.4f, beyond "
-                            "the snap limit of %.1f nm (--snap-limit NM moves it farther)\n",
-                            cmd, what[k], *wlat[k], *wlon[k], is, safety_m / NM_M, dm / NM_M, wl,
-                            wo, snap_nm);
-                    code = EXIT_RANGE;
-                    goto done;
-                }
-                fprintf(stderr,
-                        "zermelo %s: warning: %s %.4f,%.4f is %s; moved %.1f nm to %.4f,%.4f\n",
-                        cmd, what[k], *wlat[k], *wlon[k], is, dm / NM_M, wl, wo);
-                *wlat[k] = wl;
-                *wlon[k] = wo;
-            }
-            plat[k] = *wlat[k];
-            plon[k] = *wlon[k];
-        }
-        bool joined[ZM_ROUTE_MAX_VIA + 2];
-        if ((rc = zm_landmask_connected(land, safety_m, nw, plat, plon, joined, &err))) {
-            code = cli_fail(cmd, rc, &err);
-            goto done;
-        }
-        for (int k = 1; k < nw; k++)
-            if (!joined[k]) {
-                fprintf(stderr,
-                        "zermelo %s: %s %.4f,%.4f lies in water not connected to the "
-                        "departure's sea: no passage at least %.1f nm from the coast joins them "
-                        "within %.1f..%.1f N, %.1f..%.1f E\n",
-                        cmd, what[k], plat[k], plon[k], safety_m / NM_M, lm.lat_min_deg,
-                        lm.lat_max_deg, lm.lon_min_deg, lm.lon_max_deg);
-                code = EXIT_RANGE;
-                goto done;
-            }
+}
+
+/* The voyage's surroundings (zm_surroundings_open) for the parsed options;
+ * the waypoints as moved to navigable water into ro->q. */
+static int setup_voyage(route_opts *ro, const zm_leg_config *cfg, zm_surroundings *s)
+{
+    const char *cmd = ro->cmd;
+    zm_route_request *q = &ro->q;
+    zm_var_override ov[16];
+    int nov = 0, code;
+    memset(s, 0, sizeof *s);
+    if ((code = cli_var_overrides(cmd, opt(ro, "var"), opt(ro, "vars"), ov, 16, &nov)))
+        return code;
+    /* the waypoints in order: departure, via points, destination */
+    double lat[ZM_SETUP_MAX_POINTS], lon[ZM_SETUP_MAX_POINTS];
+    int nw = 0;
+    lat[nw] = q->lat_from_deg;
+    lon[nw++] = q->lon_from_deg;
+    for (int k = 0; k < q->nvia; k++) {
+        lat[nw] = q->via_lat_deg[k];
+        lon[nw++] = q->via_lon_deg[k];
     }
-    if (cli_get(o, n, "bathymetry")->value) {
-        double ukc = 2;
-        if (cli_get(o, n, "ukc")->value &&
-            (code = cli_number(cmd, "ukc", cli_get(o, n, "ukc")->value, &ukc)))
-            goto done;
-        if (!(ukc >= 0)) {
-            fprintf(stderr, "zermelo %s: --ukc must be >= 0 m, got %g\n", cmd, ukc);
-            code = EXIT_RANGE;
-            goto done;
-        }
-        rc = zm_bathymetry_open(&bathy, cli_get(o, n, "bathymetry")->value, NULL,
-                                fo.region.lat_min_deg, fo.region.lat_max_deg,
-                                fo.region.lon_min_deg, fo.region.lon_max_deg, &err);
-        if (rc) {
-            code = cli_fail(cmd, rc, &err);
-            goto done;
-        }
-        cfg.bathymetry = bathy;
-        cfg.ukc_m = ukc;
-    } else if (cli_get(o, n, "ukc")->value) {
-        fprintf(stderr, "zermelo %s: --ukc needs --bathymetry FILE\n", cmd);
-        code = EXIT_USAGE;
-        goto done;
+    lat[nw] = q->lat_to_deg;
+    lon[nw++] = q->lon_to_deg;
+    zm_surroundings_request rq;
+    memset(&rq, 0, sizeof rq);
+    rq.leg = *cfg;
+    rq.npoints = nw;
+    rq.lat_deg = lat;
+    rq.lon_deg = lon;
+    rq.t_depart_s = q->t_depart_s;
+    rq.t_deadline_s = ro->eta;
+    cli_opt *fco = opt(ro, "forecast");
+    rq.forecast_paths = fco->values;
+    rq.nforecast = fco->count;
+    rq.overrides = ov;
+    rq.noverrides = nov;
+    rq.t1_from_hs = given(ro, "t1-from-hs");
+    rq.land = !given(ro, "no-land");
+    rq.resolution_deg = q->resolution_deg;
+    rq.snap_limit_m = ro->snap_nm * NM_M;
+    rq.bathymetry_path = opt(ro, "bathymetry")->value;
+    char dir[1024];
+    rq.cache_dir = cli_cache_dir(cmd, given(ro, "no-cache"), dir, sizeof dir);
+    rq.evaluator = 1;
+    zm_error err = {0};
+    int rc = zm_surroundings_open(&rq, s, &err);
+    if ((code = report_setup(ro, s, rc, &err)))
+        return code;
+    q->lat_from_deg = s->point[0].lat_deg;
+    q->lon_from_deg = s->point[0].lon_deg;
+    for (int k = 0; k < q->nvia; k++) {
+        q->via_lat_deg[k] = s->point[1 + k].lat_deg;
+        q->via_lon_deg[k] = s->point[1 + k].lon_deg;
     }
-    cfg.forecast = fc;
-    cli_models models;
-    cli_models_init(&models, cmd, cli_get(o, n, "no-cache")->count);
-    cfg.build_models = cli_build_models;
-    cfg.build_models_user = &models;
-    if ((rc = zm_leg_evaluator_create(&cfg, &ev, &err))) {
-        code = cli_fail(cmd, rc, &err);
-        goto done;
-    }
-    cli_report_models(cmd, &models, cli_get(o, n, "stats")->count > 0);
-    q.ev = ev;
-    /* The earliest possible arrival: the shortest way through the waypoints
-     * (geodesics) at the greatest speed over ground the evaluator allows
-     * (zm_leg_evaluator_max_sog: 1.15 x the calm speed plus the strongest
-     * current). If even that ends after the forecast, no route can arrive. */
-    if (zm_forecast_time_range(fc, &ts, &te) == ZM_OK) {
-        double dist_m = 0, vmax = zm_leg_evaluator_max_sog(ev);
-        for (int w = 0; w + 1 < nw; w++) {
-            double s12;
-            if (zm_geo_inverse(*wlat[w], *wlon[w], *wlat[w + 1], *wlon[w + 1], &s12, NULL, NULL,
-                               NULL) == ZM_OK)
-                dist_m += s12;
-        }
-        if (vmax > 0 && q.t_depart_s + dist_m / vmax > te) {
-            char a[40], cover[200];
-            iso_time_format(q.t_depart_s + dist_m / vmax, a, sizeof a);
-            forecast_cover(fc, 0, cover, sizeof cover);
-            fprintf(stderr,
-                    "zermelo %s: no route can arrive within the forecast: the shortest way "
-                    "through the waypoints, %.1f nm, at the greatest possible speed over ground "
-                    "(%.1f kn) arrives at %s, after the forecast's end (it runs %s)\n",
-                    cmd, dist_m / NM_M, vmax * KN_PER_MPS, a, cover);
-            code = EXIT_RANGE;
-            goto done;
-        }
-    }
-    int quiet = cli_get(o, n, "quiet")->count || !isatty(STDERR_FILENO);
-    if (!quiet) {
-        if (isochrone)
-            fprintf(stderr, "zermelo %s: searching by isochrones at %.2f deg...\n", cmd,
-                    q.resolution_deg);
-        q.progress = show_progress;
-        q.progress_user = (void *)(uintptr_t)cmd;
-    }
-    if (compare) {
-        code = compare_routes(cmd, &q, ship, cli_get(o, n, "eta")->value != NULL, eta,
-                              cli_get(o, n, "json")->count > 0);
-        progress_end();
-        goto done;
-    }
-    zm_route_stats st;
-    if (pareto) {
-        code = pareto_front(cmd, &q, (int)npareto, cli_get(o, n, "json")->count > 0,
-                            cli_get(o, n, "stats")->count > 0);
-        progress_end();
-        goto done;
-    }
-    zm_isochrone_opts iso;
-    double setup_s = seconds_since(&t_start); /* forecast, coastline, response models */
-    rc = fuel_objective ? zm_route_min_fuel(&q, eta, &best, &st, &err)
-         : isochrone    ? zm_route_isochrone(&q, NULL, &iso, &best, &st, &err)
-                        : zm_route_min_time(&q, &best, &st, &err);
-    progress_end();
-    if (rc) {
-        code = cli_fail(cmd, rc, &err);
-        goto done;
-    }
-    /* --refine: the grid route improved continuously, never made worse */
+    q->lat_to_deg = s->point[nw - 1].lat_deg;
+    q->lon_to_deg = s->point[nw - 1].lon_deg;
+    q->ev = s->ev;
+    return EXIT_OK;
+}
+
+/* ---- planning ------------------------------------------------------------ */
+
+/* A route and its baselines through the same waypoints. */
+typedef struct route_result {
+    zm_voyage best, gc, rl;
+    int have_gc, have_rl;
+    char gc_why[ZM_ERROR_MSG_LEN], rl_why[ZM_ERROR_MSG_LEN];
+    int refined;
     zm_refine_stats rst;
-    int refined = cli_get(o, n, "refine")->count > 0;
-    if (refined) {
-        zm_refine_opts ro;
-        zm_refine_opts_init(&ro);
-        ro.objective = fuel_objective ? ZM_REFINE_FUEL : ZM_REFINE_TIME;
-        ro.eta_s = eta;
-        if ((rc = zm_route_refine(ev, &ro, &best, &rst, &err))) {
-            code = cli_fail(cmd, rc, &err);
-            goto done;
-        }
-    }
-    if (!quiet || cli_get(o, n, "stats")->count) {
-        struct rusage ru;
-        long peak_kb = getrusage(RUSAGE_SELF, &ru) == 0 ? ru.ru_maxrss : -1;
-        if (isochrone)
-            fprintf(cli_get(o, n, "stats")->count ? stdout : stderr,
-                    "search: isochrones at %.2f deg: %d steps of %.2f h, %d sectors of %.2f deg, "
-                    "headings every %.2f deg over +-%.0f deg, %ld points expanded, %ld legs "
-                    "evaluated (%ld sub-steps by the full solver), %.2f s wall; peak memory "
-                    "%.0f MB\n",
-                    q.resolution_deg, st.nlat, iso.time_step_s / 3600, st.nlon,
-                    iso.sector_rad * DEG_PER_RAD, iso.heading_step_rad * DEG_PER_RAD,
-                    iso.heading_spread_rad * DEG_PER_RAD, st.expansions, st.edges_evaluated,
-                    st.solver_fallbacks, st.wall_s, (double)peak_kb / 1024.0);
-        else
-        fprintf(cli_get(o, n, "stats")->count ? stdout : stderr,
+} route_result;
+
+/* The search's size and time: on stdout with --stats, else on stderr
+ * unless quiet. */
+static void print_search_stats(route_opts *ro, int isochrone, const zm_route_stats *st,
+                               const zm_isochrone_opts *iso, double setup_s)
+{
+    const zm_route_request *q = &ro->q;
+    struct rusage ru;
+    long peak_kb = getrusage(RUSAGE_SELF, &ru) == 0 ? ru.ru_maxrss : -1;
+    FILE *f = given(ro, "stats") ? stdout : stderr;
+    if (isochrone)
+        fprintf(f,
+                "search: isochrones at %.2f deg: %d steps of %.2f h, %d sectors of %.2f deg, "
+                "headings every %.2f deg over +-%.0f deg, %ld points expanded, %ld legs "
+                "evaluated (%ld sub-steps by the full solver), %.2f s wall; peak memory "
+                "%.0f MB\n",
+                q->resolution_deg, st->nlat, iso->time_step_s / 3600, st->nlon,
+                iso->sector_rad * DEG_PER_RAD, iso->heading_step_rad * DEG_PER_RAD,
+                iso->heading_spread_rad * DEG_PER_RAD, st->expansions, st->edges_evaluated,
+                st->solver_fallbacks, st->wall_s, (double)peak_kb / 1024.0);
+    else
+        fprintf(f,
                 "search: %.2f deg grid %d x %d%s, %d searches, %ld nodes expanded, %ld edges "
                 "evaluated (%ld sub-steps by the full solver; %ld more pruned by their bound, "
                 "%ld given up part-way), %.2f s wall after %.2f s of set-up; peak memory "
                 "%.0f MB\n",
-                q.resolution_deg, st.nlat, st.nlon,
-                st.corridor_nodes ? " (coarse pass, then a corridor)" : "", st.searches,
-                st.expansions, st.edges_evaluated, st.solver_fallbacks, st.edges_pruned,
-                st.edges_given_up, st.wall_s, setup_s, (double)peak_kb / 1024.0);
+                q->resolution_deg, st->nlat, st->nlon,
+                st->corridor_nodes ? " (coarse pass, then a corridor)" : "", st->searches,
+                st->expansions, st->edges_evaluated, st->solver_fallbacks, st->edges_pruned,
+                st->edges_given_up, st->wall_s, setup_s, (double)peak_kb / 1024.0);
+}
+
+/* The route of the objective (refined with --refine) and its baselines:
+ * for minimum time at the same setting; for minimum fuel at the constant
+ * setting that arrives by the deadline (baseline_for). */
+static int plan_route(route_opts *ro, const zm_ship *ship, const zm_forecast *fc, int quiet,
+                      const struct timespec *t_start, route_result *r)
+{
+    const char *cmd = ro->cmd;
+    const zm_route_request *q = &ro->q;
+    int fuel = ro->fuel_objective;
+    zm_route_stats st;
+    zm_isochrone_opts iso;
+    zm_error err = {0};
+    double setup_s = seconds_since(t_start); /* forecast, coastline, response models */
+    int rc = fuel            ? zm_route_min_fuel(q, ro->eta, &r->best, &st, &err)
+             : ro->isochrone ? zm_route_isochrone(q, NULL, &iso, &r->best, &st, &err)
+                             : zm_route_min_time(q, &r->best, &st, &err);
+    progress_end();
+    if (rc)
+        return cli_fail(cmd, rc, &err);
+    /* --refine: the grid route improved continuously, never made worse */
+    r->refined = given(ro, "refine");
+    if (r->refined) {
+        zm_refine_opts ro_;
+        zm_refine_opts_init(&ro_);
+        ro_.objective = fuel ? ZM_REFINE_FUEL : ZM_REFINE_TIME;
+        ro_.eta_s = ro->eta;
+        if ((rc = zm_route_refine(q->ev, &ro_, &r->best, &r->rst, &err)))
+            return cli_fail(cmd, rc, &err);
     }
-    /* Baselines through the same waypoints: for minimum time at the same
-     * setting; for minimum fuel at the constant setting that arrives by the
-     * deadline (baseline_for). */
-    char gc_why[ZM_ERROR_MSG_LEN], rl_why[ZM_ERROR_MSG_LEN];
-    int have_gc = baseline_for(&q, ship, ZM_BASELINE_GREAT_CIRCLE,
-                               fuel_objective ? eta : 0, &gc, gc_why, sizeof gc_why);
-    int have_rl = baseline_for(&q, ship, ZM_BASELINE_RHUMB, fuel_objective ? eta : 0, &rl,
-                               rl_why, sizeof rl_why);
-    snprintf(best.ship, sizeof best.ship, "%s", ship->name);
-    cli_warn_t1_from_hs(fc, &best.warnings);
-    if (have_gc)
-        cli_warn_t1_from_hs(fc, &gc.warnings);
-    if (have_rl)
-        cli_warn_t1_from_hs(fc, &rl.warnings);
-    /* all the route files or none */
-    if (out->count &&
-        (rc = zm_write_routes(&best, (const char *const *)out->values, out->count, &err))) {
-        code = cli_fail(cmd, rc, &err);
-        goto done;
-    }
-    if (cli_get(o, n, "json")->count) {
-        json_w j;
-        json_begin(&j, stdout);
-        json_obj(&j, NULL);
-        json_voyage(&j, "route", &best, 1);
-        if (refined) {
-            json_obj(&j, "refinement");
-            json_str(&j, "objective", fuel_objective ? "fuel_t" : "duration_h");
-            json_num(&j, "before", fuel_objective ? rst.before / 1000 : rst.before / 3600, 4);
-            json_num(&j, "after", fuel_objective ? rst.after / 1000 : rst.after / 3600, 4);
-            json_bool(&j, "improved", rst.improved);
-            json_int(&j, "turning_points", rst.turning_points);
-            json_int(&j, "evaluations", rst.evaluations);
-            json_num(&j, "wall_s", rst.wall_s, 3);
-            json_obj_end(&j);
-        }
-        if (have_gc)
-            json_voyage(&j, "great_circle", &gc, 0);
-        else
-            json_str(&j, "great_circle_blocked", gc_why);
-        if (have_rl)
-            json_voyage(&j, "rhumb_line", &rl, 0);
-        else
-            json_str(&j, "rhumb_line_blocked", rl_why);
+    if (!quiet || given(ro, "stats"))
+        print_search_stats(ro, ro->isochrone, &st, &iso, setup_s);
+    r->have_gc = baseline_for(q, ship, ZM_BASELINE_GREAT_CIRCLE, fuel ? ro->eta : 0, &r->gc,
+                              r->gc_why, sizeof r->gc_why);
+    r->have_rl = baseline_for(q, ship, ZM_BASELINE_RHUMB, fuel ? ro->eta : 0, &r->rl, r->rl_why,
+                              sizeof r->rl_why);
+    snprintf(r->best.ship, sizeof r->best.ship, "%s", ship->name);
+    cli_warn_t1_from_hs(fc, &r->best.warnings);
+    if (r->have_gc)
+        cli_warn_t1_from_hs(fc, &r->gc.warnings);
+    if (r->have_rl)
+        cli_warn_t1_from_hs(fc, &r->rl.warnings);
+    return EXIT_OK;
+}
+
+/* ---- output -------------------------------------------------------------- */
+
+static void json_route(route_opts *ro, const route_result *r)
+{
+    int fuel = ro->fuel_objective;
+    const zm_refine_stats *rst = &r->rst;
+    json_w j;
+    json_begin(&j, stdout);
+    json_obj(&j, NULL);
+    json_voyage(&j, "route", &r->best, 1);
+    if (r->refined) {
+        json_obj(&j, "refinement");
+        json_str(&j, "objective", fuel ? "fuel_t" : "duration_h");
+        json_num(&j, "before", fuel ? rst->before / 1000 : rst->before / 3600, 4);
+        json_num(&j, "after", fuel ? rst->after / 1000 : rst->after / 3600, 4);
+        json_bool(&j, "improved", rst->improved);
+        json_int(&j, "turning_points", rst->turning_points);
+        json_int(&j, "evaluations", rst->evaluations);
+        json_num(&j, "wall_s", rst->wall_s, 3);
         json_obj_end(&j);
-        json_end(&j);
-    } else {
-        print_voyage(&best);
-        for (int i = 0; i < best.warnings.count; i++)
-            printf("  note: %s\n", best.warnings.text[i]);
-        if (refined)
-            printf("refinement: %s %.4f -> %.4f %s, %d evaluations, %.2f s\n",
-                   fuel_objective ? "fuel" : "duration",
-                   fuel_objective ? rst.before / 1000 : rst.before / 3600,
-                   fuel_objective ? rst.after / 1000 : rst.after / 3600,
-                   fuel_objective ? "t" : "h", rst.evaluations, rst.wall_s);
-        const zm_voyage *bl[2] = {&gc, &rl};
-        const int have_bl[2] = {have_gc, have_rl};
-        const char *bl_why[2] = {gc_why, rl_why}, *bl_name[2] = {"great circle", "rhumb line"};
-        for (int b = 0; b < 2; b++) {
-            if (!have_bl[b]) {
-                printf("%s: %s\n", bl_name[b], bl_why[b]);
-                continue;
-            }
-            print_voyage(bl[b]);
-            for (int i = 0; i < bl[b]->warnings.count; i++)
-                printf("  note: %s\n", bl[b]->warnings.text[i]);
-            if (fuel_objective)
-                printf("fuel saved against the %s: %.2f t (%.1f %%)\n", bl_name[b],
-                       cli_nz((bl[b]->fuel_kg - best.fuel_kg) / 1000, 2),
-                       cli_nz(100 * (bl[b]->fuel_kg - best.fuel_kg) / bl[b]->fuel_kg, 1));
-            else
-                printf("time saved against the %s: %.2f h\n", bl_name[b],
-                       cli_nz((bl[b]->t_arrive_s - best.t_arrive_s) / 3600, 2));
-        }
     }
-done:
-    zm_voyage_free(&best);
-    zm_voyage_free(&gc);
-    zm_voyage_free(&rl);
-    zm_leg_evaluator_destroy(ev);
-    zm_landmask_destroy(land);
-    zm_bathymetry_destroy(bathy);
-    zm_forecast_destroy(fc);
+    if (r->have_gc)
+        json_voyage(&j, "great_circle", &r->gc, 0);
+    else
+        json_str(&j, "great_circle_blocked", r->gc_why);
+    if (r->have_rl)
+        json_voyage(&j, "rhumb_line", &r->rl, 0);
+    else
+        json_str(&j, "rhumb_line_blocked", r->rl_why);
+    json_obj_end(&j);
+    json_end(&j);
+}
+
+static void print_route(route_opts *ro, const route_result *r)
+{
+    int fuel = ro->fuel_objective;
+    const zm_voyage *best = &r->best;
+    print_voyage(best);
+    for (int i = 0; i < best->warnings.count; i++)
+        printf("  note: %s\n", best->warnings.text[i]);
+    if (r->refined)
+        printf("refinement: %s %.4f -> %.4f %s, %d evaluations, %.2f s\n",
+               fuel ? "fuel" : "duration", fuel ? r->rst.before / 1000 : r->rst.before / 3600,
+               fuel ? r->rst.after / 1000 : r->rst.after / 3600, fuel ? "t" : "h",
+               r->rst.evaluations, r->rst.wall_s);
+    const zm_voyage *bl[2] = {&r->gc, &r->rl};
+    const int have_bl[2] = {r->have_gc, r->have_rl};
+    const char *bl_why[2] = {r->gc_why, r->rl_why}, *bl_name[2] = {"great circle", "rhumb line"};
+    for (int b = 0; b < 2; b++) {
+        if (!have_bl[b]) {
+            printf("%s: %s\n", bl_name[b], bl_why[b]);
+            continue;
+        }
+        print_voyage(bl[b]);
+        for (int i = 0; i < bl[b]->warnings.count; i++)
+            printf("  note: %s\n", bl[b]->warnings.text[i]);
+        if (fuel)
+            printf("fuel saved against the %s: %.2f t (%.1f %%)\n", bl_name[b],
+                   cli_nz((bl[b]->fuel_kg - best->fuel_kg) / 1000, 2),
+                   cli_nz(100 * (bl[b]->fuel_kg - best->fuel_kg) / bl[b]->fuel_kg, 1));
+        else
+            printf("time saved against the %s: %.2f h\n", bl_name[b],
+                   cli_nz((bl[b]->t_arrive_s - best->t_arrive_s) / 3600, 2));
+    }
+}
+
+/* The route files (all or none), then the route on stdout. */
+static int write_route(route_opts *ro, const route_result *r)
+{
+    zm_error err = {0};
+    int rc;
+    if (ro->out->count && (rc = zm_write_routes(&r->best, (const char *const *)ro->out->values,
+                                                ro->out->count, &err)))
+        return cli_fail(ro->cmd, rc, &err);
+    if (given(ro, "json"))
+        json_route(ro, r);
+    else
+        print_route(ro, r);
+    return EXIT_OK;
+}
+
+/* After the set-up: compare, the Pareto front, or a route with its
+ * baselines. */
+static int plan_and_print(route_opts *ro, const zm_ship *ship, const zm_forecast *fc,
+                          const struct timespec *t_start)
+{
+    const char *cmd = ro->cmd;
+    int quiet = given(ro, "quiet") || !isatty(STDERR_FILENO), code;
+    if (!quiet) {
+        if (ro->isochrone)
+            fprintf(stderr, "zermelo %s: searching by isochrones at %.2f deg...\n", cmd,
+                    ro->q.resolution_deg);
+        ro->q.progress = show_progress;
+        ro->q.progress_user = (void *)(uintptr_t)cmd;
+    }
+    if (ro->compare || ro->pareto) {
+        code = ro->compare ? compare_routes(cmd, &ro->q, ship, opt(ro, "eta")->value != NULL,
+                                            ro->eta, given(ro, "json"))
+                           : pareto_front(cmd, &ro->q, (int)ro->npareto, given(ro, "json"),
+                                          given(ro, "stats"));
+        progress_end();
+        return code;
+    }
+    route_result r;
+    memset(&r, 0, sizeof r);
+    code = plan_route(ro, ship, fc, quiet, t_start, &r);
+    if (!code)
+        code = write_route(ro, &r);
+    zm_voyage_free(&r.best);
+    zm_voyage_free(&r.gc);
+    zm_voyage_free(&r.rl);
+    return code;
+}
+
+static int route_main(int argc, char **argv, int compare)
+{
+    struct timespec t_start;
+    clock_gettime(CLOCK_MONOTONIC, &t_start);
+    route_opts ro;
+    int help;
+    int code = parse_route_opts(argc, argv, compare, &ro, &help);
+    if (code || help)
+        return code;
+    zm_ship *ship = NULL;
+    zm_leg_config cfg;
+    if ((code = leg_setup(&ro, &ship, &cfg)))
+        return code;
+    zm_surroundings s;
+    code = setup_voyage(&ro, &cfg, &s);
+    if (!code)
+        code = plan_and_print(&ro, ship, s.forecast, &t_start);
+    zm_surroundings_close(&s);
     zm_ship_destroy(ship);
     return code;
 }
 
-int cmd_route(int argc, char **argv) { return route_main(argc, argv, 0); }
+int cmd_route(int argc, char **argv)
+{
+    return route_main(argc, argv, 0);
+}
 
-int cmd_compare(int argc, char **argv) { return route_main(argc, argv, 1); }
+int cmd_compare(int argc, char **argv)
+{
+    return route_main(argc, argv, 1);
+}

@@ -441,27 +441,14 @@ const char *cli_cache_dir(const char *cmd, int off, char *buf, size_t cap)
     return buf;
 }
 
-void cli_models_init(cli_models *m, const char *cmd, int off)
+void cli_models_init(zm_model_cache *m, const char *cmd, int off)
 {
-    memset(m, 0, sizeof *m);
-    m->dir = cli_cache_dir(cmd, off, m->dir_buf, sizeof m->dir_buf);
+    char dir[1024];
+    /* cli_cache_dir's names fit: both hold 1024 bytes */
+    (void)zm_model_cache_init(m, cli_cache_dir(cmd, off, dir, sizeof dir), NULL);
 }
 
-int cli_build_models(void *user, const zm_ship *ship, int condition,
-                     const zm_engine_setting *settings, int n, zm_response **out, zm_error *err)
-{
-    cli_models *m = user;
-    int rc = zm_response_build_set_cached(ship, condition, settings, n, m->dir, out, &m->last, err);
-    m->sets++;
-    m->from_cache += m->last.from_cache;
-    if (m->last.note[0]) {
-        size_t k = strlen(m->notes);
-        snprintf(m->notes + k, sizeof m->notes - k, "%s%.400s", k ? "; " : "", m->last.note);
-    }
-    return rc;
-}
-
-void cli_report_models(const char *cmd, const cli_models *m, int stats)
+void cli_report_models(const char *cmd, const zm_model_cache *m, int stats)
 {
     const zm_response_cache_info *c = &m->last;
     if (m->notes[0])

@@ -1,15 +1,15 @@
-/* The response models' file cache: the images of src/physics/response_io.c
- * kept in a directory, one file per set, written atomically, read back
- * whole, pruned to a size (least recently used first); and the models of a
- * set read from there or built and saved. Format and key are documented in
- * include/zermelo/response.h, the cache in include/zermelo/response_cache.h.
+/* The response models' file store: images of a set of models (bytes,
+ * made and checked by src/physics/response_io.c) kept in a directory, one
+ * file per set named by its key, written atomically, read back whole,
+ * pruned to a size (least recently used first). The contract is
+ * include/zermelo/response_cache.h; building or reading models through it
+ * is src/routing/model_cache.c's.
  * SPDX-License-Identifier: MIT */
 #include "zermelo/response_cache.h"
 
 #include <dirent.h>
 #include <errno.h>
 #include <fcntl.h>
-#include <inttypes.h>
 #include <stdint.h>
 #include <stdio.h>
 #include <stdlib.h>
@@ -19,14 +19,8 @@
 
 #include "atomic_file.h"
 
-int zm_response_cache_path(const char *dir, const zm_ship *ship, int condition,
-                           const zm_engine_setting *settings, int n, char *path, size_t cap,
-                           zm_error *err)
+int zm_response_file_path(const char *dir, const char *key, char *path, size_t cap, zm_error *err)
 {
-    char key[ZM_RESPONSE_CACHE_KEY_LEN];
-    int rc = zm_response_cache_key(ship, condition, settings, n, key, err);
-    if (rc)
-        return rc;
     size_t dl = strlen(dir);
     int w =
         snprintf(path, cap, "%s%sresponse-%s.zmr", dir, dl && dir[dl - 1] == '/' ? "" : "/", key);
@@ -36,34 +30,23 @@ int zm_response_cache_path(const char *dir, const zm_ship *ship, int condition,
     return ZM_OK;
 }
 
-int zm_response_cache_save(const char *path, const zm_ship *ship, int condition,
-                           const zm_engine_setting *settings, int n, zm_response *const *models,
-                           zm_error *err)
+int zm_response_file_write(const char *path, const unsigned char *bytes, size_t len, zm_error *err)
 {
-    unsigned char *image;
-    size_t len;
-    int rc = zm_response_encode(ship, condition, settings, n, models, path, &image, &len, err);
+    zm_atomic_file af;
+    int rc = zm_atomic_open(&af, path, err);
     if (rc)
         return rc;
-    zm_atomic_file af;
-    if ((rc = zm_atomic_open(&af, path, err))) {
-        free(image);
-        return rc;
-    }
-    fwrite(image, 1, len, af.f); /* errors: zm_atomic_commit checks the stream */
-    free(image);
+    fwrite(bytes, 1, len, af.f); /* errors: zm_atomic_commit checks the stream */
     return zm_atomic_commit(&af, err);
 }
 
 /* Files larger than this are not images of ours (64 models of 3 MB). */
 #define MAX_FILE_BYTES ((uint64_t)1 << 30)
 
-int zm_response_cache_load(const char *path, const zm_ship *ship, int condition,
-                           const zm_engine_setting *settings, int n, zm_response **out,
-                           zm_error *err)
+int zm_response_file_read(const char *path, unsigned char **bytes, size_t *len, zm_error *err)
 {
-    for (int k = 0; settings && k < n && k < 64; k++)
-        out[k] = NULL;
+    *bytes = NULL;
+    *len = 0;
     FILE *f = fopen(path, "rb");
     if (!f) {
         if (errno == ENOENT)
@@ -77,31 +60,33 @@ int zm_response_cache_load(const char *path, const zm_ship *ship, int condition,
         return zm_error_set(err, ZM_EPARSE, "%s: not a response-model cache file (%s)", path,
                             S_ISREG(st.st_mode) ? "too large" : "not a regular file");
     }
-    size_t len = (size_t)st.st_size;
-    unsigned char *image = malloc(len ? len : 1);
+    size_t n = (size_t)st.st_size;
+    unsigned char *image = malloc(n ? n : 1);
     if (!image) {
         fclose(f);
-        return zm_error_set(err, ZM_ENOMEM, "%s: out of memory (%zu bytes)", path, len);
+        return zm_error_set(err, ZM_ENOMEM, "%s: out of memory (%zu bytes)", path, n);
     }
-    size_t got = fread(image, 1, len, f);
+    size_t got = fread(image, 1, n, f);
     int bad = ferror(f);
     fclose(f);
     if (bad) {
         free(image);
         return zm_error_set(err, ZM_EIO, "%s: cannot read: %s", path, strerror(errno));
     }
-    int rc = zm_response_decode(image, got, path, ship, condition, settings, n, out, err);
-    free(image);
-    return rc;
+    *bytes = image;
+    *len = got;
+    return ZM_OK;
+}
+
+void zm_response_file_touch(const char *path)
+{
+    (void)utimensat(AT_FDCWD, path, NULL, 0);
 }
 
 /* ---- pruning ------------------------------------------------------------ */
 
-/* Removes the least recently used cache files (response-*.zmr, by
- * modification time: a file read back is touched) of dir until they take at
- * most max_bytes, never keep (the file just written). Returns how many were
- * removed; files it cannot stat or remove are left. */
-static int prune(const char *dir, const char *keep, uint64_t max_bytes)
+/* Least recently used by modification time: a file read back is touched. */
+int zm_response_file_prune(const char *dir, const char *keep, uint64_t max_bytes)
 {
     DIR *d = opendir(dir);
     if (!d)
@@ -157,58 +142,4 @@ static int prune(const char *dir, const char *keep, uint64_t max_bytes)
     }
     free(e);
     return removed;
-}
-
-/* ---- load or build ------------------------------------------------------ */
-
-static double now_s(void)
-{
-    struct timespec t;
-    clock_gettime(CLOCK_MONOTONIC, &t);
-    return (double)t.tv_sec + 1e-9 * (double)t.tv_nsec;
-}
-
-int zm_response_build_set_cached(const zm_ship *ship, int condition,
-                                 const zm_engine_setting *settings, int n, const char *dir,
-                                 zm_response **out, zm_response_cache_info *info, zm_error *err)
-{
-    zm_response_cache_info dummy;
-    if (!info)
-        info = &dummy;
-    memset(info, 0, sizeof *info);
-    info->nmodels = n;
-    double t0 = now_s();
-    zm_error why_load = {0}, why_save = {0};
-    int rc;
-    if (dir && dir[0]) {
-        rc = zm_response_cache_path(dir, ship, condition, settings, n, info->path,
-                                    sizeof info->path, &why_load);
-        if (rc == ZM_OK)
-            rc = zm_response_cache_load(info->path, ship, condition, settings, n, out, &why_load);
-        if (rc == ZM_OK) {
-            info->from_cache = 1;
-            /* used now: the last to be pruned (a failure only ages it) */
-            (void)utimensat(AT_FDCWD, info->path, NULL, 0);
-            info->wall_s = now_s() - t0;
-            zm_error_clear(err);
-            return ZM_OK;
-        }
-        if (rc > 0) /* absent: the usual first run */
-            why_load.msg[0] = '\0';
-    }
-    rc = zm_response_build_set(ship, condition, settings, n, out, err);
-    if (rc)
-        return rc;
-    if (info->path[0] &&
-        zm_response_cache_save(info->path, ship, condition, settings, n, out, &why_save) == ZM_OK) {
-        info->saved = 1;
-        info->pruned = prune(dir, info->path, ZM_RESPONSE_CACHE_MAX_BYTES);
-    }
-    if (why_load.msg[0] || why_save.msg[0])
-        snprintf(info->note, sizeof info->note, "%.480s%s%s%.480s", why_load.msg,
-                 why_load.msg[0] ? "; not used, rebuilt" : "",
-                 why_save.msg[0] ? (why_load.msg[0] ? "; not saved: " : "not saved: ") : "",
-                 why_save.msg);
-    info->wall_s = now_s() - t0;
-    return ZM_OK;
 }

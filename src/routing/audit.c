@@ -12,6 +12,7 @@
 
 #include "zermelo/route.h"
 #include "zermelo/speed.h"
+#include "zermelo/surroundings.h"
 
 #define NM_M 1852.0
 
@@ -321,8 +322,7 @@ static int hindsight(const zm_audit_config *cfg, const zm_track *t, zm_audit_rep
     lc.coast_distance_m = cfg->coast_distance_m;
     lc.substep_m = cfg->substep_m > 0 ? cfg->substep_m : 10 * NM_M;
     lc.seakeeping = cfg->seakeeping;
-    lc.build_models = cfg->build_models;
-    lc.build_models_user = cfg->build_models_user;
+    lc.models = cfg->models;
     /* as zermelo route: voluntary speed reduction and the minimum-fuel
      * choice */
     lc.nsettings = zm_leg_reduced_settings(&h->setting, lc.settings);
@@ -501,8 +501,7 @@ int zm_audit_run(const zm_audit_config *cfg, zm_track *t, zm_audit_report *out,
     lc.condition = cfg->condition;
     lc.forecast = cfg->forecast;
     lc.substep_m = cfg->substep_m > 0 ? cfg->substep_m : 10 * NM_M;
-    lc.build_models = cfg->build_models;
-    lc.build_models_user = cfg->build_models_user;
+    lc.models = cfg->models;
     for (int e = 0; e * 8 < sp.n; e++) {
         lc.nsettings = sp.n - 8 * e < 8 ? sp.n - 8 * e : 8;
         for (int k = 0; k < lc.nsettings; k++)
@@ -516,10 +515,9 @@ int zm_audit_run(const zm_audit_config *cfg, zm_track *t, zm_audit_report *out,
     zm_criteria crit;
     if (cfg->seakeeping) {
         zm_seakeeping_config skc;
-        /* the leg evaluator's table (src/routing/leg.c): T1 1-25 s every
-         * 0.25 s, speeds up to 1.2 x the fastest calm-water speed of the
-         * settings every 0.5 m/s, so that a replayed route meets the same
-         * interpolation */
+        /* the leg evaluator's tables (zm_seakeeping_tables_build) up to
+         * the fastest calm-water speed of the settings, so that a replayed
+         * route meets the same interpolation */
         double vcalm = vspeed;
         for (int k = 0; k < sp.n && !rc; k++) {
             zm_speed_request q;
@@ -536,13 +534,11 @@ int zm_audit_run(const zm_audit_config *cfg, zm_track *t, zm_audit_report *out,
             goto fail_ev;
         if (!(vcalm > 0))
             vcalm = 8;
-        double vtop = 1.2 * vcalm;
         rc = zm_seakeeping_config_default(cfg->ship, cfg->condition, &skc, err);
         if (!rc)
             rc = zm_criteria_for_ship(cfg->ship, cfg->condition, -1, &crit, err);
         if (!rc)
-            rc = zm_sk_table_build(&skc, 1.0, 25.0, 97, vtop, (int)ceil(vtop / 0.5) + 1, &sk,
-                                   err);
+            rc = zm_seakeeping_tables_build(&skc, vcalm, &sk, err);
         if (rc)
             goto fail_ev;
     }

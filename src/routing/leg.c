@@ -9,7 +9,9 @@
 #include <stdlib.h>
 #include <string.h>
 
+#include "zermelo/model_cache.h"
 #include "zermelo/speed.h"
+#include "zermelo/surroundings.h"
 
 struct zm_leg_evaluator {
     zm_leg_config cfg;
@@ -80,9 +82,9 @@ int zm_leg_evaluator_create(const zm_leg_config *cfg, zm_leg_evaluator **out, zm
     ev->max_current_mps = zm_forecast_max_current(cfg->forecast);
     /* One response model per setting, sharing their wave table, built in
      * parallel (zm_response_build_set), or as the caller's builder does. */
-    int rc = cfg->build_models
-                 ? cfg->build_models(cfg->build_models_user, cfg->ship, cfg->condition,
-                                     cfg->settings, cfg->nsettings, ev->model, err)
+    int rc = cfg->models
+                 ? zm_model_cache_build_set(cfg->models, cfg->ship, cfg->condition, cfg->settings,
+                                            cfg->nsettings, ev->model, err)
                  : zm_response_build_set(cfg->ship, cfg->condition, cfg->settings, cfg->nsettings,
                                          ev->model, err);
     if (rc) {
@@ -103,16 +105,15 @@ int zm_leg_evaluator_create(const zm_leg_config *cfg, zm_leg_evaluator **out, zm
     if (!isfinite(ev->idle_fuel_kg_s))
         ev->idle_fuel_kg_s = 0;
     if (cfg->seakeeping) {
-        /* T1 1-25 s every 0.25 s, speeds up to 1.2 x the fastest calm speed
-         * every 0.5 m/s: the fast tables of seakeeping_response.c */
+        /* the fast tables of seakeeping_response.c on the grid of
+         * zm_seakeeping_tables_build, up to the fastest calm speed */
         rc = zm_seakeeping_config_default(cfg->ship, cfg->condition, &ev->sk_cfg, err);
         if (!rc)
             rc = zm_criteria_for_ship(cfg->ship, cfg->condition,
                                       cfg->criteria_set > 0 ? cfg->criteria_set - 1 : -1,
                                       &ev->criteria, err);
         if (!rc)
-            rc = zm_sk_table_build(&ev->sk_cfg, 1.0, 25.0, 97, 1.2 * vmax,
-                                   (int)ceil(1.2 * vmax / 0.5) + 1, &ev->sk, err);
+            rc = zm_seakeeping_tables_build(&ev->sk_cfg, vmax, &ev->sk, err);
         if (rc) {
             zm_leg_evaluator_destroy(ev);
             return rc;

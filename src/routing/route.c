@@ -11,6 +11,7 @@
 
 #include "zermelo/route_search.h"
 #include "zermelo/seapath.h"
+#include "zermelo/surroundings.h"
 #include "blocks.h"
 #include "segments.h"
 
@@ -379,7 +380,7 @@ static int grid_segment(const zm_route_request *q, double lambda, const zm_voyag
         lo1 = fmax(lo1, lo[k]);
     }
     double span = fmax(la1 - la0, lo1 - lo0);
-    double margin = q->margin_deg > 0 ? q->margin_deg : fmax(2.0, 0.15 * span);
+    double margin = q->margin_deg > 0 ? q->margin_deg : zm_route_margin_deg(span);
     double res = q->resolution_deg;
     /* Both the departure and the destination are nodes: the spacing is the
      * requested resolution adjusted (by less than half a cell over the
@@ -1285,7 +1286,7 @@ static void fit_setting(const zm_route_request *q, const zm_leg_config *cfg,
         c1.nsettings = 1;
         c1.settings[0] = hi;
         c1.settings[0].value = x;
-        c1.build_models = NULL; /* not cached: the values are the deadline's own */
+        c1.models = NULL; /* not cached: the values are the deadline's own */
         zm_leg_evaluator *ev = NULL;
         zm_error e = {0};
         if (zm_leg_evaluator_create(&c1, &ev, &e) != ZM_OK)

@@ -1,0 +1,405 @@
+/* A voyage's surroundings in one call (include/zermelo/surroundings.h):
+ * the region with the router's margin, the forecast, the land mask with
+ * the waypoints moved to navigable water, the bathymetry, the response
+ * models through the cache and the leg evaluator; and the one definition
+ * of the seakeeping tables' grid.
+ * SPDX-License-Identifier: MIT */
+#include "zermelo/surroundings.h"
+
+#include <math.h>
+#include <stdbool.h>
+#include <stdint.h>
+#include <stdio.h>
+#include <string.h>
+
+#define NM_M 1852.0
+#define KN_PER_MPS (1.0 / 0.514444444444444)
+
+double zm_route_margin_deg(double span_deg)
+{
+    return fmax(2.0, 0.15 * span_deg);
+}
+
+int zm_geodesic_box(int n, const double *lat_deg, const double *lon_deg, double box_deg[4],
+                    zm_error *err)
+{
+    enum { NP = 65 };
+    double la[NP], lo[NP];
+    double box[4] = {INFINITY, -INFINITY, INFINITY, -INFINITY};
+    for (int w = 0; w + 1 < n; w++) {
+        int rc =
+            zm_geo_points(lat_deg[w], lon_deg[w], lat_deg[w + 1], lon_deg[w + 1], NP, la, lo, err);
+        if (rc)
+            return rc;
+        /* longitudes unrolled from the departure */
+        double shift = w ? lo[0] - remainder(lo[0] - lon_deg[0], 360.0) - lon_deg[0] : 0;
+        for (int k = 0; k < NP; k++) {
+            box[0] = fmin(box[0], la[k]);
+            box[1] = fmax(box[1], la[k]);
+            box[2] = fmin(box[2], lo[k] - shift);
+            box[3] = fmax(box[3], lo[k] - shift);
+        }
+    }
+    memcpy(box_deg, box, sizeof box);
+    return ZM_OK;
+}
+
+void zm_voyage_region(const double box_deg[4], zm_region *out)
+{
+    double a = box_deg[0], b = box_deg[1], c = box_deg[2], d = box_deg[3];
+    double m = zm_route_margin_deg(fmax(b - a, d - c)) + 1;
+    memset(out, 0, sizeof *out);
+    out->lat_min_deg = fmax(a - m, -89);
+    out->lat_max_deg = fmin(b + m, 89);
+    out->lon_min_deg = c - m;
+    out->lon_max_deg = d + m;
+}
+
+int zm_seakeeping_tables_build(const zm_seakeeping_config *cfg, double vmax_mps, zm_sk_table **out,
+                               zm_error *err)
+{
+    double vtop = 1.2 * vmax_mps;
+    return zm_sk_table_build(cfg, 1.0, 25.0, 97, vtop, (int)ceil(vtop / 0.5) + 1, out, err);
+}
+
+/* ---- messages ------------------------------------------------------------ */
+
+/* Civil date from days since 1970-01-01: the inverse of "days_from_civil"
+ * (H. Hinnant, "chrono-Compatible Low-Level Date Algorithms"). */
+static void civil_from_days(int64_t z, int64_t *y, int *m, int *d)
+{
+    z += 719468;
+    int64_t era = (z >= 0 ? z : z - 146096) / 146097;
+    int64_t doe = z - era * 146097;
+    int64_t yoe = (doe - doe / 1460 + doe / 36524 - doe / 146096) / 365;
+    int64_t doy = doe - (365 * yoe + yoe / 4 - yoe / 100);
+    int64_t mp = (5 * doy + 2) / 153;
+    *d = (int)(doy - (153 * mp + 2) / 5 + 1);
+    *m = (int)(mp < 10 ? mp + 3 : mp - 9);
+    *y = yoe + era * 400 + (*m <= 2);
+}
+
+/* t_s rounded to the second as "2023-07-20T10:00:00Z" ("invalid" outside
+ * the years 0000-9999). */
+static void time_text(double t_s, char *buf, size_t len)
+{
+    if (!isfinite(t_s) || t_s < -62167219200.0 || t_s >= 253402300799.5) {
+        snprintf(buf, len, "invalid");
+        return;
+    }
+    int64_t t = (int64_t)floor(t_s + 0.5);
+    int64_t days = t >= 0 ? t / 86400 : -((-t + 86399) / 86400);
+    int64_t sod = t - days * 86400;
+    int64_t y;
+    int m, d;
+    civil_from_days(days, &y, &m, &d);
+    snprintf(buf, len, "%04d-%02d-%02dT%02d:%02d:%02dZ", (int)y, m, d, (int)(sod / 3600),
+             (int)(sod / 60 % 60), (int)(sod % 60));
+}
+
+void zm_forecast_cover(const zm_forecast *fc, int with_box, char *buf, size_t len)
+{
+    static const zm_field_role roles[] = {ZM_ROLE_HS,       ZM_ROLE_T1,     ZM_ROLE_WAVE_FROM,
+                                          ZM_ROLE_WIND_U,   ZM_ROLE_WIND_V, ZM_ROLE_CURRENT_U,
+                                          ZM_ROLE_CURRENT_V};
+    double la = -90, lb = 90, oa = -INFINITY, ob = INFINITY;
+    int all_lon = 1;
+    for (size_t k = 0; k < sizeof roles / sizeof roles[0]; k++) {
+        const zm_field *f = zm_forecast_field(fc, roles[k]);
+        if (!f)
+            continue;
+        la = fmax(la, f->lat0_deg);
+        lb = fmin(lb, f->lat0_deg + (f->nlat - 1) * f->dlat_deg);
+        if (!f->periodic) {
+            all_lon = 0;
+            oa = fmax(oa, f->lon0_deg);
+            ob = fmin(ob, f->lon0_deg + (f->nlon - 1) * f->dlon_deg);
+        }
+    }
+    char lon[64];
+    if (all_lon)
+        snprintf(lon, sizeof lon, "all longitudes");
+    else
+        snprintf(lon, sizeof lon, "lon %.2f..%.2f", oa, ob);
+    double ts, te;
+    char a[40] = "?", b[40] = "?";
+    if (zm_forecast_time_range(fc, &ts, &te) == ZM_OK) {
+        time_text(ts, a, sizeof a);
+        time_text(te, b, sizeof b);
+    }
+    if (with_box)
+        snprintf(buf, len, "lat %.2f..%.2f, %s, from %s to %s", la, lb, lon, a, b);
+    else
+        snprintf(buf, len, "from %s to %s", a, b);
+}
+
+static void fault(zm_surroundings *s, zm_setup_fault f, int point)
+{
+    s->fault = f;
+    s->fault_point = point;
+}
+
+/* ---- the steps ----------------------------------------------------------- */
+
+/* The forecast over the region, its values, its wave period, and the
+ * departure, points and deadline against it. */
+static int open_forecast(const zm_surroundings_request *rq, zm_surroundings *s, zm_error *err)
+{
+    zm_forecast_options fo;
+    memset(&fo, 0, sizeof fo);
+    fo.region = s->region;
+    fo.overrides = rq->overrides;
+    fo.noverrides = rq->noverrides;
+    fo.t1_from_hs = rq->t1_from_hs;
+    int rc = zm_forecast_open(rq->forecast_paths, rq->nforecast, &fo, &s->forecast,
+                              &s->forecast_warnings, err);
+    if (rc)
+        return rc;
+    const zm_forecast *fc = s->forecast;
+    if ((rc = zm_forecast_check_values(fc, err)))
+        return rc;
+    const zm_field *hs = zm_forecast_field(fc, ZM_ROLE_HS);
+    if (hs && !zm_forecast_field(fc, ZM_ROLE_T1)) {
+        fault(s, ZM_SETUP_NO_WAVE_PERIOD, -1);
+        return zm_error_set(err, ZM_EPARSE,
+                            "%s: the forecast has Hs ('%s') but no wave period (t1, tm10, tm02 or "
+                            "tp), which routing needs and none is assumed",
+                            hs->file, hs->variable);
+    }
+    if (s->npoints == 0)
+        return ZM_OK;
+    double ts, te;
+    int have_times = zm_forecast_time_range(fc, &ts, &te) == ZM_OK;
+    if (have_times && (rq->t_depart_s < ts || rq->t_depart_s >= te)) {
+        char a[40], b[40], c[40];
+        time_text(rq->t_depart_s, a, sizeof a);
+        time_text(ts, b, sizeof b);
+        time_text(te, c, sizeof c);
+        return zm_error_set(err, ZM_ERANGE, "departure %s lies outside the forecast (%s to %s)", a,
+                            b, c);
+    }
+    /* Every point inside the forecast (it is read over the route's box with
+     * a margin of at least 3 degrees, so a point outside it is outside the
+     * file): at the departure time, no part of the sea state may be outside. */
+    for (int k = 0; k < s->npoints; k++) {
+        const zm_setup_point *p = &s->point[k];
+        zm_sample smp;
+        zm_forecast_sample(fc, rq->t_depart_s, p->given_lat_deg, p->given_lon_deg, &smp);
+        if (smp.waves == ZM_SAMPLE_OUTSIDE || smp.wind == ZM_SAMPLE_OUTSIDE ||
+            smp.current == ZM_SAMPLE_OUTSIDE) {
+            char cover[200];
+            zm_forecast_cover(fc, 1, cover, sizeof cover);
+            fault(s, ZM_SETUP_POINT_OUTSIDE, k);
+            return zm_error_set(err, ZM_ERANGE,
+                                "%s %.4f,%.4f lies outside the forecast, which around the route "
+                                "covers %s",
+                                p->name, p->given_lat_deg, p->given_lon_deg, cover);
+        }
+    }
+    /* A deadline must lie within the forecast: no route is planned past it. */
+    if (rq->t_deadline_s > 0 && have_times && rq->t_deadline_s > te) {
+        char a[40], cover[200];
+        time_text(rq->t_deadline_s, a, sizeof a);
+        zm_forecast_cover(fc, 0, cover, sizeof cover);
+        fault(s, ZM_SETUP_DEADLINE_AFTER_END, -1);
+        return zm_error_set(err, ZM_ERANGE,
+                            "the deadline %s lies after the forecast's end (it "
+                            "runs %s)",
+                            a, cover);
+    }
+    return ZM_OK;
+}
+
+/* Point k moved to the nearest navigable water up to the snap limit. */
+static int snap_point(const zm_surroundings_request *rq, zm_surroundings *s, int k, zm_error *err)
+{
+    static const char *const where[] = {"too near the coast", "on land", "in a lake",
+                                        "on an island in a lake", "in a pond on such an island"};
+    zm_setup_point *p = &s->point[k];
+    double safety_m = rq->leg.coast_distance_m, snap_m = rq->snap_limit_m;
+    zm_geo_status gs = zm_landmask_classify(s->land, p->lat_deg, p->lon_deg, safety_m);
+    if (gs == ZM_GEO_WATER)
+        return ZM_OK;
+    int lv = zm_landmask_level(s->land, p->lat_deg, p->lon_deg);
+    p->where = gs == ZM_GEO_OUTSIDE ? "outside the land mask"
+               : lv >= 1 && lv <= 4 ? where[lv]
+               : gs == ZM_GEO_LAND  ? "on a coastline cell"
+                                    : where[0];
+    double wl, wo, dm, search_m = fmax(snap_m, 200e3);
+    int rc = zm_landmask_nearest_water(s->land, p->lat_deg, p->lon_deg, safety_m, search_m, &wl,
+                                       &wo, &dm, err);
+    if (rc == ZM_ERANGE)
+        return zm_error_set(err, ZM_ERANGE,
+                            "%s %.4f,%.4f is %s, with no navigable water (at least %.1f nm from "
+                            "the coast) within %.0f nm",
+                            p->name, p->lat_deg, p->lon_deg, p->where, safety_m / NM_M,
+                            search_m / NM_M);
+    if (rc)
+        return rc;
+    if (dm > snap_m) {
+        fault(s, ZM_SETUP_SNAP_TOO_FAR, k);
+        return zm_error_set(err, ZM_ERANGE,
+                            "%s %.4f,%.4f is %s: the nearest navigable water (at least %.1f nm "
+                            "from the coast) is %.1f nm away at %.4f,%.4f, beyond the snap limit "
+                            "of %.1f nm",
+                            p->name, p->lat_deg, p->lon_deg, p->where, safety_m / NM_M, dm / NM_M,
+                            wl, wo, snap_m / NM_M);
+    }
+    p->lat_deg = wl;
+    p->lon_deg = wo;
+    p->moved = 1;
+    p->moved_m = dm;
+    return ZM_OK;
+}
+
+/* The land mask over the region; each point in navigable water of the
+ * departure's sea. */
+static int open_land(const zm_surroundings_request *rq, zm_surroundings *s, zm_error *err)
+{
+    zm_landmask_opts lm;
+    memset(&lm, 0, sizeof lm);
+    lm.lat_min_deg = s->region.lat_min_deg;
+    lm.lat_max_deg = s->region.lat_max_deg;
+    lm.lon_min_deg = s->region.lon_min_deg;
+    lm.lon_max_deg = s->region.lon_max_deg;
+    lm.cell_deg = fmin(0.05, rq->resolution_deg / 4);
+    int rc = zm_landmask_create(&s->land, &lm, &s->land_warnings, err);
+    if (rc || s->npoints == 0)
+        return rc;
+    double plat[ZM_SETUP_MAX_POINTS], plon[ZM_SETUP_MAX_POINTS];
+    for (int k = 0; k < s->npoints; k++) {
+        if ((rc = snap_point(rq, s, k, err)))
+            return rc;
+        plat[k] = s->point[k].lat_deg;
+        plon[k] = s->point[k].lon_deg;
+    }
+    double safety_m = rq->leg.coast_distance_m;
+    bool joined[ZM_SETUP_MAX_POINTS];
+    if ((rc = zm_landmask_connected(s->land, safety_m, s->npoints, plat, plon, joined, err)))
+        return rc;
+    for (int k = 1; k < s->npoints; k++)
+        if (!joined[k])
+            return zm_error_set(err, ZM_ERANGE,
+                                "%s %.4f,%.4f lies in water not connected to the departure's "
+                                "sea: no passage at least %.1f nm from the coast joins them "
+                                "within %.1f..%.1f N, %.1f..%.1f E",
+                                s->point[k].name, plat[k], plon[k], safety_m / NM_M, lm.lat_min_deg,
+                                lm.lat_max_deg, lm.lon_min_deg, lm.lon_max_deg);
+    return ZM_OK;
+}
+
+/* The earliest possible arrival: the shortest way through the waypoints
+ * (geodesics) at the greatest speed over ground the evaluator allows
+ * (zm_leg_evaluator_max_sog: 1.15 x the calm speed plus the strongest
+ * current). If even that ends after the forecast, no route can arrive. */
+static int check_arrival(const zm_surroundings_request *rq, zm_surroundings *s, zm_error *err)
+{
+    double ts, te;
+    if (zm_forecast_time_range(s->forecast, &ts, &te) != ZM_OK)
+        return ZM_OK;
+    double dist_m = 0, vmax = zm_leg_evaluator_max_sog(s->ev);
+    for (int w = 0; w + 1 < s->npoints; w++) {
+        double s12;
+        if (zm_geo_inverse(s->point[w].lat_deg, s->point[w].lon_deg, s->point[w + 1].lat_deg,
+                           s->point[w + 1].lon_deg, &s12, NULL, NULL, NULL) == ZM_OK)
+            dist_m += s12;
+    }
+    if (vmax > 0 && rq->t_depart_s + dist_m / vmax > te) {
+        char a[40], cover[200];
+        time_text(rq->t_depart_s + dist_m / vmax, a, sizeof a);
+        zm_forecast_cover(s->forecast, 0, cover, sizeof cover);
+        return zm_error_set(err, ZM_ERANGE,
+                            "no route can arrive within the forecast: the shortest way through "
+                            "the waypoints, %.1f nm, at the greatest possible speed over ground "
+                            "(%.1f kn) arrives at %s, after the forecast's end (it runs %s)",
+                            dist_m / NM_M, vmax * KN_PER_MPS, a, cover);
+    }
+    return ZM_OK;
+}
+
+static int init_points(const zm_surroundings_request *rq, zm_surroundings *s, zm_error *err)
+{
+    if (rq->npoints == 0) {
+        if (!rq->box_deg)
+            return zm_error_set(err, ZM_EINVAL, "voyage surroundings: no waypoints and no box");
+        return ZM_OK;
+    }
+    if (rq->npoints < 2 || rq->npoints > ZM_SETUP_MAX_POINTS)
+        return zm_error_set(err, ZM_EINVAL, "voyage surroundings: 2 to %d waypoints, got %d",
+                            ZM_SETUP_MAX_POINTS, rq->npoints);
+    s->npoints = rq->npoints;
+    for (int k = 0; k < rq->npoints; k++) {
+        zm_setup_point *p = &s->point[k];
+        p->given_lat_deg = p->lat_deg = rq->lat_deg[k];
+        p->given_lon_deg = p->lon_deg = rq->lon_deg[k];
+        if (k == 0)
+            snprintf(p->name, sizeof p->name, "departure");
+        else if (k == rq->npoints - 1)
+            snprintf(p->name, sizeof p->name, "destination");
+        else
+            snprintf(p->name, sizeof p->name, "waypoint %d", k);
+    }
+    return ZM_OK;
+}
+
+int zm_surroundings_open(const zm_surroundings_request *rq, zm_surroundings *s, zm_error *err)
+{
+    memset(s, 0, sizeof *s);
+    s->leg = rq->leg;
+    s->leg.forecast = NULL;
+    s->leg.land = NULL;
+    s->leg.bathymetry = NULL;
+    s->leg.models = &s->models;
+    int rc = init_points(rq, s, err);
+    if (!rc)
+        rc = zm_model_cache_init(&s->models, rq->cache_dir, err);
+    if (rc)
+        return rc;
+    double box[4];
+    if (s->npoints) {
+        double lat[ZM_SETUP_MAX_POINTS], lon[ZM_SETUP_MAX_POINTS];
+        for (int k = 0; k < s->npoints; k++) {
+            lat[k] = s->point[k].lat_deg;
+            lon[k] = s->point[k].lon_deg;
+        }
+        if ((rc = zm_geodesic_box(s->npoints, lat, lon, box, err)))
+            return rc;
+    } else {
+        memcpy(box, rq->box_deg, sizeof box);
+    }
+    zm_voyage_region(box, &s->region);
+    if ((rc = open_forecast(rq, s, err)))
+        return rc;
+    s->leg.forecast = s->forecast;
+    if (rq->land) {
+        if ((rc = open_land(rq, s, err)))
+            return rc;
+        s->leg.land = s->land;
+    }
+    if (rq->bathymetry_path) {
+        rc = zm_bathymetry_open(&s->bathymetry, rq->bathymetry_path, NULL, s->region.lat_min_deg,
+                                s->region.lat_max_deg, s->region.lon_min_deg, s->region.lon_max_deg,
+                                err);
+        if (rc)
+            return rc;
+        s->leg.bathymetry = s->bathymetry;
+    }
+    if (!rq->evaluator)
+        return ZM_OK;
+    zm_leg_evaluator *ev = NULL;
+    if ((rc = zm_leg_evaluator_create(&s->leg, &ev, err)))
+        return rc;
+    s->ev = ev;
+    return s->npoints ? check_arrival(rq, s, err) : ZM_OK;
+}
+
+void zm_surroundings_close(zm_surroundings *s)
+{
+    if (!s)
+        return;
+    zm_leg_evaluator_destroy(s->ev);
+    zm_landmask_destroy(s->land);
+    zm_bathymetry_destroy(s->bathymetry);
+    zm_forecast_destroy(s->forecast);
+    memset(s, 0, sizeof *s);
+}
