@@ -3,6 +3,7 @@
  * the image of zermelo/response.h, the bytes of zermelo/response_cache.h.
  * The leg evaluator gets its models through a zm_model_cache
  * (zm_leg_config.models).
+ * Layer: routing
  * SPDX-License-Identifier: MIT */
 #ifndef ZERMELO_MODEL_CACHE_H
 #define ZERMELO_MODEL_CACHE_H

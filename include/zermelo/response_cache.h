@@ -4,6 +4,7 @@
  * set's key, written atomically, read back whole, pruned to a size. What a
  * file holds is not looked at here; building or reading a set of models
  * through the store is zermelo/model_cache.h's.
+ * Layer: formats
  * SPDX-License-Identifier: MIT */
 #ifndef ZERMELO_RESPONSE_CACHE_H
 #define ZERMELO_RESPONSE_CACHE_H

@@ -6,6 +6,7 @@
  * point inside it and in navigable water of one sea). Route, compare,
  * audit and bench set up through here; the command line only parses its
  * options before and prints after.
+ * Layer: routing
  * SPDX-License-Identifier: MIT */
 #ifndef ZERMELO_SURROUNDINGS_H
 #define ZERMELO_SURROUNDINGS_H

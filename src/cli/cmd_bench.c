@@ -39,6 +39,158 @@ static void machine(char *buf, size_t len)
         snprintf(buf, len, "%s", model);
 }
 
+/* Full solver: solves per second over Hs 0-8 m and waves from 0-180 deg
+ * off the bow, wind rising with the sea. */
+static void bench_solver(const zm_speed_request *q0, double seconds)
+{
+    zm_speed_request q = *q0;
+    long solves = 0, failures = 0;
+    double t0 = now_s(), t = t0;
+    while (t - t0 < seconds) {
+        for (int hs = 0; hs <= 8; hs++)
+            for (int a = 0; a <= 180; a += 30) {
+                q.sea.hs_m = hs;
+                q.sea.t1_s = 3.86 * sqrt((double)hs);
+                q.sea.wave_from_rad = a / DEG_PER_RAD;
+                q.sea.wind_speed_mps = 3.0 * hs; /* rising with the sea */
+                q.sea.wind_from_rad = q.sea.wave_from_rad;
+                zm_speed_result r;
+                zm_error err = {0};
+                if (zm_speed_solve(&q, &r, &err))
+                    failures++;
+                solves++;
+            }
+        t = now_s();
+    }
+    double dt = t - t0;
+    printf("full solver: %ld solves in %.2f s = %.0f solves/s (%ld failed)\n", solves, dt,
+           (double)solves / dt, failures);
+}
+
+enum { NSEA = 4096 };
+
+/* A fixed set of sea states and headings (a 64-bit LCG, Knuth's MMIX
+ * constants, from a fixed seed): the same on every run. */
+static void bench_seas(zm_sea_state *seas, double *heads)
+{
+    unsigned long long x = 2385;
+    for (int i = 0; i < NSEA; i++) {
+        double r[6];
+        for (int k = 0; k < 6; k++) {
+            x = x * 6364136223846793005ULL + 1442695040888963407ULL;
+            r[k] = (double)(x >> 11) / 9007199254740992.0;
+        }
+        seas[i].hs_m = 8 * r[0];
+        seas[i].t1_s = fmax(2.5, 3.2 * sqrt(seas[i].hs_m)) + 6 * r[1];
+        seas[i].wave_from_rad = 2 * M_PI * r[2];
+        seas[i].wind_speed_mps = 25 * r[3];
+        seas[i].wind_from_rad = seas[i].wave_from_rad + 0.5 * (r[4] - 0.5);
+        seas[i].current_east_mps = 0.5 * (r[5] - 0.5);
+        seas[i].current_north_mps = 0.3 * (r[4] - 0.5);
+        heads[i] = 2 * M_PI * r[5];
+    }
+}
+
+/* Response model: build once, then evaluate over the sea states (as the
+ * router would, edge after edge), by heading and by course over ground. */
+static int bench_response(const zm_ship *ship, int ci, const zm_engine_setting *set,
+                          const zm_sea_state *seas, const double *heads, double seconds,
+                          double *sink)
+{
+    zm_response *m = NULL;
+    zm_error err = {0};
+    double tb = now_s();
+    int rc = zm_response_build(ship, ci, set, &m, &err);
+    if (rc)
+        return cli_fail("bench", rc, &err);
+    printf("response model: built in %.2f s\n", now_s() - tb);
+    for (int track = 0; track < 2; track++) {
+        long evals = 0, outside = 0;
+        double t0 = now_s(), t = t0, speed = 0;
+        while (t - t0 < seconds) {
+            for (int i = 0; i < NSEA; i++) {
+                zm_response_point p;
+                if (track) {
+                    /* the heading found by iterating on the crab angle */
+                    zm_response_eval_track(m, &seas[i], heads[i], &p);
+                    *sink += p.sog_mps;
+                } else {
+                    zm_response_eval(m, &seas[i], heads[i], &p);
+                    speed += p.stw_mps;
+                }
+                outside += p.status == ZM_RESPONSE_OUTSIDE;
+            }
+            evals += NSEA;
+            t = now_s();
+        }
+        double dt = t - t0;
+        if (track)
+            printf("response model, course over ground: %ld evaluations in %.2f s = %.0f "
+                   "evaluations/s (%.1f %% outside the tables)\n",
+                   evals, dt, (double)evals / dt, 100.0 * (double)outside / (double)evals);
+        else
+            printf("response model: %ld evaluations in %.2f s = %.0f evaluations/s (%.1f %% "
+                   "outside the tables; mean speed %.2f kn)\n",
+                   evals, dt, (double)evals / dt, 100.0 * (double)outside / (double)evals,
+                   speed / (double)evals * KN_PER_MPS);
+        *sink += speed;
+    }
+    zm_response_destroy(m);
+    return EXIT_OK;
+}
+
+/* Seakeeping: full spectral evaluations at 6 m/s, and the fast tables on
+ * the leg evaluator's grid (zm_seakeeping_tables_build) up to 7.5 m/s. */
+static int bench_seakeeping(const zm_ship *ship, int ci, const zm_sea_state *seas,
+                            const double *heads, double seconds, double *sink)
+{
+    zm_seakeeping_config skc;
+    zm_criteria crit;
+    zm_error err = {0};
+    int rc;
+    if ((rc = zm_seakeeping_config_default(ship, ci, &skc, &err)) ||
+        (rc = zm_criteria_for_ship(ship, ci, -1, &crit, &err)))
+        return cli_fail("bench", rc, &err);
+    long nsk = 0;
+    double t0 = now_s(), t = t0;
+    while (t - t0 < seconds) {
+        for (int i = 0; i < 64; i++) {
+            zm_seakeeping_result sr;
+            zm_sea_state sea = seas[i];
+            if (sea.hs_m <= 0)
+                continue;
+            if (zm_seakeeping_evaluate(&skc, 6.0, heads[i], &sea, &crit, &sr, &err) == ZM_OK)
+                *sink += sr.v.heave_sig_m;
+            nsk++;
+        }
+        t = now_s();
+    }
+    double dt = t - t0;
+    printf("seakeeping, full: %ld evaluations in %.2f s = %.0f evaluations/s\n", nsk, dt,
+           (double)nsk / dt);
+    zm_sk_table *skt = NULL;
+    double tb = now_s();
+    if ((rc = zm_seakeeping_tables_build(&skc, 7.5, &skt, &err)))
+        return cli_fail("bench", rc, &err);
+    printf("seakeeping tables: built in %.2f s\n", now_s() - tb);
+    long nfast = 0;
+    t0 = t = now_s();
+    while (t - t0 < seconds) {
+        for (int i = 0; i < NSEA; i++) {
+            zm_seakeeping_values v;
+            zm_sk_table_eval(skt, 6.0, seas[i].hs_m, seas[i].t1_s, heads[i] - M_PI, &v);
+            *sink += v.slamming_prob;
+        }
+        nfast += NSEA;
+        t = now_s();
+    }
+    dt = t - t0;
+    printf("seakeeping tables: %ld evaluations in %.2f s = %.0f evaluations/s\n", nfast, dt,
+           (double)nfast / dt);
+    zm_sk_table_destroy(skt);
+    return EXIT_OK;
+}
+
 int cmd_bench(int argc, char **argv)
 {
     const char *cmd = "bench";
@@ -70,150 +222,17 @@ int cmd_bench(int argc, char **argv)
     q.ship = ship;
     q.condition = ci;
     q.engine = zm_speed_default_setting(ship);
-    long solves = 0, failures = 0;
-    double t0 = now_s(), t = t0;
-    while (t - t0 < seconds) {
-        for (int hs = 0; hs <= 8; hs++)
-            for (int a = 0; a <= 180; a += 30) {
-                q.sea.hs_m = hs;
-                q.sea.t1_s = 3.86 * sqrt((double)hs);
-                q.sea.wave_from_rad = a / DEG_PER_RAD;
-                q.sea.wind_speed_mps = 3.0 * hs; /* rising with the sea */
-                q.sea.wind_from_rad = q.sea.wave_from_rad;
-                zm_speed_result r;
-                zm_error err = {0};
-                if (zm_speed_solve(&q, &r, &err))
-                    failures++;
-                solves++;
-            }
-        t = now_s();
-    }
-    double dt = t - t0;
-    printf("full solver: %ld solves in %.2f s = %.0f solves/s (%ld failed)\n", solves, dt,
-           (double)solves / dt, failures);
-
-    /* Response model: build once, then evaluate over a fixed set of sea
-     * states (as the router would, edge after edge). */
-    zm_response *m = NULL;
-    zm_error err = {0};
-    double tb = now_s();
-    if ((rc = zm_response_build(ship, ci, &q.engine, &m, &err))) {
-        zm_ship_destroy(ship);
-        return cli_fail(cmd, rc, &err);
-    }
-    printf("response model: built in %.2f s\n", now_s() - tb);
-    enum { NSEA = 4096 };
+    bench_solver(&q, seconds);
     static zm_sea_state seas[NSEA];
     static double heads[NSEA];
-    unsigned long long x = 2385;
-    for (int i = 0; i < NSEA; i++) {
-        double r[6];
-        for (int k = 0; k < 6; k++) {
-            x = x * 6364136223846793005ULL + 1442695040888963407ULL;
-            r[k] = (double)(x >> 11) / 9007199254740992.0;
-        }
-        seas[i].hs_m = 8 * r[0];
-        seas[i].t1_s = fmax(2.5, 3.2 * sqrt(seas[i].hs_m)) + 6 * r[1];
-        seas[i].wave_from_rad = 2 * M_PI * r[2];
-        seas[i].wind_speed_mps = 25 * r[3];
-        seas[i].wind_from_rad = seas[i].wave_from_rad + 0.5 * (r[4] - 0.5);
-        seas[i].current_east_mps = 0.5 * (r[5] - 0.5);
-        seas[i].current_north_mps = 0.3 * (r[4] - 0.5);
-        heads[i] = 2 * M_PI * r[5];
-    }
-    long evals = 0, outside = 0;
+    bench_seas(seas, heads);
     double sink = 0;
-    t0 = t = now_s();
-    while (t - t0 < seconds) {
-        for (int i = 0; i < NSEA; i++) {
-            zm_response_point p;
-            zm_response_eval(m, &seas[i], heads[i], &p);
-            sink += p.stw_mps;
-            outside += p.status == ZM_RESPONSE_OUTSIDE;
-        }
-        evals += NSEA;
-        t = now_s();
-    }
-    dt = t - t0;
-    printf("response model: %ld evaluations in %.2f s = %.0f evaluations/s (%.1f %% outside the "
-           "tables; mean speed %.2f kn)\n",
-           evals, dt, (double)evals / dt, 100.0 * (double)outside / (double)evals,
-           sink / (double)evals * KN_PER_MPS);
-    /* The same for a course over ground, as the router asks (the heading
-     * found by iterating on the crab angle). */
-    long tracks = 0;
-    outside = 0;
-    t0 = t = now_s();
-    while (t - t0 < seconds) {
-        for (int i = 0; i < NSEA; i++) {
-            zm_response_point p;
-            zm_response_eval_track(m, &seas[i], heads[i], &p);
-            sink += p.sog_mps;
-            outside += p.status == ZM_RESPONSE_OUTSIDE;
-        }
-        tracks += NSEA;
-        t = now_s();
-    }
-    dt = t - t0;
-    printf("response model, course over ground: %ld evaluations in %.2f s = %.0f evaluations/s "
-           "(%.1f %% outside the tables)\n",
-           tracks, dt, (double)tracks / dt, 100.0 * (double)outside / (double)tracks);
-    zm_response_destroy(m);
-
-    /* Seakeeping: full spectral evaluations and the fast tables. */
-    zm_seakeeping_config skc;
-    zm_criteria crit;
-    if ((rc = zm_seakeeping_config_default(ship, ci, &skc, &err)) ||
-        (rc = zm_criteria_for_ship(ship, ci, -1, &crit, &err))) {
-        zm_ship_destroy(ship);
-        return cli_fail(cmd, rc, &err);
-    }
-    long nsk = 0;
-    t0 = t = now_s();
-    while (t - t0 < seconds) {
-        for (int i = 0; i < 64; i++) {
-            zm_seakeeping_result sr;
-            zm_sea_state sea = seas[i];
-            if (sea.hs_m <= 0)
-                continue;
-            if (zm_seakeeping_evaluate(&skc, 6.0, heads[i], &sea, &crit, &sr, &err) == ZM_OK)
-                sink += sr.v.heave_sig_m;
-            nsk++;
-        }
-        t = now_s();
-    }
-    dt = t - t0;
-    printf("seakeeping, full: %ld evaluations in %.2f s = %.0f evaluations/s\n", nsk, dt,
-           (double)nsk / dt);
-    zm_sk_table *skt = NULL;
-    tb = now_s();
-    if ((rc = zm_sk_table_build(&skc, 1.0, 25.0, 97, 9.0, 19, &skt, &err))) {
-        zm_ship_destroy(ship);
-        return cli_fail(cmd, rc, &err);
-    }
-    printf("seakeeping tables: built in %.2f s\n", now_s() - tb);
-    long nfast = 0;
-    t0 = t = now_s();
-    while (t - t0 < seconds) {
-        for (int i = 0; i < NSEA; i++) {
-            zm_seakeeping_values v;
-            zm_sk_table_eval(skt, 6.0, seas[i].hs_m, seas[i].t1_s, heads[i] - M_PI, &v);
-            sink += v.slamming_prob;
-        }
-        nfast += NSEA;
-        t = now_s();
-    }
-    dt = t - t0;
-    printf("seakeeping tables: %ld evaluations in %.2f s = %.0f evaluations/s\n", nfast, dt,
-           (double)nfast / dt);
-    zm_sk_table_destroy(skt);
-    if (!isfinite(sink))
-        printf("(non-finite checksum)\n");
-    rc = bench_forecast(seconds);
-    if (rc) {
-        zm_ship_destroy(ship);
-        return rc;
+    if (!(rc = bench_response(ship, ci, &q.engine, seas, heads, seconds, &sink)) &&
+        !(rc = bench_seakeeping(ship, ci, seas, heads, seconds, &sink))) {
+        if (!isfinite(sink))
+            printf("(non-finite checksum)\n");
+        rc = bench_forecast(seconds);
     }
     zm_ship_destroy(ship);
-    return EXIT_OK;
+    return rc;
 }
