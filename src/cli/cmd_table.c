@@ -8,14 +8,25 @@
 #include "cli.h"
 #include "weather_opts.h"
 
-typedef enum { V_HS, V_T1, V_WAVE_REL, V_WIND, V_WIND_REL, V_CURRENT, V_CURRENT_REL, V_POWER,
-               V_RPM, V_NVARS } var_id;
+typedef enum {
+    V_HS,
+    V_T1,
+    V_WAVE_REL,
+    V_WIND,
+    V_WIND_REL,
+    V_CURRENT,
+    V_CURRENT_REL,
+    V_POWER,
+    V_RPM,
+    V_NVARS
+} var_id;
 
 static const struct {
     const char *name, *unit;
-} vars[V_NVARS] = {{"hs", "m"},       {"t1", "s"},      {"wave-rel", "deg"},
-                   {"wind", "m/s"},   {"wind-rel", "deg"}, {"current", "m/s"},
-                   {"current-rel", "deg"}, {"power", "%MCR"}, {"rpm", "rpm"}};
+} vars[V_NVARS] = {
+    {"hs", "m"},         {"t1", "s"},        {"wave-rel", "deg"},    {"wind", "m/s"},
+    {"wind-rel", "deg"}, {"current", "m/s"}, {"current-rel", "deg"}, {"power", "%MCR"},
+    {"rpm", "rpm"}};
 
 typedef struct range {
     var_id id;
@@ -34,8 +45,9 @@ static int parse_vary(const char *cmd, const char *text, range *r)
         if (strlen(vars[i].name) == k && strncmp(text, vars[i].name, k) == 0)
             id = i;
     if (id < 0) {
-        fprintf(stderr, "zermelo %s: --vary '%s': unknown variable (hs, t1, wave-rel, wind, "
-                        "wind-rel, current, current-rel, power, rpm)\n",
+        fprintf(stderr,
+                "zermelo %s: --vary '%s': unknown variable (hs, t1, wave-rel, wind, "
+                "wind-rel, current, current-rel, power, rpm)\n",
                 cmd, text);
         return EXIT_USAGE;
     }
@@ -102,37 +114,18 @@ static int apply(const zm_ship *ship, zm_speed_request *q, var_id id, double v, 
     return 0;
 }
 
-int cmd_table(int argc, char **argv)
+/* The quantities varied: --vary given one to three times, each once,
+ * at most 20000 cells in all. */
+static int parse_ranges(const char *cmd, const cli_opt *vo, range r[3], int *nr, int *total)
 {
-    const char *cmd = "table";
-    cli_opt o[] = {WEATHER_OPTS, {"vary", 1, 1, 0, {0}, 0}, {"csv", 0, 0, 0, {0}, 0},
-                   {"t1-from-hs", 0, 0, 0, {0}, 0}, {"wind-with-waves", 0, 0, 0, {0}, 0}};
-    int n = (int)(sizeof o / sizeof o[0]), help;
-    int rc = cli_parse(cmd, argc, argv, o, n, &help);
-    if (rc)
-        return rc;
-    if (help) {
-        printf("usage: zermelo table --ship FILE [--condition NAME] --vary VAR=FROM:TO:STEP ...\n"
-               "         [--hs M --t1 S --wave-from DEG] [--wind MPS --wind-from DEG]\n"
-               "         [--current MPS --current-to DEG] [--engine SETTING] [--overload]\n"
-               "         [--t1-from-hs] [--wind-with-waves] [--csv | --json]\n"
-               "Speed-loss table over up to three varied quantities: hs (m), t1 (s), wave-rel\n"
-               "(deg off the bow the waves come from, 0 = head seas), wind (m/s), wind-rel (deg),\n"
-               "current (m/s), current-rel (deg the current flows to, relative to the bow),\n"
-               "power (%% MCR), rpm. The ship heads north, so --wave-from and the other\n"
-               "directions are relative to the bow. --t1-from-hs sets T1 = 3.86 sqrt(Hs)\n"
-               "(IMO MEPC.1/Circ.796 wave relation); --wind-with-waves makes the wind come from\n"
-               "the waves' direction (without --wind-from).\n");
-        return EXIT_OK;
-    }
-    cli_opt *vo = cli_get(o, n, "vary");
     if (vo->count == 0 || vo->count > 3) {
         fprintf(stderr, "zermelo %s: give one to three --vary VAR=FROM:TO:STEP\n", cmd);
         return EXIT_USAGE;
     }
-    range r[3];
-    int nr = vo->count, total = 1;
-    for (int i = 0; i < nr; i++) {
+    int rc;
+    *nr = vo->count;
+    *total = 1;
+    for (int i = 0; i < *nr; i++) {
         if ((rc = parse_vary(cmd, vo->values[i], &r[i])))
             return rc;
         for (int k = 0; k < i; k++)
@@ -140,40 +133,42 @@ int cmd_table(int argc, char **argv)
                 fprintf(stderr, "zermelo %s: --vary %s given twice\n", cmd, vars[r[i].id].name);
                 return EXIT_USAGE;
             }
-        total *= r[i].n;
+        *total *= r[i].n;
     }
-    if (total > 20000) {
-        fprintf(stderr, "zermelo %s: %d table cells; at most 20000\n", cmd, total);
+    if (*total > 20000) {
+        fprintf(stderr, "zermelo %s: %d table cells; at most 20000\n", cmd, *total);
         return EXIT_USAGE;
     }
-    int t1_from_hs = cli_get(o, n, "t1-from-hs")->count > 0;
-    int wind_with_waves = cli_get(o, n, "wind-with-waves")->count > 0;
-    zm_speed_request base;
-    memset(&base, 0, sizeof base);
-    /* With derived T1 or wind direction the corresponding options are optional. */
+    return EXIT_OK;
+}
+
+static int varies(const range *r, int nr, var_id id)
+{
+    for (int i = 0; i < nr; i++)
+        if (r[i].id == id)
+            return 1;
+    return 0;
+}
+
+/* The base sea state: with derived T1 or wind direction, or a varied Hs or
+ * wave direction, the corresponding options are optional. */
+static int base_weather(const char *cmd, cli_opt *o, int n, const range *r, int nr, int t1_from_hs,
+                        int wind_with_waves, zm_sea_state *sea)
+{
     cli_opt *t1o = cli_get(o, n, "t1");
-    int varies_t1 = 0, varies_hs = 0, varies_wave_rel = 0;
-    for (int i = 0; i < nr; i++) {
-        varies_t1 |= r[i].id == V_T1;
-        varies_hs |= r[i].id == V_HS;
-        varies_wave_rel |= r[i].id == V_WAVE_REL;
-    }
-    if (varies_hs && !t1_from_hs && !t1o->value && !varies_t1) {
-        fprintf(stderr, "zermelo %s: --vary hs needs --t1 S, --vary t1=... or --t1-from-hs\n",
-                cmd);
+    int varies_hs = varies(r, nr, V_HS);
+    if (varies_hs && !t1_from_hs && !t1o->value && !varies(r, nr, V_T1)) {
+        fprintf(stderr, "zermelo %s: --vary hs needs --t1 S, --vary t1=... or --t1-from-hs\n", cmd);
         return EXIT_USAGE;
     }
     if (t1_from_hs && !t1o->value)
         t1o->value = "1";
-    if ((varies_hs || varies_wave_rel) && !cli_get(o, n, "wave-from")->value)
+    if ((varies_hs || varies(r, nr, V_WAVE_REL)) && !cli_get(o, n, "wave-from")->value)
         cli_get(o, n, "wave-from")->value = "0";
     if (wind_with_waves) {
         /* The wind's direction is the waves' (set per cell below): a direction
          * of its own would contradict it. */
-        int varies_wind_rel = 0;
-        for (int i = 0; i < nr; i++)
-            varies_wind_rel |= r[i].id == V_WIND_REL;
-        if (cli_get(o, n, "wind-from")->value || varies_wind_rel) {
+        if (cli_get(o, n, "wind-from")->value || varies(r, nr, V_WIND_REL)) {
             fprintf(stderr,
                     "zermelo %s: --wind-with-waves takes the wind's direction from the waves; "
                     "give it without --wind-from and --vary wind-rel\n",
@@ -182,151 +177,235 @@ int cmd_table(int argc, char **argv)
         }
         cli_get(o, n, "wind-from")->value = "0";
     }
-    if ((rc = weather_from_opts(cmd, o, n, &base.sea)))
-        return rc;
-    zm_ship *ship = NULL;
-    if ((rc = cli_load_ship(cmd, cli_get(o, n, "ship")->value, cli_get(o, n, "condition")->value,
-                            &ship, &base.condition)))
-        return rc;
-    if ((rc = engine_from_opts(cmd, o, n, ship, &base.engine))) {
-        zm_ship_destroy(ship);
-        return rc;
-    }
-    /* a varied power or rpm the engine cannot hold: refused, not clamped */
+    return weather_from_opts(cmd, o, n, sea);
+}
+
+/* A varied power or rpm the engine cannot hold: refused, not clamped. */
+static int check_varied_settings(const char *cmd, const zm_ship *ship, const zm_engine_setting *e,
+                                 const range *r, int nr)
+{
     for (int i = 0; i < nr; i++)
         if (r[i].id == V_POWER || r[i].id == V_RPM) {
-            zm_engine_setting top = base.engine;
+            zm_engine_setting top = *e;
             double hi = r[i].lo + (r[i].n - 1) * r[i].step;
             top.mode = r[i].id == V_POWER ? ZM_MODE_POWER : ZM_MODE_REVS;
             top.value = r[i].id == V_POWER ? hi / 100 * ship->engine.mcr_power_w : hi / 60;
             char what[96];
             snprintf(what, sizeof what, "--vary %s up to %g %s", vars[r[i].id].name, hi,
                      vars[r[i].id].unit);
-            if ((rc = cli_check_setting(cmd, what, ship, &top))) {
-                zm_ship_destroy(ship);
+            int rc = cli_check_setting(cmd, what, ship, &top);
+            if (rc)
                 return rc;
-            }
         }
-    base.ship = ship;
-    int csv = cli_get(o, n, "csv")->count > 0, json = cli_get(o, n, "json")->count > 0;
-    char set[160];
-    cli_describe_setting(ship, &base.engine, set, sizeof set);
+    return EXIT_OK;
+}
+
+/* The table being written: its ranges, form and the calm-water speed of
+ * the last setting met. */
+typedef struct table_ctx {
+    const char *cmd;
+    const zm_ship *ship;
+    zm_speed_request base;
+    range r[3];
+    int nr, total, csv, json, t1_from_hs, wind_with_waves;
     json_w j;
-    if (json) {
-        json_begin(&j, stdout);
-        json_obj(&j, NULL);
-        json_str(&j, "ship", ship->name);
-        json_str(&j, "condition", ship->cond[base.condition].name);
-        json_str(&j, "engine_setting", set);
-        json_arr(&j, "rows");
-    } else if (csv) {
-        for (int i = 0; i < nr; i++)
-            printf("%s_%s,", vars[r[i].id].name, vars[r[i].id].unit);
+    double calm_value, calm_mps;
+    int calm_mode;
+} table_ctx;
+
+static void print_header(table_ctx *t)
+{
+    const zm_ship *ship = t->ship;
+    char set[160];
+    cli_describe_setting(ship, &t->base.engine, set, sizeof set);
+    if (t->json) {
+        json_begin(&t->j, stdout);
+        json_obj(&t->j, NULL);
+        json_str(&t->j, "ship", ship->name);
+        json_str(&t->j, "condition", ship->cond[t->base.condition].name);
+        json_str(&t->j, "engine_setting", set);
+        json_arr(&t->j, "rows");
+    } else if (t->csv) {
+        for (int i = 0; i < t->nr; i++)
+            printf("%s_%s,", vars[t->r[i].id].name, vars[t->r[i].id].unit);
         printf("t1_s,speed_kn,calm_speed_kn,speed_loss_kn,drift_deg,rudder_deg,rpm,power_kw,"
                "fuel_kg_h,engine_limit,status\n");
     } else {
-        printf("%s, condition %s, %s\n", ship->name, ship->cond[base.condition].name, set);
-        for (int i = 0; i < nr; i++)
-            printf("%10s", vars[r[i].id].name);
-        printf("%8s%9s%9s%8s%8s%8s%9s%10s  %s\n", "T1", "V kn", "loss kn", "drift", "rudder",
-               "rpm", "P kW", "fuel kg/h", "status");
-        for (int i = 0; i < nr; i++)
-            printf("%10s", vars[r[i].id].unit);
+        printf("%s, condition %s, %s\n", ship->name, ship->cond[t->base.condition].name, set);
+        for (int i = 0; i < t->nr; i++)
+            printf("%10s", vars[t->r[i].id].name);
+        printf("%8s%9s%9s%8s%8s%8s%9s%10s  %s\n", "T1", "V kn", "loss kn", "drift", "rudder", "rpm",
+               "P kW", "fuel kg/h", "status");
+        for (int i = 0; i < t->nr; i++)
+            printf("%10s", vars[t->r[i].id].unit);
         printf("%8s%9s%9s%8s%8s%8s%9s%10s\n", "s", "", "", "deg", "deg", "", "", "");
     }
-    int worst = EXIT_OK;
-    double calm_value = -1, calm_mps = 0;
-    int calm_mode = -1;
-    for (int cell = 0; cell < total; cell++) {
-        zm_speed_request q = base;
-        double cur = hypot(base.sea.current_east_mps, base.sea.current_north_mps);
-        double cur_rel = atan2(base.sea.current_east_mps, base.sea.current_north_mps);
-        double val[3];
-        for (int i = 0, k = cell; i < nr; i++) {
-            int stride = 1;
-            for (int m = i + 1; m < nr; m++)
-                stride *= r[m].n;
-            int idx = k / stride;
-            k %= stride;
-            val[i] = r[i].lo + idx * r[i].step;
-            apply(ship, &q, r[i].id, val[i], &cur, &cur_rel);
-        }
-        if (t1_from_hs)
-            q.sea.t1_s = 3.86 * sqrt(q.sea.hs_m); /* MEPC.1/Circ.796: T = 3.86 sqrt(H) */
-        if (wind_with_waves)
-            q.sea.wind_from_rad = q.sea.wave_from_rad;
-        q.sea.current_east_mps = cur * sin(cur_rel);
-        q.sea.current_north_mps = cur * cos(cur_rel);
-        zm_error err = {0};
-        if ((int)q.engine.mode != calm_mode || q.engine.value != calm_value) {
-            zm_speed_request calm = q;
-            memset(&calm.sea, 0, sizeof calm.sea);
-            zm_speed_result cr;
-            rc = zm_speed_solve(&calm, &cr, &err);
-            if (rc) {
-                zm_ship_destroy(ship);
-                return cli_fail(cmd, rc, &err);
-            }
-            calm_mps = cr.stw_mps;
-            calm_mode = (int)q.engine.mode;
-            calm_value = q.engine.value;
-        }
-        zm_speed_result res;
-        rc = zm_speed_solve(&q, &res, &err);
-        if (rc && rc != ZM_ENOCONV) {
-            zm_ship_destroy(ship);
-            return cli_fail(cmd, rc, &err);
-        }
+}
+
+/* One row: the cell's values, and the speed (rc: the solver's failure,
+ * with err). */
+static void print_row(table_ctx *t, const double *val, const zm_speed_request *q,
+                      const zm_speed_result *res, int rc, const zm_error *err)
+{
+    const char *status = zm_speed_status_name(res->status);
+    const char *limit = zm_engine_limit_name(res->limit);
+    double V = res->stw_mps * KN_PER_MPS, calm = t->calm_mps * KN_PER_MPS;
+    int nr = t->nr;
+    if (t->json) {
+        json_w *j = &t->j;
+        json_obj(j, NULL);
+        for (int i = 0; i < nr; i++)
+            json_num(j, vars[t->r[i].id].name, val[i], 4);
+        json_num(j, "t1_s", q->sea.t1_s, 3);
+        json_num(j, "speed_kn", rc ? (double)NAN : V, 4);
+        json_num(j, "calm_speed_kn", calm, 4);
+        json_num(j, "speed_loss_kn", rc ? (double)NAN : calm - V, 4);
+        json_num(j, "drift_deg", rc ? (double)NAN : res->drift_rad * DEG_PER_RAD, 3);
+        json_num(j, "rudder_deg", rc ? (double)NAN : res->rudder_rad * DEG_PER_RAD, 3);
+        json_num(j, "rpm", rc ? (double)NAN : res->prop_rev_s * 60, 2);
+        json_num(j, "power_kw", rc ? (double)NAN : res->power_w / 1000, 1);
+        json_num(j, "fuel_kg_h", rc ? (double)NAN : res->fuel_kg_s * 3600, 1);
+        json_str(j, "engine_limit", limit);
+        json_str(j, "status", status);
+        json_obj_end(j);
+    } else if (t->csv) {
+        for (int i = 0; i < nr; i++)
+            printf("%g,", val[i]);
         if (rc)
-            worst = EXIT_NOCONV;
-        const char *status = zm_speed_status_name(res.status);
-        const char *limit = zm_engine_limit_name(res.limit);
-        double V = res.stw_mps * KN_PER_MPS, calm = calm_mps * KN_PER_MPS;
-        if (json) {
-            json_obj(&j, NULL);
-            for (int i = 0; i < nr; i++)
-                json_num(&j, vars[r[i].id].name, val[i], 4);
-            json_num(&j, "t1_s", q.sea.t1_s, 3);
-            json_num(&j, "speed_kn", rc ? (double)NAN : V, 4);
-            json_num(&j, "calm_speed_kn", calm, 4);
-            json_num(&j, "speed_loss_kn", rc ? (double)NAN : calm - V, 4);
-            json_num(&j, "drift_deg", rc ? (double)NAN : res.drift_rad * DEG_PER_RAD, 3);
-            json_num(&j, "rudder_deg", rc ? (double)NAN : res.rudder_rad * DEG_PER_RAD, 3);
-            json_num(&j, "rpm", rc ? (double)NAN : res.prop_rev_s * 60, 2);
-            json_num(&j, "power_kw", rc ? (double)NAN : res.power_w / 1000, 1);
-            json_num(&j, "fuel_kg_h", rc ? (double)NAN : res.fuel_kg_s * 3600, 1);
-            json_str(&j, "engine_limit", limit);
-            json_str(&j, "status", status);
-            json_obj_end(&j);
-        } else if (csv) {
-            for (int i = 0; i < nr; i++)
-                printf("%g,", val[i]);
-            if (rc)
-                printf("%.3f,,%.4f,,,,,,,%s,%s\n", q.sea.t1_s, calm, limit, status);
-            else
-                printf("%.3f,%.4f,%.4f,%.4f,%.3f,%.3f,%.2f,%.1f,%.1f,%s,%s\n", q.sea.t1_s, V, calm,
-                       cli_nz(calm - V, 4), cli_nz(res.drift_rad * DEG_PER_RAD, 3),
-                       cli_nz(res.rudder_rad * DEG_PER_RAD, 3), res.prop_rev_s * 60,
-                       res.power_w / 1000, res.fuel_kg_s * 3600, limit,
-                       status);
-        } else {
-            for (int i = 0; i < nr; i++)
-                printf("%10g", val[i]);
-            if (rc)
-                printf("%8.2f%9s  %s: %s\n", q.sea.t1_s, "-", status, err.msg);
-            else
-                printf("%8.2f%9.2f%9.2f%8.2f%8.2f%8.1f%9.0f%10.0f  %s%s%s\n", q.sea.t1_s, V,
-                       cli_nz(calm - V, 2), cli_nz(res.drift_rad * DEG_PER_RAD, 2),
-                       cli_nz(res.rudder_rad * DEG_PER_RAD, 2), res.prop_rev_s * 60,
-                       res.power_w / 1000, res.fuel_kg_s * 3600, status,
-                       res.limit ? " " : "", res.limit ? limit : "");
-        }
+            printf("%.3f,,%.4f,,,,,,,%s,%s\n", q->sea.t1_s, calm, limit, status);
+        else
+            printf("%.3f,%.4f,%.4f,%.4f,%.3f,%.3f,%.2f,%.1f,%.1f,%s,%s\n", q->sea.t1_s, V, calm,
+                   cli_nz(calm - V, 4), cli_nz(res->drift_rad * DEG_PER_RAD, 3),
+                   cli_nz(res->rudder_rad * DEG_PER_RAD, 3), res->prop_rev_s * 60,
+                   res->power_w / 1000, res->fuel_kg_s * 3600, limit, status);
+    } else {
+        for (int i = 0; i < nr; i++)
+            printf("%10g", val[i]);
+        if (rc)
+            printf("%8.2f%9s  %s: %s\n", q->sea.t1_s, "-", status, err->msg);
+        else
+            printf("%8.2f%9.2f%9.2f%8.2f%8.2f%8.1f%9.0f%10.0f  %s%s%s\n", q->sea.t1_s, V,
+                   cli_nz(calm - V, 2), cli_nz(res->drift_rad * DEG_PER_RAD, 2),
+                   cli_nz(res->rudder_rad * DEG_PER_RAD, 2), res->prop_rev_s * 60,
+                   res->power_w / 1000, res->fuel_kg_s * 3600, status, res->limit ? " " : "",
+                   res->limit ? limit : "");
     }
-    if (json) {
-        json_arr_end(&j);
-        json_obj_end(&j);
-        json_end(&j);
+}
+
+/* Cell number `cell`: its sea state and setting, the calm-water speed of
+ * that setting (solved when it changes), the speed, and its row (*noconv
+ * set where the solver did not converge: the row says so). Returns the exit
+ * code after printing a failure, else EXIT_OK. */
+static int table_cell(table_ctx *t, int cell, int *noconv)
+{
+    zm_speed_request q = t->base;
+    double cur = hypot(t->base.sea.current_east_mps, t->base.sea.current_north_mps);
+    double cur_rel = atan2(t->base.sea.current_east_mps, t->base.sea.current_north_mps);
+    double val[3];
+    for (int i = 0, k = cell; i < t->nr; i++) {
+        int stride = 1;
+        for (int m = i + 1; m < t->nr; m++)
+            stride *= t->r[m].n;
+        int idx = k / stride;
+        k %= stride;
+        val[i] = t->r[i].lo + idx * t->r[i].step;
+        apply(t->ship, &q, t->r[i].id, val[i], &cur, &cur_rel);
+    }
+    if (t->t1_from_hs)
+        q.sea.t1_s = 3.86 * sqrt(q.sea.hs_m); /* MEPC.1/Circ.796: T = 3.86 sqrt(H) */
+    if (t->wind_with_waves)
+        q.sea.wind_from_rad = q.sea.wave_from_rad;
+    q.sea.current_east_mps = cur * sin(cur_rel);
+    q.sea.current_north_mps = cur * cos(cur_rel);
+    zm_error err = {0};
+    int rc;
+    if ((int)q.engine.mode != t->calm_mode || q.engine.value != t->calm_value) {
+        zm_speed_request calm = q;
+        memset(&calm.sea, 0, sizeof calm.sea);
+        zm_speed_result cr;
+        if ((rc = zm_speed_solve(&calm, &cr, &err)))
+            return cli_fail(t->cmd, rc, &err);
+        t->calm_mps = cr.stw_mps;
+        t->calm_mode = (int)q.engine.mode;
+        t->calm_value = q.engine.value;
+    }
+    zm_speed_result res;
+    rc = zm_speed_solve(&q, &res, &err);
+    if (rc && rc != ZM_ENOCONV)
+        return cli_fail(t->cmd, rc, &err);
+    print_row(t, val, &q, &res, rc, &err);
+    if (rc)
+        *noconv = 1;
+    return EXIT_OK;
+}
+
+static void print_help(void)
+{
+    printf("usage: zermelo table --ship FILE [--condition NAME] --vary VAR=FROM:TO:STEP ...\n"
+           "         [--hs M --t1 S --wave-from DEG] [--wind MPS --wind-from DEG]\n"
+           "         [--current MPS --current-to DEG] [--engine SETTING] [--overload]\n"
+           "         [--t1-from-hs] [--wind-with-waves] [--csv | --json]\n"
+           "Speed-loss table over up to three varied quantities: hs (m), t1 (s), wave-rel\n"
+           "(deg off the bow the waves come from, 0 = head seas), wind (m/s), wind-rel (deg),\n"
+           "current (m/s), current-rel (deg the current flows to, relative to the bow),\n"
+           "power (%% MCR), rpm. The ship heads north, so --wave-from and the other\n"
+           "directions are relative to the bow. --t1-from-hs sets T1 = 3.86 sqrt(Hs)\n"
+           "(IMO MEPC.1/Circ.796 wave relation); --wind-with-waves makes the wind come from\n"
+           "the waves' direction (without --wind-from).\n");
+}
+
+int cmd_table(int argc, char **argv)
+{
+    const char *cmd = "table";
+    cli_opt o[] = {WEATHER_OPTS,
+                   {"vary", 1, 1, 0, {0}, 0},
+                   {"csv", 0, 0, 0, {0}, 0},
+                   {"t1-from-hs", 0, 0, 0, {0}, 0},
+                   {"wind-with-waves", 0, 0, 0, {0}, 0}};
+    int n = (int)(sizeof o / sizeof o[0]), help;
+    int rc = cli_parse(cmd, argc, argv, o, n, &help);
+    if (rc)
+        return rc;
+    if (help) {
+        print_help();
+        return EXIT_OK;
+    }
+    table_ctx t;
+    memset(&t, 0, sizeof t);
+    t.cmd = cmd;
+    if ((rc = parse_ranges(cmd, cli_get(o, n, "vary"), t.r, &t.nr, &t.total)))
+        return rc;
+    t.t1_from_hs = cli_get(o, n, "t1-from-hs")->count > 0;
+    t.wind_with_waves = cli_get(o, n, "wind-with-waves")->count > 0;
+    if ((rc = base_weather(cmd, o, n, t.r, t.nr, t.t1_from_hs, t.wind_with_waves, &t.base.sea)))
+        return rc;
+    zm_ship *ship = NULL;
+    if ((rc = cli_load_ship(cmd, cli_get(o, n, "ship")->value, cli_get(o, n, "condition")->value,
+                            &ship, &t.base.condition)))
+        return rc;
+    if ((rc = engine_from_opts(cmd, o, n, ship, &t.base.engine)) ||
+        (rc = check_varied_settings(cmd, ship, &t.base.engine, t.r, t.nr))) {
+        zm_ship_destroy(ship);
+        return rc;
+    }
+    t.base.ship = ship;
+    t.ship = ship;
+    t.csv = cli_get(o, n, "csv")->count > 0;
+    t.json = cli_get(o, n, "json")->count > 0;
+    t.calm_value = -1;
+    t.calm_mode = -1;
+    print_header(&t);
+    int noconv = 0;
+    for (int cell = 0; cell < t.total; cell++)
+        if ((rc = table_cell(&t, cell, &noconv))) {
+            zm_ship_destroy(ship);
+            return rc;
+        }
+    if (t.json) {
+        json_arr_end(&t.j);
+        json_obj_end(&t.j);
+        json_end(&t.j);
     }
     zm_ship_destroy(ship);
-    return worst;
+    return noconv ? EXIT_NOCONV : EXIT_OK;
 }
