@@ -1,4 +1,5 @@
-/* The response models' file cache (src/routing/model_cache.c over the store of src/formats/response_cache.c): a set
+/* The response models' file cache (src/routing/model_cache.c over the
+ * byte store of src/formats/response_cache.c): a set
  * read back evaluates bit for bit as built; the key changes with the ship,
  * condition and settings; bad files (truncated, a flipped byte, another
  * version, another key, bad magic) are rejected naming the file and rebuilt
