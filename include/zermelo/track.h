@@ -132,6 +132,10 @@ void zm_track_free(zm_track *t); /* NULL-safe; leaves t empty */
  * reason in why (may be NULL) when the text is not such a time. */
 int zm_iso_time_parse(const char *text, double *t_s, char *why, size_t why_len);
 
+/* t_s rounded to the second as "2023-07-20T10:00:00Z" (buf of at least 21
+ * bytes); "invalid" for a non-finite time or a year outside 0000-9999. */
+void zm_iso_time_format(double t_s, char *buf, size_t len);
+
 #ifdef __cplusplus
 }
 #endif

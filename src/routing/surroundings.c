@@ -12,6 +12,8 @@
 #include <stdio.h>
 #include <string.h>
 
+#include "zermelo/track.h"
+
 #define NM_M 1852.0
 #define KN_PER_MPS (1.0 / 0.514444444444444)
 
@@ -64,39 +66,6 @@ int zm_seakeeping_tables_build(const zm_seakeeping_config *cfg, double vmax_mps,
 
 /* ---- messages ------------------------------------------------------------ */
 
-/* Civil date from days since 1970-01-01: the inverse of "days_from_civil"
- * (H. Hinnant, "chrono-Compatible Low-Level Date Algorithms"). */
-static void civil_from_days(int64_t z, int64_t *y, int *m, int *d)
-{
-    z += 719468;
-    int64_t era = (z >= 0 ? z : z - 146096) / 146097;
-    int64_t doe = z - era * 146097;
-    int64_t yoe = (doe - doe / 1460 + doe / 36524 - doe / 146096) / 365;
-    int64_t doy = doe - (365 * yoe + yoe / 4 - yoe / 100);
-    int64_t mp = (5 * doy + 2) / 153;
-    *d = (int)(doy - (153 * mp + 2) / 5 + 1);
-    *m = (int)(mp < 10 ? mp + 3 : mp - 9);
-    *y = yoe + era * 400 + (*m <= 2);
-}
-
-/* t_s rounded to the second as "2023-07-20T10:00:00Z" ("invalid" outside
- * the years 0000-9999). */
-static void time_text(double t_s, char *buf, size_t len)
-{
-    if (!isfinite(t_s) || t_s < -62167219200.0 || t_s >= 253402300799.5) {
-        snprintf(buf, len, "invalid");
-        return;
-    }
-    int64_t t = (int64_t)floor(t_s + 0.5);
-    int64_t days = t >= 0 ? t / 86400 : -((-t + 86399) / 86400);
-    int64_t sod = t - days * 86400;
-    int64_t y;
-    int m, d;
-    civil_from_days(days, &y, &m, &d);
-    snprintf(buf, len, "%04d-%02d-%02dT%02d:%02d:%02dZ", (int)y, m, d, (int)(sod / 3600),
-             (int)(sod / 60 % 60), (int)(sod % 60));
-}
-
 void zm_forecast_cover(const zm_forecast *fc, int with_box, char *buf, size_t len)
 {
     static const zm_field_role roles[] = {ZM_ROLE_HS,       ZM_ROLE_T1,     ZM_ROLE_WAVE_FROM,
@@ -124,8 +93,8 @@ void zm_forecast_cover(const zm_forecast *fc, int with_box, char *buf, size_t le
     double ts, te;
     char a[40] = "?", b[40] = "?";
     if (zm_forecast_time_range(fc, &ts, &te) == ZM_OK) {
-        time_text(ts, a, sizeof a);
-        time_text(te, b, sizeof b);
+        zm_iso_time_format(ts, a, sizeof a);
+        zm_iso_time_format(te, b, sizeof b);
     }
     if (with_box)
         snprintf(buf, len, "lat %.2f..%.2f, %s, from %s to %s", la, lb, lon, a, b);
@@ -172,9 +141,9 @@ static int open_forecast(const zm_surroundings_request *rq, zm_surroundings *s, 
     int have_times = zm_forecast_time_range(fc, &ts, &te) == ZM_OK;
     if (have_times && (rq->t_depart_s < ts || rq->t_depart_s >= te)) {
         char a[40], b[40], c[40];
-        time_text(rq->t_depart_s, a, sizeof a);
-        time_text(ts, b, sizeof b);
-        time_text(te, c, sizeof c);
+        zm_iso_time_format(rq->t_depart_s, a, sizeof a);
+        zm_iso_time_format(ts, b, sizeof b);
+        zm_iso_time_format(te, c, sizeof c);
         return zm_error_set(err, ZM_ERANGE, "departure %s lies outside the forecast (%s to %s)", a,
                             b, c);
     }
@@ -199,7 +168,7 @@ static int open_forecast(const zm_surroundings_request *rq, zm_surroundings *s, 
     /* A deadline must lie within the forecast: no route is planned past it. */
     if (rq->t_deadline_s > 0 && have_times && rq->t_deadline_s > te) {
         char a[40], cover[200];
-        time_text(rq->t_deadline_s, a, sizeof a);
+        zm_iso_time_format(rq->t_deadline_s, a, sizeof a);
         zm_forecast_cover(fc, 0, cover, sizeof cover);
         fault(s, ZM_SETUP_DEADLINE_AFTER_END, -1);
         return zm_error_set(err, ZM_ERANGE,
@@ -306,7 +275,7 @@ static int check_arrival(const zm_surroundings_request *rq, zm_surroundings *s, 
     }
     if (vmax > 0 && rq->t_depart_s + dist_m / vmax > te) {
         char a[40], cover[200];
-        time_text(rq->t_depart_s + dist_m / vmax, a, sizeof a);
+        zm_iso_time_format(rq->t_depart_s + dist_m / vmax, a, sizeof a);
         zm_forecast_cover(s->forecast, 0, cover, sizeof cover);
         return zm_error_set(err, ZM_ERANGE,
                             "no route can arrive within the forecast: the shortest way through "
