@@ -3,9 +3,9 @@
  * the land mask and the bathymetry, the response models through the file
  * cache and the leg evaluator with its seakeeping tables; checked against
  * each other (the departure and the deadline within the forecast, every
- * point inside it and in navigable water of one sea). Route, compare,
- * audit and bench set up through here; the command line only parses its
- * options before and prints after.
+ * point inside it and in navigable water of one sea). Route, compare and
+ * audit set up through here (bench uses the seakeeping tables' grid); the
+ * command line only parses its options before and prints after.
  * Layer: routing
  * SPDX-License-Identifier: MIT */
 #ifndef ZERMELO_SURROUNDINGS_H
