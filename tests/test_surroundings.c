@@ -73,13 +73,13 @@ Test(surroundings, margin_and_region_by_hand) /* oracle: the rule written out */
     /* from 45 N 25 W to 45 N 5 W: longitudes -25..-5 (span 20, margin 3, + 1) */
     double lat[2] = {45, 45}, lon[2] = {-25, -5}, box[4];
     zm_error err = {0};
-    cr_assert_eq(zm_geodesic_box(2, lat, lon, box, &err), ZM_OK);
+    cr_assert_eq(zm_surroundings_box(2, lat, lon, box, &err), ZM_OK);
     cr_assert_float_eq(box[2], -25, 1e-12);
     cr_assert_float_eq(box[3], -5, 1e-12);
     cr_assert_float_eq(box[0], 45, 1e-12); /* the geodesic arcs north of the parallel */
     cr_assert(box[1] > 45.3 && box[1] < 45.6, "%.4f", box[1]); /* about 45.43 on the sphere */
     zm_region r;
-    zm_voyage_region(box, &r);
+    zm_surroundings_region(box, &r);
     double m = fmax(2.0, 0.15 * (box[3] - box[2])) + 1;
     cr_assert_float_eq(m, 4, 1e-12);
     cr_assert_float_eq(r.lon_min_deg, -29, 1e-12);
@@ -88,7 +88,7 @@ Test(surroundings, margin_and_region_by_hand) /* oracle: the rule written out */
     cr_assert_float_eq(r.lat_max_deg, box[1] + 4, 1e-12);
     /* near the pole the region stops at 89 N */
     double polar[4] = {80, 88, 0, 10};
-    zm_voyage_region(polar, &r);
+    zm_surroundings_region(polar, &r);
     cr_assert_eq(r.lat_max_deg, 89);
 }
 

@@ -34,26 +34,26 @@ double zm_route_margin_deg(double span_deg);
  * through the n >= 2 points in order, 65 points along each, longitudes
  * unrolled from the first point (so lon_max may pass 180). Errors of
  * zm_geo_points. */
-int zm_geodesic_box(int n, const double *lat_deg, const double *lon_deg, double box_deg[4],
-                    zm_error *err);
+int zm_surroundings_box(int n, const double *lat_deg, const double *lon_deg, double box_deg[4],
+                        zm_error *err);
 
 /* The region read for a voyage whose box is box_deg: the router's margin
  * (zm_route_margin_deg of the box's larger extent) and one degree more, so
  * that the grid of every segment lies inside; latitudes within 89 S-89 N;
  * all times. */
-void zm_voyage_region(const double box_deg[4], zm_region *out);
+void zm_surroundings_region(const double box_deg[4], zm_region *out);
 
 /* The seakeeping tables the leg evaluator (and so the router and the
  * audit) interpolates: T1 from 1 to 25 s every 0.25 s (97 rows), speeds
  * from 0 to 1.2 x vmax_mps every 0.5 m/s (vmax_mps: the fastest calm-water
  * speed of the settings). Errors of zm_sk_table_build. */
-int zm_seakeeping_tables_build(const zm_seakeeping_config *cfg, double vmax_mps, zm_sk_table **out,
-                               zm_error *err);
+int zm_leg_seakeeping_tables(const zm_seakeeping_config *cfg, double vmax_mps, zm_sk_table **out,
+                             zm_error *err);
 
 /* What the forecast covers, for messages: with_box, the box common to its
  * wave (and wind, current) fields as read ("lat A..B, lon C..D" or "all
  * longitudes") and its time span ("from T0 to T1", ISO 8601 UTC). */
-void zm_forecast_cover(const zm_forecast *fc, int with_box, char *buf, size_t len);
+void zm_surroundings_cover(const zm_forecast *fc, int with_box, char *buf, size_t len);
 
 /* Why zm_surroundings_open refused a voyage, for a caller that words it
  * itself (the command line names its options); err holds a plain message

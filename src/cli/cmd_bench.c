@@ -140,7 +140,7 @@ static int bench_response(const zm_ship *ship, int ci, const zm_engine_setting *
 }
 
 /* Seakeeping: full spectral evaluations at 6 m/s, and the fast tables on
- * the leg evaluator's grid (zm_seakeeping_tables_build) up to 7.5 m/s. */
+ * the leg evaluator's grid (zm_leg_seakeeping_tables) up to 7.5 m/s. */
 static int bench_seakeeping(const zm_ship *ship, int ci, const zm_sea_state *seas,
                             const double *heads, double seconds, double *sink)
 {
@@ -170,7 +170,7 @@ static int bench_seakeeping(const zm_ship *ship, int ci, const zm_sea_state *sea
            (double)nsk / dt);
     zm_sk_table *skt = NULL;
     double tb = now_s();
-    if ((rc = zm_seakeeping_tables_build(&skc, 7.5, &skt, &err)))
+    if ((rc = zm_leg_seakeeping_tables(&skc, 7.5, &skt, &err)))
         return cli_fail("bench", rc, &err);
     printf("seakeeping tables: built in %.2f s\n", now_s() - tb);
     long nfast = 0;

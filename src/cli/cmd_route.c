@@ -730,7 +730,7 @@ static int report_setup(route_opts *ro, const zm_surroundings *s, int rc, const 
     switch (s->fault) {
     case ZM_SETUP_NO_WAVE_PERIOD: return cli_need_wave_period(cmd, s->forecast);
     case ZM_SETUP_POINT_OUTSIDE:
-        zm_forecast_cover(s->forecast, 1, cover, sizeof cover);
+        zm_surroundings_cover(s->forecast, 1, cover, sizeof cover);
         fprintf(stderr,
                 "zermelo %s: %s %.4f,%.4f lies outside the forecast, which around the route "
                 "covers %s\n",
@@ -743,7 +743,7 @@ static int report_setup(route_opts *ro, const zm_surroundings *s, int rc, const 
         return EXIT_RANGE;
     case ZM_SETUP_DEADLINE_AFTER_END:
         iso_time_format(ro->eta, a, sizeof a);
-        zm_forecast_cover(s->forecast, 0, cover, sizeof cover);
+        zm_surroundings_cover(s->forecast, 0, cover, sizeof cover);
         fprintf(stderr,
                 "zermelo %s: --eta %s lies after the forecast's end (it runs %s); give an "
                 "arrival within it\n",

@@ -515,7 +515,7 @@ int zm_audit_run(const zm_audit_config *cfg, zm_track *t, zm_audit_report *out,
     zm_criteria crit;
     if (cfg->seakeeping) {
         zm_seakeeping_config skc;
-        /* the leg evaluator's tables (zm_seakeeping_tables_build) up to
+        /* the leg evaluator's tables (zm_leg_seakeeping_tables) up to
          * the fastest calm-water speed of the settings, so that a replayed
          * route meets the same interpolation */
         double vcalm = vspeed;
@@ -538,7 +538,7 @@ int zm_audit_run(const zm_audit_config *cfg, zm_track *t, zm_audit_report *out,
         if (!rc)
             rc = zm_criteria_for_ship(cfg->ship, cfg->condition, -1, &crit, err);
         if (!rc)
-            rc = zm_seakeeping_tables_build(&skc, vcalm, &sk, err);
+            rc = zm_leg_seakeeping_tables(&skc, vcalm, &sk, err);
         if (rc)
             goto fail_ev;
     }

@@ -106,14 +106,14 @@ int zm_leg_evaluator_create(const zm_leg_config *cfg, zm_leg_evaluator **out, zm
         ev->idle_fuel_kg_s = 0;
     if (cfg->seakeeping) {
         /* the fast tables of seakeeping_response.c on the grid of
-         * zm_seakeeping_tables_build, up to the fastest calm speed */
+         * zm_leg_seakeeping_tables, up to the fastest calm speed */
         rc = zm_seakeeping_config_default(cfg->ship, cfg->condition, &ev->sk_cfg, err);
         if (!rc)
             rc = zm_criteria_for_ship(cfg->ship, cfg->condition,
                                       cfg->criteria_set > 0 ? cfg->criteria_set - 1 : -1,
                                       &ev->criteria, err);
         if (!rc)
-            rc = zm_seakeeping_tables_build(&ev->sk_cfg, vmax, &ev->sk, err);
+            rc = zm_leg_seakeeping_tables(&ev->sk_cfg, vmax, &ev->sk, err);
         if (rc) {
             zm_leg_evaluator_destroy(ev);
             return rc;

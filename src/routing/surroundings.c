@@ -22,8 +22,8 @@ double zm_route_margin_deg(double span_deg)
     return fmax(2.0, 0.15 * span_deg);
 }
 
-int zm_geodesic_box(int n, const double *lat_deg, const double *lon_deg, double box_deg[4],
-                    zm_error *err)
+int zm_surroundings_box(int n, const double *lat_deg, const double *lon_deg, double box_deg[4],
+                        zm_error *err)
 {
     enum { NP = 65 };
     double la[NP], lo[NP];
@@ -46,7 +46,7 @@ int zm_geodesic_box(int n, const double *lat_deg, const double *lon_deg, double 
     return ZM_OK;
 }
 
-void zm_voyage_region(const double box_deg[4], zm_region *out)
+void zm_surroundings_region(const double box_deg[4], zm_region *out)
 {
     double a = box_deg[0], b = box_deg[1], c = box_deg[2], d = box_deg[3];
     double m = zm_route_margin_deg(fmax(b - a, d - c)) + 1;
@@ -57,8 +57,8 @@ void zm_voyage_region(const double box_deg[4], zm_region *out)
     out->lon_max_deg = d + m;
 }
 
-int zm_seakeeping_tables_build(const zm_seakeeping_config *cfg, double vmax_mps, zm_sk_table **out,
-                               zm_error *err)
+int zm_leg_seakeeping_tables(const zm_seakeeping_config *cfg, double vmax_mps, zm_sk_table **out,
+                             zm_error *err)
 {
     double vtop = 1.2 * vmax_mps;
     return zm_sk_table_build(cfg, 1.0, 25.0, 97, vtop, (int)ceil(vtop / 0.5) + 1, out, err);
@@ -66,7 +66,7 @@ int zm_seakeeping_tables_build(const zm_seakeeping_config *cfg, double vmax_mps,
 
 /* ---- messages ------------------------------------------------------------ */
 
-void zm_forecast_cover(const zm_forecast *fc, int with_box, char *buf, size_t len)
+void zm_surroundings_cover(const zm_forecast *fc, int with_box, char *buf, size_t len)
 {
     static const zm_field_role roles[] = {ZM_ROLE_HS,       ZM_ROLE_T1,     ZM_ROLE_WAVE_FROM,
                                           ZM_ROLE_WIND_U,   ZM_ROLE_WIND_V, ZM_ROLE_CURRENT_U,
@@ -157,7 +157,7 @@ static int open_forecast(const zm_surroundings_request *rq, zm_surroundings *s, 
         if (smp.waves == ZM_SAMPLE_OUTSIDE || smp.wind == ZM_SAMPLE_OUTSIDE ||
             smp.current == ZM_SAMPLE_OUTSIDE) {
             char cover[200];
-            zm_forecast_cover(fc, 1, cover, sizeof cover);
+            zm_surroundings_cover(fc, 1, cover, sizeof cover);
             fault(s, ZM_SETUP_POINT_OUTSIDE, k);
             return zm_error_set(err, ZM_ERANGE,
                                 "%s %.4f,%.4f lies outside the forecast, which around the route "
@@ -169,7 +169,7 @@ static int open_forecast(const zm_surroundings_request *rq, zm_surroundings *s, 
     if (rq->t_deadline_s > 0 && have_times && rq->t_deadline_s > te) {
         char a[40], cover[200];
         zm_iso_time_format(rq->t_deadline_s, a, sizeof a);
-        zm_forecast_cover(fc, 0, cover, sizeof cover);
+        zm_surroundings_cover(fc, 0, cover, sizeof cover);
         fault(s, ZM_SETUP_DEADLINE_AFTER_END, -1);
         return zm_error_set(err, ZM_ERANGE,
                             "the deadline %s lies after the forecast's end (it "
@@ -276,7 +276,7 @@ static int check_arrival(const zm_surroundings_request *rq, zm_surroundings *s, 
     if (vmax > 0 && rq->t_depart_s + dist_m / vmax > te) {
         char a[40], cover[200];
         zm_iso_time_format(rq->t_depart_s + dist_m / vmax, a, sizeof a);
-        zm_forecast_cover(s->forecast, 0, cover, sizeof cover);
+        zm_surroundings_cover(s->forecast, 0, cover, sizeof cover);
         return zm_error_set(err, ZM_ERANGE,
                             "no route can arrive within the forecast: the shortest way through "
                             "the waypoints, %.1f nm, at the greatest possible speed over ground "
@@ -331,12 +331,12 @@ int zm_surroundings_open(const zm_surroundings_request *rq, zm_surroundings *s, 
             lat[k] = s->point[k].lat_deg;
             lon[k] = s->point[k].lon_deg;
         }
-        if ((rc = zm_geodesic_box(s->npoints, lat, lon, box, err)))
+        if ((rc = zm_surroundings_box(s->npoints, lat, lon, box, err)))
             return rc;
     } else {
         memcpy(box, rq->box_deg, sizeof box);
     }
-    zm_voyage_region(box, &s->region);
+    zm_surroundings_region(box, &s->region);
     if ((rc = open_forecast(rq, s, err)))
         return rc;
     s->leg.forecast = s->forecast;
