@@ -94,3 +94,54 @@ Test(cli_route, via_rhumb_pareto_and_bad_values, .init = setup, .fini = teardown
         free(r);
     }
 }
+
+/* A voyage that the forecast's end stops (16 h left, 17.5 h needed at the
+ * service rating in calm water, though the bound of the speed over ground
+ * would arrive in time: the search runs and every route is blocked) says so,
+ * and names the end; it said "mostly by outside the forecast" before (and
+ * "mostly by land or coast" where the grid meets a coast). */
+Test(cli_route, forecast_end_is_named, .init = setup, .fini = teardown, .timeout = 120)
+{
+    char a[1024];
+    snprintf(a, sizeof a,
+             "route --ship ships/bulker-185.ship --forecast %s/calm.nc --from 42,-28 --to 42,-22 "
+             "--depart 2026-01-13T08:00Z --resolution 0.5 --no-land --quiet",
+             dir);
+    run *r = zm(a);
+    cr_assert_eq(r->code, 6, "%s", r->err);
+    cr_assert(strstr(r->err, "every route is blocked by the end of the forecast at "
+                             "2026-01-14T00:00Z: the ship does not arrive before it"),
+              "%s", r->err);
+    free(r);
+}
+
+/* A sea state the speed model refuses (a 35 s swell everywhere, beyond its
+ * 30 s range of T1): the first edge's error, with the leg (where, when, at
+ * which setting) and the piece where it failed, reaches the user. Before,
+ * the search dropped the edge's message: "zermelo route: value out of
+ * range". */
+Test(cli_route, failing_edge_message_is_printed, .init = setup, .fini = teardown, .timeout = 120)
+{
+    char a[1024];
+    snprintf(a, sizeof a,
+             "synth --scenario uniform-current --hs 1 --t1 35 --wave-from 0 --region "
+             "38,46,-32,-18 --res 0.5 --hours 96 --out %s/swell.nc",
+             dir);
+    run *r = zm(a);
+    cr_assert_eq(r->code, 0, "%s", r->err);
+    free(r);
+    snprintf(a, sizeof a,
+             "route --ship ships/bulker-185.ship --forecast %s/swell.nc --from 42,-28 --to 42,-22 "
+             "--depart 2026-01-10T06:00Z --resolution 0.5 --no-land --quiet",
+             dir);
+    r = zm(a);
+    cr_assert_eq(r->code, 4, "%s", r->err);
+    cr_assert(strstr(r->err, "zermelo route: route search: leg 42.00 N 28.00 W -> ") == r->err,
+              "%s", r->err);
+    cr_assert(strstr(r->err, " leaving 2026-01-10T06:00Z at setting 1 of 5 (power "), "%s",
+              r->err);
+    cr_assert(strstr(r->err, "kW), piece at 42.00 N "), "%s", r->err);
+    cr_assert(strstr(r->err, ": mean wave period T1 35 s is outside the model's range 0-30 s"),
+              "%s", r->err);
+    free(r);
+}

@@ -183,8 +183,10 @@ Test(surroundings, models_from_the_cache_on_a_second_call, .init = setup, .fini 
     cr_assert_str_empty(b.models.notes);
     cr_assert_eq(zm_leg_evaluator_max_sog(a.ev), zm_leg_evaluator_max_sog(b.ev));
     zm_leg_result ra, rb;
-    cr_assert_eq(zm_leg_evaluate(a.ev, 45, -25, 46, -20, T0, 0, &ra, &err), ZM_OK, "%s", err.msg);
-    cr_assert_eq(zm_leg_evaluate(b.ev, 45, -25, 46, -20, T0, 0, &rb, &err), ZM_OK, "%s", err.msg);
+    const zm_leg_request lq = {
+        .lat1_deg = 45, .lon1_deg = -25, .lat2_deg = 46, .lon2_deg = -20, .t_depart_s = T0};
+    cr_assert_eq(zm_leg_evaluate(a.ev, &lq, &ra, &err), ZM_OK, "%s", err.msg);
+    cr_assert_eq(zm_leg_evaluate(b.ev, &lq, &rb, &err), ZM_OK, "%s", err.msg);
     cr_assert_eq(ra.block, rb.block);
     cr_assert_eq(ra.leg.fuel_kg, rb.leg.fuel_kg);
     cr_assert_eq(ra.leg.t_end_s, rb.leg.t_end_s);

@@ -92,8 +92,10 @@ static int known_short_name(const char *s)
 }
 
 /* Automatic role of a message from its parameter (ecCodes paramId, which
- * folds GRIB1 tables and GRIB2 discipline/category/number into one number;
- * formats.md 1.4-1.6) and level. Returns the role or -1; *prio ranks
+ * folds GRIB1 tables and GRIB2 discipline/category/number into one number:
+ * ECMWF parameter database, codes.ecmwf.int/grib/param-db; WMO Manual on
+ * Codes, WMO-No. 306 Vol. I.2, GRIB2 code table 4.2 discipline 10 and GRIB1
+ * code table 2) and level. Returns the role or -1; *prio ranks
  * alternatives for the same role, *height_m is set for winds. */
 static int auto_role(long pid, long edition, long centre, long table2, long iop,
                      const char *ltype, long level, int *prio, double *height_m,
@@ -103,7 +105,8 @@ static int auto_role(long pid, long edition, long centre, long table2, long iop,
     *height_m = NAN;
     *note = NULL;
     /* met.no WAM GRIB1, local table 128 (centre 88, Oslo): 100 Hs, 107 mean
-     * direction (formats.md 1.1). ecCodes reads table 128 as ECMWF's, so the
+     * direction, as MET Norway's weatherapi wave GRIB files encode them
+     * (docs/methods-weather.md, "GRIB parameters"). ecCodes reads table 128 as ECMWF's, so the
      * numbers are taken from indicatorOfParameter here. */
     if (edition == 1 && table2 == 128 && centre == 88) {
         if (iop == 100) {
@@ -132,7 +135,8 @@ static int auto_role(long pid, long edition, long centre, long table2, long iop,
     case 3108:   /* GRIB1 param 108 */
         /* WW3's ww3_grib writes 1/fp under "primary wave mean period"
          * (NOAA-EMC/WW3 issue 835); NWW3 GRIB1 108 is the peak period
-         * (formats.md 1.5). */
+         * (NOAA NCEI, NWW3 multi_1 GRIB1 archive README: 100 Hs, 107 peak
+         * direction, 108 peak period). */
         *prio = 1;
         *note = "PERPW = 1/fp, taken as Tp (NOAA-EMC/WW3#835)";
         return ZM_ROLE_TP;
@@ -161,7 +165,9 @@ static int auto_role(long pid, long edition, long centre, long table2, long iop,
     if (strcmp(ltype, "heightAboveGround") == 0)
         h = (double)level;
     else if (strcmp(ltype, "surface") == 0) {
-        /* GFS-Wave tags its (10 m) forcing wind "surface" (formats.md 1.5). */
+        /* GFS-Wave tags its (10 m) forcing wind "surface" (level type 1,
+         * "UGRD:surface" in NCEP's gfswave .idx inventories), GFS itself
+         * "10 m above ground" (level type 103). */
         if (isnan(h)) {
             h = REF_HEIGHT_M;
             *note = "level \"surface\" taken as 10 m (GFS-Wave)";
@@ -240,16 +246,6 @@ static const char *table_units(int role)
     case ZM_ROLE_TP: return "s";
     default: return "m s**-1";
     }
-}
-
-/* Role names as zm_field_role_name() gives them (kept here so that the
- * reader does not depend on the container). */
-static const char *role_name(int role)
-{
-    static const char *const names[ZM_ROLE_COUNT] = {
-        "hs", "t1", "tm10", "tm02", "tp", "wave_from", "wind_u", "wind_v", "current_u", "current_v",
-    };
-    return role >= 0 && role < ZM_ROLE_COUNT ? names[role] : "?";
 }
 
 static int push(cand_list *l, const cand *c)
@@ -398,7 +394,7 @@ static int scan(FILE *fp, const char *path, const zm_forecast_options *opt, cand
             if (!units_fit(r, c.units)) {
                 rc = zm_error_set(err, ZM_EPARSE,
                                   "%s: message %ld: %s has units '%s', role %s needs %s", path,
-                                  msgno, c.variable, c.units, role_name(r),
+                                  msgno, c.variable, c.units, zm_field_role_name((zm_field_role)r),
                                   table_units(r));
                 break;
             }
@@ -555,14 +551,6 @@ static size_t value_index(const grid_desc *g, long j, long i)
     return (size_t)(g->j_consec ? q * g->nj + r : r * g->ni + q);
 }
 
-static void field_clear(zm_field *f)
-{
-    free(f->time_s);
-    free(f->data);
-    f->time_s = NULL;
-    f->data = NULL;
-}
-
 /* Decodes the chosen messages of one role into a field. */
 static int build_field(FILE *fp, const char *path, const zm_forecast_options *opt, cand *m,
                        int n, zm_field *f, zm_warnings *warn, zm_error *err)
@@ -627,7 +615,7 @@ static int build_field(FILE *fp, const char *path, const zm_forecast_options *op
     double *vals = malloc(npts * sizeof *vals);
     if (!f->time_s || !f->data || !vals) {
         free(vals);
-        field_clear(f);
+        zm_field_free(f);
         return zm_error_set(err, ZM_ENOMEM, "%s: %s: out of memory for %d x %d x %d values",
                             path, m[0].variable, f->nt, f->nlat, f->nlon);
     }
@@ -705,7 +693,7 @@ static int build_field(FILE *fp, const char *path, const zm_forecast_options *op
     }
     free(vals);
     if (rc != ZM_OK) {
-        field_clear(f);
+        zm_field_free(f);
         return rc;
     }
     f->missing_share = (double)nan_count / ((double)f->nt * (double)plane);
@@ -768,8 +756,8 @@ int zm_read_grib(const char *path, const zm_forecast_options *opt, zm_field **fi
             if (same_group(&l.v[k], best))
                 sel[n++] = l.v[k];
             else if (l.v[k].prio == best->prio)
-                zm_warn(warn, "%s: %s: took %s, ignored %s", path, role_name(r),
-                        best->variable, l.v[k].variable);
+                zm_warn(warn, "%s: %s: took %s, ignored %s", path,
+                        zm_field_role_name((zm_field_role)r), best->variable, l.v[k].variable);
         }
         rc = build_field(fp, path, opt, sel, n, &out[nout], warn, err);
         if (rc == ZM_OK)
@@ -785,7 +773,7 @@ int zm_read_grib(const char *path, const zm_forecast_options *opt, zm_field **fi
                           path, assert_msg);
     if (rc != ZM_OK) {
         for (int k = 0; k < nout; k++)
-            field_clear(&out[k]);
+            zm_field_free(&out[k]);
         free(out);
         return rc;
     }
