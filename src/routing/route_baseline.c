@@ -337,7 +337,7 @@ static void fit_setting(const zm_route_request *q, const zm_leg_config *cfg,
         c1.nsettings = 1;
         c1.settings[0] = hi;
         c1.settings[0].value = x;
-        c1.build_models = NULL; /* not cached: the values are the deadline's own */
+        c1.models = NULL; /* not cached: the values are the deadline's own */
         zm_leg_evaluator *ev = NULL;
         zm_error e = {0};
         if (zm_leg_evaluator_create(&c1, &ev, &e) != ZM_OK)

@@ -12,6 +12,7 @@
 #include <time.h>
 
 #include "zermelo/route_search.h"
+#include "zermelo/surroundings.h"
 #include "blocks.h"
 #include "segments.h"
 
@@ -430,7 +431,7 @@ static int grid_segment(const zm_route_request *q, double lambda, const zm_voyag
         lo1 = fmax(lo1, lo[k]);
     }
     double span = fmax(la1 - la0, lo1 - lo0);
-    double margin = q->margin_deg > 0 ? q->margin_deg : fmax(2.0, 0.15 * span);
+    double margin = q->margin_deg > 0 ? q->margin_deg : zm_route_margin_deg(span);
     double res = q->resolution_deg;
     /* Both the departure and the destination are nodes: the spacing is the
      * requested resolution adjusted (by less than half a cell over the
