@@ -40,12 +40,11 @@ int zm_audit_check_track(const zm_audit_config *cfg, zm_track *t, zm_track_probl
         zm_sample smp;
         if (have_range && (p->t_s < ts || p->t_s > te)) {
             kind = ZM_TRACK_OUTSIDE_HINDCAST;
-            snprintf(why, sizeof why,
-                     "time lies outside the weather files (%.1f h %s their %s)",
+            snprintf(why, sizeof why, "time lies outside the weather files (%.1f h %s their %s)",
                      (p->t_s < ts ? ts - p->t_s : p->t_s - te) / 3600,
                      p->t_s < ts ? "before" : "after", p->t_s < ts ? "start" : "end");
-        } else if (cfg->land && zm_landmask_classify(cfg->land, p->lat_deg, p->lon_deg, 0) ==
-                                    ZM_GEO_LAND) {
+        } else if (cfg->land &&
+                   zm_landmask_classify(cfg->land, p->lat_deg, p->lon_deg, 0) == ZM_GEO_LAND) {
             kind = ZM_TRACK_ON_LAND;
             snprintf(why, sizeof why, "position %.4f, %.4f is on land (GSHHG)", p->lat_deg,
                      p->lon_deg);
@@ -53,8 +52,9 @@ int zm_audit_check_track(const zm_audit_config *cfg, zm_track *t, zm_track_probl
             zm_forecast_sample(cfg->forecast, p->t_s, p->lat_deg, p->lon_deg, &smp);
             if (smp.waves == ZM_SAMPLE_OUTSIDE) {
                 kind = ZM_TRACK_OUTSIDE_HINDCAST;
-                snprintf(why, sizeof why, "position %.4f, %.4f lies outside the weather files' "
-                                          "grid",
+                snprintf(why, sizeof why,
+                         "position %.4f, %.4f lies outside the weather files' "
+                         "grid",
                          p->lat_deg, p->lon_deg);
             } else if (smp.waves == ZM_SAMPLE_NO_DATA) {
                 kind = ZM_TRACK_OUTSIDE_HINDCAST;
@@ -84,11 +84,11 @@ int zm_audit_check_track(const zm_audit_config *cfg, zm_track *t, zm_track_probl
 typedef struct setting_pool {
     const zm_audit_config *cfg;
     zm_leg_config lc;
-    int n;                          /* settings so far */
+    int n; /* settings so far */
     zm_engine_setting set[64];
-    double weight[64];              /* summed durations, for the representative */
+    double weight[64]; /* summed durations, for the representative */
     int nev;
-    zm_leg_evaluator *ev[8];        /* evaluator k holds settings 8k .. 8k+7 */
+    zm_leg_evaluator *ev[8]; /* evaluator k holds settings 8k .. 8k+7 */
 } setting_pool;
 
 static int pool_find(setting_pool *sp, zm_engine_mode mode, double v, double tol)
@@ -179,8 +179,8 @@ static int sail_at_speed(const zm_audit_config *cfg, zm_audit_leg *L, double lat
             rc = zm_speed_solve(&q, &r, err);
             if (rc == ZM_ENOCONV || (rc == ZM_OK && r.status == ZM_SPEED_NO_CONVERGENCE)) {
                 zm_error_clear(err);
-                snprintf(L->note, sizeof L->note, "the solver found no balance at %.3f, %.3f",
-                         la, lo);
+                snprintf(L->note, sizeof L->note, "the solver found no balance at %.3f, %.3f", la,
+                         lo);
                 return 1;
             }
             if (rc == ZM_ERANGE || rc == ZM_EINVAL) {
@@ -192,8 +192,8 @@ static int sail_at_speed(const zm_audit_config *cfg, zm_audit_leg *L, double lat
                 return rc;
             if (r.status == ZM_SPEED_NOT_ATTAINABLE) {
                 snprintf(L->note, sizeof L->note,
-                         "the reported speed needs more than the engine allows at %.3f, %.3f",
-                         la, lo);
+                         "the reported speed needs more than the engine allows at %.3f, %.3f", la,
+                         lo);
                 return 1;
             }
             if (!target_sog || fabs(r.sog_mps - speed_mps) < 1e-3)
@@ -287,6 +287,19 @@ static int add_exceedances(zm_audit_report *r, int li, const zm_criteria *crit)
     return ZM_OK;
 }
 
+/* The leg evaluators' configuration common to the legs and the hindsight
+ * routes. */
+static void audit_leg_config(const zm_audit_config *cfg, zm_leg_config *lc)
+{
+    memset(lc, 0, sizeof *lc);
+    lc->ship = cfg->ship;
+    lc->condition = cfg->condition;
+    lc->forecast = cfg->forecast;
+    lc->substep_m = cfg->substep_m > 0 ? cfg->substep_m : 10 * NM_M;
+    lc->build_models = cfg->build_models;
+    lc->build_models_user = cfg->build_models_user;
+}
+
 static int hindsight(const zm_audit_config *cfg, const zm_track *t, zm_audit_report *r,
                      zm_error *err)
 {
@@ -313,16 +326,10 @@ static int hindsight(const zm_audit_config *cfg, const zm_track *t, zm_audit_rep
     h->setting.mode = use_rpm ? ZM_MODE_REVS : ZM_MODE_POWER;
     h->setting.value = v[use_rpm] / w[use_rpm];
     zm_leg_config lc;
-    memset(&lc, 0, sizeof lc);
-    lc.ship = cfg->ship;
-    lc.condition = cfg->condition;
-    lc.forecast = cfg->forecast;
+    audit_leg_config(cfg, &lc);
     lc.land = cfg->land;
     lc.coast_distance_m = cfg->coast_distance_m;
-    lc.substep_m = cfg->substep_m > 0 ? cfg->substep_m : 10 * NM_M;
     lc.seakeeping = cfg->seakeeping;
-    lc.build_models = cfg->build_models;
-    lc.build_models_user = cfg->build_models_user;
     /* as zermelo route: voluntary speed reduction and the minimum-fuel
      * choice */
     lc.nsettings = zm_leg_reduced_settings(&h->setting, lc.settings);
@@ -385,6 +392,274 @@ void zm_audit_report_free(zm_audit_report *r)
     memset(r, 0, sizeof *r);
 }
 
+/* What the audit carries from one pass over the legs to the next. */
+typedef struct audit_work {
+    setting_pool sp;
+    int *pk;         /* per leg: its setting in sp (legs at a reported setting) */
+    int speed_stw;   /* 1: some leg reports its speed through water */
+    double vspeed;   /* fastest reported speed of a leg sailed at its speed */
+    zm_sk_table *sk; /* NULL: seakeeping off */
+    zm_criteria crit;
+    acc as[3], af[3]; /* speed and fuel statistics: all, calm, heavy */
+} audit_work;
+
+/* A leg's setting from its report: power, else rpm; 0 when it reports
+ * neither (then it is sailed at its reported speed). */
+static int reported_setting(zm_audit_leg *L, zm_engine_mode *mode, double *val)
+{
+    if (L->power_w > 0) {
+        L->basis = ZM_AUDIT_POWER;
+        *mode = ZM_MODE_POWER;
+        *val = L->power_w;
+        return 1;
+    }
+    if (L->prop_rev_s > 0) {
+        L->basis = ZM_AUDIT_RPM;
+        *mode = ZM_MODE_REVS;
+        *val = L->prop_rev_s;
+        return 1;
+    }
+    L->basis = L->stw_mps > 0 ? ZM_AUDIT_STW : ZM_AUDIT_SOG;
+    return 0;
+}
+
+/* The pool's setting for (mode, val) in *kp: an existing one within the
+ * relative tolerance, else a new one. */
+static int pool_add(setting_pool *sp, const zm_audit_config *cfg, const zm_track *t,
+                    zm_engine_mode mode, double val, double tol, int *kp, zm_error *err)
+{
+    int k = *kp = pool_find(sp, mode, val, tol);
+    if (k >= 0)
+        return ZM_OK;
+    if (sp->n == 64)
+        return zm_error_set(err, ZM_ERANGE,
+                            "%s: more than 64 distinct engine settings (relative tolerance %g); "
+                            "raise the tolerance",
+                            t->path, tol);
+    k = *kp = sp->n++;
+    memset(&sp->set[k], 0, sizeof sp->set[k]);
+    sp->set[k].mode = mode;
+    sp->set[k].value = val;
+    /* the continuous service range, as the router plans, unless the report
+     * lies beyond it */
+    const zm_engine *eng = &cfg->ship->engine;
+    sp->set[k].overload = mode == ZM_MODE_POWER ? val > eng->mcr_power_w * (1 + 1e-9)
+                                                : zm_engine_engine_rev(eng, val) >
+                                                      zm_engine_max_rev(eng, 0) * (1 + 1e-9);
+    return ZM_OK;
+}
+
+/* Pass 1: the legs' reported values, their basis and the settings. */
+static int read_legs(const zm_audit_config *cfg, const zm_track *t, zm_audit_report *r,
+                     audit_work *w, zm_error *err)
+{
+    double tol = cfg->setting_tolerance > 0 ? cfg->setting_tolerance : 0.005;
+    for (int i = 0; i < r->nlegs; i++) {
+        const zm_track_point *a = &t->points[i], *b = &t->points[i + 1];
+        zm_audit_leg *L = &r->legs[i];
+        L->from = i;
+        L->to = i + 1;
+        L->line = b->line;
+        L->t_start_s = a->t_s;
+        L->duration_s = b->t_s - a->t_s;
+        double az1, az2;
+        int rc = zm_geo_inverse(a->lat_deg, a->lon_deg, b->lat_deg, b->lon_deg, &L->distance_m,
+                                &az1, &az2, err);
+        if (rc)
+            return rc;
+        r->distance_m += L->distance_m;
+        L->sog_mps = L->distance_m / L->duration_s;
+        L->stw_mps = b->stw_mps;
+        L->power_w = b->power_w;
+        L->prop_rev_s = b->prop_rev_s;
+        L->fuel_kg = b->fuel_kg;
+        L->model.lat_start_deg = a->lat_deg;
+        L->model.lon_start_deg = a->lon_deg;
+        L->model.lat_end_deg = b->lat_deg;
+        L->model.lon_end_deg = b->lon_deg;
+        L->model.distance_m = L->distance_m;
+        L->model.cog_rad = az1;
+        L->duration_model_s = L->fuel_model_kg = NAN;
+        w->speed_stw |= !isnan(L->stw_mps);
+        if (b->gap_before) {
+            snprintf(L->note, sizeof L->note, "gap of %.1f h: not audited", L->duration_s / 3600);
+            continue;
+        }
+        if (L->distance_m < 100) {
+            snprintf(L->note, sizeof L->note, "stationary (%.0f m in %.1f h): not audited",
+                     L->distance_m, L->duration_s / 3600);
+            continue;
+        }
+        zm_engine_mode mode;
+        double val;
+        if (!reported_setting(L, &mode, &val)) {
+            w->vspeed = fmax(w->vspeed, L->basis == ZM_AUDIT_STW ? L->stw_mps : L->sog_mps);
+            continue;
+        }
+        int k;
+        if ((rc = pool_add(&w->sp, cfg, t, mode, val, tol, &k, err)))
+            return rc;
+        w->sp.weight[k] += L->duration_s;
+        w->pk[i] = k;
+    }
+    return ZM_OK;
+}
+
+/* Pass 2: the evaluators of the pool's settings, eight to each
+ * (seakeeping off: the audit judges seakeeping itself, reporting rather
+ * than blocking). */
+static int build_evaluators(const zm_audit_config *cfg, zm_audit_report *r, setting_pool *sp,
+                            zm_error *err)
+{
+    zm_leg_config lc;
+    audit_leg_config(cfg, &lc);
+    for (int e = 0; e * 8 < sp->n; e++) {
+        lc.nsettings = sp->n - 8 * e < 8 ? sp->n - 8 * e : 8;
+        for (int k = 0; k < lc.nsettings; k++)
+            lc.settings[k] = sp->set[8 * e + k];
+        int rc = zm_leg_evaluator_create(&lc, &sp->ev[e], err);
+        if (rc)
+            return rc;
+        sp->nev++;
+        r->nsettings_built += lc.nsettings;
+    }
+    return ZM_OK;
+}
+
+/* The seakeeping table and criteria. The leg evaluator's table
+ * (src/routing/leg.c): T1 1-25 s every 0.25 s, speeds up to 1.2 x the
+ * fastest calm-water speed of the settings every 0.5 m/s, so that a
+ * replayed route meets the same interpolation. */
+static int seakeeping_table(const zm_audit_config *cfg, audit_work *w, zm_error *err)
+{
+    double vcalm = w->vspeed;
+    int rc = ZM_OK;
+    for (int k = 0; k < w->sp.n && !rc; k++) {
+        zm_speed_request q;
+        memset(&q, 0, sizeof q);
+        q.ship = cfg->ship;
+        q.condition = cfg->condition;
+        q.engine = w->sp.set[k];
+        zm_speed_result sr;
+        rc = zm_speed_solve(&q, &sr, err);
+        if (rc == ZM_OK && sr.status != ZM_SPEED_NOT_ATTAINABLE)
+            vcalm = fmax(vcalm, sr.stw_mps);
+    }
+    if (rc)
+        return rc;
+    if (!(vcalm > 0))
+        vcalm = 8;
+    double vtop = 1.2 * vcalm;
+    zm_seakeeping_config skc;
+    rc = zm_seakeeping_config_default(cfg->ship, cfg->condition, &skc, err);
+    if (!rc)
+        rc = zm_criteria_for_ship(cfg->ship, cfg->condition, -1, &w->crit, err);
+    if (!rc)
+        rc = zm_sk_table_build(&skc, 1.0, 25.0, 97, vtop, (int)ceil(vtop / 0.5) + 1, &w->sk, err);
+    return rc;
+}
+
+/* A leg at its reported setting k of the pool: > 0 (a note in L) when the
+ * model cannot sail it. */
+static int sail_at_setting(const setting_pool *sp, int k, zm_audit_leg *L, const zm_track_point *a,
+                           zm_error *err)
+{
+    L->setting = sp->set[k];
+    zm_leg_result res;
+    int rc = zm_leg_evaluate(sp->ev[k / 8], a->lat_deg, a->lon_deg, L->model.lat_end_deg,
+                             L->model.lon_end_deg, a->t_s, k % 8, &res, err);
+    if (rc)
+        return rc;
+    if (res.block != ZM_BLOCK_NONE) {
+        snprintf(L->note, sizeof L->note, "the model cannot sail this leg: %s at %.3f, %.3f",
+                 zm_block_name(res.block), res.block_lat_deg, res.block_lon_deg);
+        return 1;
+    }
+    L->model = res.leg;
+    L->duration_model_s = res.leg.t_end_s - res.leg.t_start_s;
+    /* fuel at the model's rate over the time the ship took */
+    L->fuel_model_kg = res.leg.fuel_kg / L->duration_model_s * L->duration_s;
+    return ZM_OK;
+}
+
+/* An audited leg into the totals, the exceedances and the statistics. */
+static int tally_leg(zm_audit_report *r, int i, audit_work *w, zm_error *err)
+{
+    zm_audit_leg *L = &r->legs[i];
+    r->naudited++;
+    const zm_leg *m = &L->model;
+    L->heavy = !(m->hs_m < ZM_AUDIT_CALM_HS_M && m->wind_speed_mps < ZM_AUDIT_CALM_WIND_MPS);
+    if (w->sk) {
+        leg_seakeeping(w->sk, &w->crit, L);
+        if (L->have_seakeeping && L->sk.worst != ZM_SK_SAFE && add_exceedances(r, i, &w->crit))
+            return zm_error_set(err, ZM_ENOMEM, "audit: out of memory");
+    }
+    r->duration_model_s += L->duration_model_s;
+    r->fuel_model_kg += L->fuel_model_kg;
+    if (!isnan(L->fuel_kg)) {
+        r->nfuel++;
+        r->fuel_reported_kg += L->fuel_kg;
+        r->fuel_model_on_reported_kg += L->fuel_model_kg;
+        acc_add(&w->af[0], L->fuel_model_kg, L->fuel_kg);
+        acc_add(&w->af[1 + L->heavy], L->fuel_model_kg, L->fuel_kg);
+    }
+    /* speed: only where the model predicts it (a reported setting) */
+    if (L->basis == ZM_AUDIT_POWER || L->basis == ZM_AUDIT_RPM) {
+        double rep = w->speed_stw ? L->stw_mps : L->sog_mps;
+        double mod = w->speed_stw ? m->stw_mps : m->sog_mps;
+        if (!isnan(rep)) {
+            acc_add(&w->as[0], mod, rep);
+            acc_add(&w->as[1 + L->heavy], mod, rep);
+        }
+    }
+    return ZM_OK;
+}
+
+/* Pass 3: every leg sailed, at its setting or its reported speed. */
+static int sail_legs(const zm_audit_config *cfg, const zm_track *t, zm_audit_report *r,
+                     audit_work *w, zm_error *err)
+{
+    r->speed_is_stw = w->speed_stw;
+    for (int i = 0; i < r->nlegs; i++) {
+        zm_audit_leg *L = &r->legs[i];
+        const zm_track_point *a = &t->points[i];
+        if (L->basis == ZM_AUDIT_NONE)
+            continue;
+        int rc;
+        if (L->basis == ZM_AUDIT_POWER || L->basis == ZM_AUDIT_RPM) {
+            rc = sail_at_setting(&w->sp, w->pk[i], L, a, err);
+        } else {
+            int tsog = L->basis == ZM_AUDIT_SOG;
+            rc = sail_at_speed(cfg, L, a->lat_deg, a->lon_deg, L->model.cog_rad,
+                               tsog ? L->sog_mps : L->stw_mps, tsog, err);
+        }
+        if (rc < 0)
+            return rc;
+        if (rc > 0) {
+            L->basis = ZM_AUDIT_NONE;
+            continue;
+        }
+        if ((rc = tally_leg(r, i, w, err)))
+            return rc;
+    }
+    for (int k = 0; k < 3; k++) {
+        acc_stats(&w->as[k], &r->speed[k]);
+        acc_stats(&w->af[k], &r->fuel[k]);
+    }
+    return ZM_OK;
+}
+
+static void audit_work_free(audit_work *w)
+{
+    zm_sk_table_destroy(w->sk);
+    w->sk = NULL;
+    for (int e = 0; e < w->sp.nev; e++)
+        zm_leg_evaluator_destroy(w->sp.ev[e]);
+    w->sp.nev = 0;
+    free(w->pk);
+    w->pk = NULL;
+}
+
 int zm_audit_run(const zm_audit_config *cfg, zm_track *t, zm_audit_report *out,
                  zm_track_problem *problem, zm_error *err)
 {
@@ -407,240 +682,26 @@ int zm_audit_run(const zm_audit_config *cfg, zm_track *t, zm_audit_report *out,
     r->t_depart_s = t->points[0].t_s;
     r->t_arrive_s = t->points[n].t_s;
     r->duration_s = r->t_arrive_s - r->t_depart_s;
-    double tol = cfg->setting_tolerance > 0 ? cfg->setting_tolerance : 0.005;
-
-    /* pass 1: the reported values, the basis and the settings */
-    setting_pool sp;
-    memset(&sp, 0, sizeof sp);
-    int speed_stw = 0;
-    double vspeed = 0; /* fastest reported speed of a leg sailed at its speed */
-    int *pk = calloc((size_t)n, sizeof *pk);
-    if (!pk) {
+    audit_work w;
+    memset(&w, 0, sizeof w);
+    w.pk = calloc((size_t)n, sizeof *w.pk);
+    if (!w.pk) {
         zm_audit_report_free(r);
         return zm_error_set(err, ZM_ENOMEM, "audit: out of memory");
     }
-    for (int i = 0; i < n; i++) {
-        const zm_track_point *a = &t->points[i], *b = &t->points[i + 1];
-        zm_audit_leg *L = &r->legs[i];
-        L->from = i;
-        L->to = i + 1;
-        L->line = b->line;
-        L->t_start_s = a->t_s;
-        L->duration_s = b->t_s - a->t_s;
-        double az1, az2;
-        if ((rc = zm_geo_inverse(a->lat_deg, a->lon_deg, b->lat_deg, b->lon_deg, &L->distance_m,
-                                 &az1, &az2, err)))
-            goto fail;
-        r->distance_m += L->distance_m;
-        L->sog_mps = L->distance_m / L->duration_s;
-        L->stw_mps = b->stw_mps;
-        L->power_w = b->power_w;
-        L->prop_rev_s = b->prop_rev_s;
-        L->fuel_kg = b->fuel_kg;
-        L->model.lat_start_deg = a->lat_deg;
-        L->model.lon_start_deg = a->lon_deg;
-        L->model.lat_end_deg = b->lat_deg;
-        L->model.lon_end_deg = b->lon_deg;
-        L->model.distance_m = L->distance_m;
-        L->model.cog_rad = az1;
-        L->duration_model_s = L->fuel_model_kg = NAN;
-        speed_stw |= !isnan(L->stw_mps);
-        if (b->gap_before) {
-            snprintf(L->note, sizeof L->note, "gap of %.1f h: not audited", L->duration_s / 3600);
-            continue;
-        }
-        if (L->distance_m < 100) {
-            snprintf(L->note, sizeof L->note, "stationary (%.0f m in %.1f h): not audited",
-                     L->distance_m, L->duration_s / 3600);
-            continue;
-        }
-        zm_engine_mode mode;
-        double val;
-        if (L->power_w > 0) {
-            L->basis = ZM_AUDIT_POWER;
-            mode = ZM_MODE_POWER;
-            val = L->power_w;
-        } else if (L->prop_rev_s > 0) {
-            L->basis = ZM_AUDIT_RPM;
-            mode = ZM_MODE_REVS;
-            val = L->prop_rev_s;
-        } else {
-            L->basis = L->stw_mps > 0 ? ZM_AUDIT_STW : ZM_AUDIT_SOG;
-            vspeed = fmax(vspeed, L->basis == ZM_AUDIT_STW ? L->stw_mps : L->sog_mps);
-            continue;
-        }
-        int k = pool_find(&sp, mode, val, tol);
-        if (k < 0) {
-            if (sp.n == 64) {
-                rc = zm_error_set(err, ZM_ERANGE,
-                                  "%s: more than 64 distinct engine settings (relative "
-                                  "tolerance %g); raise the tolerance",
-                                  t->path, tol);
-                goto fail;
-            }
-            k = sp.n++;
-            memset(&sp.set[k], 0, sizeof sp.set[k]);
-            sp.set[k].mode = mode;
-            sp.set[k].value = val;
-            /* the continuous service range, as the router plans, unless the
-             * report lies beyond it */
-            const zm_engine *eng = &cfg->ship->engine;
-            sp.set[k].overload =
-                mode == ZM_MODE_POWER
-                    ? val > eng->mcr_power_w * (1 + 1e-9)
-                    : zm_engine_engine_rev(eng, val) > zm_engine_max_rev(eng, 0) * (1 + 1e-9);
-        }
-        sp.weight[k] += L->duration_s;
-        pk[i] = k;
-    }
-    /* pass 2: build the evaluators (seakeeping off: the audit judges
-     * seakeeping itself, reporting rather than blocking) */
-    zm_leg_config lc;
-    memset(&lc, 0, sizeof lc);
-    lc.ship = cfg->ship;
-    lc.condition = cfg->condition;
-    lc.forecast = cfg->forecast;
-    lc.substep_m = cfg->substep_m > 0 ? cfg->substep_m : 10 * NM_M;
-    lc.build_models = cfg->build_models;
-    lc.build_models_user = cfg->build_models_user;
-    for (int e = 0; e * 8 < sp.n; e++) {
-        lc.nsettings = sp.n - 8 * e < 8 ? sp.n - 8 * e : 8;
-        for (int k = 0; k < lc.nsettings; k++)
-            lc.settings[k] = sp.set[8 * e + k];
-        if ((rc = zm_leg_evaluator_create(&lc, &sp.ev[e], err)))
-            goto fail;
-        sp.nev++;
-        r->nsettings_built += lc.nsettings;
-    }
-    zm_sk_table *sk = NULL;
-    zm_criteria crit;
-    if (cfg->seakeeping) {
-        zm_seakeeping_config skc;
-        /* the leg evaluator's table (src/routing/leg.c): T1 1-25 s every
-         * 0.25 s, speeds up to 1.2 x the fastest calm-water speed of the
-         * settings every 0.5 m/s, so that a replayed route meets the same
-         * interpolation */
-        double vcalm = vspeed;
-        for (int k = 0; k < sp.n && !rc; k++) {
-            zm_speed_request q;
-            memset(&q, 0, sizeof q);
-            q.ship = cfg->ship;
-            q.condition = cfg->condition;
-            q.engine = sp.set[k];
-            zm_speed_result sr;
-            rc = zm_speed_solve(&q, &sr, err);
-            if (rc == ZM_OK && sr.status != ZM_SPEED_NOT_ATTAINABLE)
-                vcalm = fmax(vcalm, sr.stw_mps);
-        }
-        if (rc)
-            goto fail_ev;
-        if (!(vcalm > 0))
-            vcalm = 8;
-        double vtop = 1.2 * vcalm;
-        rc = zm_seakeeping_config_default(cfg->ship, cfg->condition, &skc, err);
-        if (!rc)
-            rc = zm_criteria_for_ship(cfg->ship, cfg->condition, -1, &crit, err);
-        if (!rc)
-            rc = zm_sk_table_build(&skc, 1.0, 25.0, 97, vtop, (int)ceil(vtop / 0.5) + 1, &sk,
-                                   err);
-        if (rc)
-            goto fail_ev;
-    }
-
-    /* pass 3: sail every leg */
-    acc as[3], af[3];
-    memset(as, 0, sizeof as);
-    memset(af, 0, sizeof af);
-    r->speed_is_stw = speed_stw;
-    for (int i = 0; i < n; i++) {
-        zm_audit_leg *L = &r->legs[i];
-        const zm_track_point *a = &t->points[i];
-        if (L->basis == ZM_AUDIT_NONE)
-            continue;
-        if (L->basis == ZM_AUDIT_POWER || L->basis == ZM_AUDIT_RPM) {
-            int k = pk[i];
-            L->setting = sp.set[k];
-            zm_leg_result res;
-            rc = zm_leg_evaluate(sp.ev[k / 8], a->lat_deg, a->lon_deg, L->model.lat_end_deg,
-                                 L->model.lon_end_deg, a->t_s, k % 8, &res, err);
-            if (rc)
-                goto fail_sk;
-            if (res.block != ZM_BLOCK_NONE) {
-                snprintf(L->note, sizeof L->note, "the model cannot sail this leg: %s at %.3f, %.3f",
-                         zm_block_name(res.block), res.block_lat_deg, res.block_lon_deg);
-                L->basis = ZM_AUDIT_NONE;
-                continue;
-            }
-            L->model = res.leg;
-            L->duration_model_s = res.leg.t_end_s - res.leg.t_start_s;
-            /* fuel at the model's rate over the time the ship took */
-            L->fuel_model_kg = res.leg.fuel_kg / L->duration_model_s * L->duration_s;
-        } else {
-            int tsog = L->basis == ZM_AUDIT_SOG;
-            rc = sail_at_speed(cfg, L, a->lat_deg, a->lon_deg, L->model.cog_rad,
-                               tsog ? L->sog_mps : L->stw_mps, tsog, err);
-            if (rc < 0)
-                goto fail_sk;
-            if (rc > 0) {
-                L->basis = ZM_AUDIT_NONE;
-                rc = ZM_OK;
-                continue;
-            }
-        }
-        r->naudited++;
-        const zm_leg *m = &L->model;
-        L->heavy = !(m->hs_m < ZM_AUDIT_CALM_HS_M && m->wind_speed_mps < ZM_AUDIT_CALM_WIND_MPS);
-        if (sk) {
-            leg_seakeeping(sk, &crit, L);
-            if (L->have_seakeeping && L->sk.worst != ZM_SK_SAFE &&
-                add_exceedances(r, i, &crit)) {
-                rc = zm_error_set(err, ZM_ENOMEM, "audit: out of memory");
-                goto fail_sk;
-            }
-        }
-        r->duration_model_s += L->duration_model_s;
-        r->fuel_model_kg += L->fuel_model_kg;
-        if (!isnan(L->fuel_kg)) {
-            r->nfuel++;
-            r->fuel_reported_kg += L->fuel_kg;
-            r->fuel_model_on_reported_kg += L->fuel_model_kg;
-            acc_add(&af[0], L->fuel_model_kg, L->fuel_kg);
-            acc_add(&af[1 + L->heavy], L->fuel_model_kg, L->fuel_kg);
-        }
-        /* speed: only where the model predicts it (a reported setting) */
-        if (L->basis == ZM_AUDIT_POWER || L->basis == ZM_AUDIT_RPM) {
-            double rep = speed_stw ? L->stw_mps : L->sog_mps;
-            double mod = speed_stw ? m->stw_mps : m->sog_mps;
-            if (!isnan(rep)) {
-                acc_add(&as[0], mod, rep);
-                acc_add(&as[1 + L->heavy], mod, rep);
-            }
-        }
-    }
-    for (int k = 0; k < 3; k++) {
-        acc_stats(&as[k], &r->speed[k]);
-        acc_stats(&af[k], &r->fuel[k]);
-    }
-    zm_sk_table_destroy(sk);
-    sk = NULL;
-    for (int e = 0; e < sp.nev; e++)
-        zm_leg_evaluator_destroy(sp.ev[e]);
-    sp.nev = 0;
-    free(pk);
-    pk = NULL;
-    if (r->naudited < n)
+    rc = read_legs(cfg, t, r, &w, err);
+    if (!rc)
+        rc = build_evaluators(cfg, r, &w.sp, err);
+    if (!rc && cfg->seakeeping)
+        rc = seakeeping_table(cfg, &w, err);
+    if (!rc)
+        rc = sail_legs(cfg, t, r, &w, err);
+    audit_work_free(&w);
+    if (!rc && r->naudited < n)
         zm_warn(&r->warnings, "%d of %d legs not audited (see their notes)", n - r->naudited, n);
-    if (cfg->hindsight && (rc = hindsight(cfg, t, r, err)))
-        goto fail;
-    return ZM_OK;
-
-fail_sk:
-    zm_sk_table_destroy(sk);
-fail_ev:
-    for (int e = 0; e < sp.nev; e++)
-        zm_leg_evaluator_destroy(sp.ev[e]);
-fail:
-    free(pk);
-    zm_audit_report_free(r);
+    if (!rc && cfg->hindsight)
+        rc = hindsight(cfg, t, r, err);
+    if (rc)
+        zm_audit_report_free(r);
     return rc;
 }
