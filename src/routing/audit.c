@@ -566,8 +566,13 @@ static int sail_at_setting(const setting_pool *sp, int k, zm_audit_leg *L, const
 {
     L->setting = sp->set[k];
     zm_leg_result res;
-    int rc = zm_leg_evaluate(sp->ev[k / 8], a->lat_deg, a->lon_deg, L->model.lat_end_deg,
-                             L->model.lon_end_deg, a->t_s, k % 8, &res, err);
+    const zm_leg_request lq = {.lat1_deg = a->lat_deg,
+                               .lon1_deg = a->lon_deg,
+                               .lat2_deg = L->model.lat_end_deg,
+                               .lon2_deg = L->model.lon_end_deg,
+                               .t_depart_s = a->t_s,
+                               .setting = k % 8};
+    int rc = zm_leg_evaluate(sp->ev[k / 8], &lq, &res, err);
     if (rc)
         return rc;
     if (res.block != ZM_BLOCK_NONE) {
