@@ -31,16 +31,20 @@ typedef enum zm_block {
     ZM_BLOCK_NO_DATA,    /* the forecast has no data there (ice, coast) */
     ZM_BLOCK_HS,         /* Hs above the operator's limit */
     ZM_BLOCK_WIND,       /* wind above the operator's limit */
-    ZM_BLOCK_NO_HEADWAY, /* the ship cannot make way on this course */
+    ZM_BLOCK_NO_HEADWAY, /* the ship cannot make way on this course (at a given speed:
+                            the speed needs more than the engine gives) */
     ZM_BLOCK_STEERING,   /* holding the course needs drift or rudder beyond their limits */
     ZM_BLOCK_SLOW,       /* the ship would make less than a quarter of its calm-water speed
                             at this setting: hove-to weather, not a leg to plan */
     ZM_BLOCK_MODEL,      /* outside the response model's tables, and the full solver was
-                            not to be asked (zm_leg_request.flags, ZM_LEG_MODEL_ONLY) */
+                            not to be asked (zm_leg_request.flags, ZM_LEG_MODEL_ONLY); at a
+                            given speed: outside the ship model's range (the solver's
+                            message in zm_leg_result.detail) */
     ZM_BLOCK_UNSETTLED,  /* no settled balance for the course on the response model's
                             tables, at the track's heading or along it (see
                             zm_leg_config.block_unsettled): a course the ship can barely
-                            hold, if at all */
+                            hold, if at all; at a given speed: the full solver found no
+                            balance */
     ZM_BLOCK_SEAKEEPING  /* a seakeeping criterion beyond its limit (kept last) */
 } zm_block;
 
@@ -54,7 +58,9 @@ typedef struct zm_leg_config {
     double coast_distance_m;         /* safety distance from the coast */
     const zm_bathymetry *bathymetry; /* NULL: no depth check */
     double ukc_m;                    /* under-keel clearance */
-    int nsettings;                   /* engine settings, highest first */
+    int nsettings;                   /* engine settings, highest first; 0: an evaluator
+                                        of legs at a given speed only
+                                        (zm_leg_request.speed_mps) */
     zm_engine_setting settings[ZM_MAX_SETTINGS];
     double max_hs_m; /* operator limits; <= 0: none */
     double max_wind_mps;
@@ -122,6 +128,7 @@ typedef struct zm_leg_result {
     int solver_fallbacks; /* pieces where the response model sent us to the full solver */
     int given_up;         /* zm_leg_evaluate stopped at the request's bound: block is NONE but
                              the leg is incomplete (only the pieces sailed are summed) */
+    char detail[128];     /* ZM_BLOCK_MODEL at a given speed: the ship model's message */
 } zm_leg_result;
 
 /* Flags of a leg request. ZM_LEG_MODEL_ONLY: where the response model is
@@ -183,6 +190,21 @@ typedef struct zm_leg_request {
      * leg's (the four coordinates above are then not read): the same
      * result, bit for bit, without the geodesic and land checks again. */
     const zm_leg_geometry *geometry;
+    /* > 0: the leg is sailed at this speed [m/s] instead of a setting
+     * (`setting` is not read), on the schedule of a leg whose time is known
+     * (the audit's replay of a track that reports its speed): each piece
+     * meets the weather at its share of the way from t_depart_s to
+     * t_arrive_s and takes that share of the time; the ship's state there
+     * is the full solver's at the speed, holding the piece's course. The
+     * ship made that speed, so neither headway nor steering limits block
+     * the leg; the solver's verdicts do (no balance: ZM_BLOCK_UNSETTLED;
+     * beyond the engine: ZM_BLOCK_NO_HEADWAY; outside the ship model:
+     * ZM_BLOCK_MODEL). Power, revolutions and fuel are then what the speed
+     * needs. */
+    double speed_mps;
+    int speed_over_ground; /* 1: speed_mps is over the ground (the speed through the
+                              water iterated on each piece until it makes it good) */
+    double t_arrive_s;     /* the schedule's arrival [s, Unix time] (> t_depart_s) */
 } zm_leg_request;
 
 /* Sails the leg q asks for: the geodesic is cut into pieces no longer than

@@ -88,7 +88,8 @@ typedef struct setting_pool {
     zm_engine_setting set[64];
     double weight[64]; /* summed durations, for the representative */
     int nev;
-    zm_leg_evaluator *ev[8]; /* evaluator k holds settings 8k .. 8k+7 */
+    zm_leg_evaluator *ev[8];    /* evaluator k holds settings 8k .. 8k+7 */
+    zm_leg_evaluator *at_speed; /* the legs sailed at their reported speed */
 } setting_pool;
 
 static int pool_find(setting_pool *sp, zm_engine_mode mode, double v, double tol)
@@ -138,106 +139,6 @@ static void acc_stats(const acc *a, zm_audit_stats *s)
 }
 
 /* ---- the legs ------------------------------------------------------------ */
-
-/* The ship at the reported speed: the setting needed for it, piece by
- * piece with the weather at the reported times (full solver, holding the
- * course). target_sog: iterate STW until the speed over ground matches. */
-static int sail_at_speed(const zm_audit_config *cfg, zm_audit_leg *L, double lat1, double lon1,
-                         double azi1, double speed_mps, int target_sog, zm_error *err)
-{
-    double sub = cfg->substep_m > 0 ? cfg->substep_m : 10 * NM_M;
-    int n = (int)ceil(L->distance_m / sub);
-    if (n < 1)
-        n = 1;
-    double piece = L->distance_m / n;
-    double fuel_rate_time = 0, stw_t = 0, power_t = 0, rev_t = 0, hx = 0, hy = 0;
-    zm_leg *m = &L->model;
-    for (int k = 0; k < n; k++) {
-        double la, lo, az;
-        int rc = zm_geo_direct(lat1, lon1, azi1, (k + 0.5) * piece, &la, &lo, &az, err);
-        if (rc)
-            return rc;
-        double tm = L->t_start_s + (k + 0.5) / n * L->duration_s;
-        zm_sample smp;
-        zm_forecast_sample(cfg->forecast, tm, la, lo, &smp);
-        if (smp.waves != ZM_SAMPLE_OK) {
-            snprintf(L->note, sizeof L->note, "no weather at %.3f, %.3f (%s)", la, lo,
-                     zm_sample_status_name(smp.waves));
-            return 1;
-        }
-        zm_speed_request q;
-        memset(&q, 0, sizeof q);
-        q.ship = cfg->ship;
-        q.condition = cfg->condition;
-        q.sea = smp.sea;
-        q.heading_rad = az;
-        q.solve_track = 1;
-        q.engine.mode = ZM_MODE_SPEED;
-        q.engine.value = speed_mps;
-        zm_speed_result r;
-        for (int it = 0; it < (target_sog ? 6 : 1); it++) {
-            rc = zm_speed_solve(&q, &r, err);
-            if (rc == ZM_ENOCONV || (rc == ZM_OK && r.status == ZM_SPEED_NO_CONVERGENCE)) {
-                zm_error_clear(err);
-                snprintf(L->note, sizeof L->note, "the solver found no balance at %.3f, %.3f", la,
-                         lo);
-                return 1;
-            }
-            if (rc == ZM_ERANGE || rc == ZM_EINVAL) {
-                snprintf(L->note, sizeof L->note, "outside the model: %.120s", err->msg);
-                zm_error_clear(err);
-                return 1;
-            }
-            if (rc)
-                return rc;
-            if (r.status == ZM_SPEED_NOT_ATTAINABLE) {
-                snprintf(L->note, sizeof L->note,
-                         "the reported speed needs more than the engine allows at %.3f, %.3f", la,
-                         lo);
-                return 1;
-            }
-            if (!target_sog || fabs(r.sog_mps - speed_mps) < 1e-3)
-                break;
-            q.engine.value = fmax(0.3, q.engine.value + (speed_mps - r.sog_mps));
-        }
-        double dt = L->duration_s / n;
-        fuel_rate_time += r.fuel_kg_s * dt;
-        stw_t += r.stw_mps * dt;
-        power_t += r.power_w * dt;
-        rev_t += r.prop_rev_s * dt;
-        hx += sin(r.heading_rad) * dt;
-        hy += cos(r.heading_rad) * dt;
-        const zm_sea_state *sea = &smp.sea;
-        if (k == 0 || sea->hs_m > m->hs_m) {
-            m->hs_m = sea->hs_m;
-            m->t1_s = sea->t1_s;
-            m->wave_from_rad = sea->wave_from_rad;
-        }
-        if (k == 0 || sea->wind_speed_mps > m->wind_speed_mps) {
-            m->wind_speed_mps = sea->wind_speed_mps;
-            m->wind_from_rad = sea->wind_from_rad;
-        }
-        if (k == n / 2) {
-            m->current_east_mps = sea->current_east_mps;
-            m->current_north_mps = sea->current_north_mps;
-        }
-    }
-    double T = L->duration_s;
-    m->t_start_s = L->t_start_s;
-    m->t_end_s = L->t_start_s + T;
-    m->sog_mps = L->distance_m / T;
-    m->stw_mps = stw_t / T;
-    m->power_w = power_t / T;
-    m->prop_rev_s = rev_t / T;
-    m->fuel_kg = fuel_rate_time;
-    double hd = atan2(hx, hy);
-    m->heading_rad = hd < 0 ? hd + 2 * M_PI : hd;
-    L->duration_model_s = T;
-    L->fuel_model_kg = fuel_rate_time;
-    L->setting.mode = ZM_MODE_POWER;
-    L->setting.value = m->power_w;
-    return ZM_OK;
-}
 
 static void leg_seakeeping(const zm_sk_table *sk, const zm_criteria *crit, zm_audit_leg *L)
 {
@@ -398,6 +299,7 @@ typedef struct audit_work {
     int *pk;         /* per leg: its setting in sp (legs at a reported setting) */
     int speed_stw;   /* 1: some leg reports its speed through water */
     double vspeed;   /* fastest reported speed of a leg sailed at its speed */
+    int nspeed;      /* legs sailed at their reported speed */
     zm_sk_table *sk; /* NULL: seakeeping off */
     zm_criteria crit;
     acc as[3], af[3]; /* speed and fuel statistics: all, calm, heavy */
@@ -494,6 +396,7 @@ static int read_legs(const zm_audit_config *cfg, const zm_track *t, zm_audit_rep
         double val;
         if (!reported_setting(L, &mode, &val)) {
             w->vspeed = fmax(w->vspeed, L->basis == ZM_AUDIT_STW ? L->stw_mps : L->sog_mps);
+            w->nspeed++;
             continue;
         }
         int k;
@@ -505,14 +408,20 @@ static int read_legs(const zm_audit_config *cfg, const zm_track *t, zm_audit_rep
     return ZM_OK;
 }
 
-/* Pass 2: the evaluators of the pool's settings, eight to each
- * (seakeeping off: the audit judges seakeeping itself, reporting rather
- * than blocking). */
-static int build_evaluators(const zm_audit_config *cfg, zm_audit_report *r, setting_pool *sp,
+/* Pass 2: the evaluators of the pool's settings, eight to each, and one
+ * without settings for the legs at their reported speed (seakeeping off:
+ * the audit judges seakeeping itself, reporting rather than blocking). */
+static int build_evaluators(const zm_audit_config *cfg, zm_audit_report *r, audit_work *w,
                             zm_error *err)
 {
+    setting_pool *sp = &w->sp;
     zm_leg_config lc;
     audit_leg_config(cfg, &lc);
+    if (w->nspeed) {
+        int rc = zm_leg_evaluator_create(&lc, &sp->at_speed, err);
+        if (rc)
+            return rc;
+    }
     for (int e = 0; e * 8 < sp->n; e++) {
         lc.nsettings = sp->n - 8 * e < 8 ? sp->n - 8 * e : 8;
         for (int k = 0; k < lc.nsettings; k++)
@@ -587,6 +496,57 @@ static int sail_at_setting(const setting_pool *sp, int k, zm_audit_leg *L, const
     return ZM_OK;
 }
 
+/* A leg at its reported speed (over the ground: made good) on its reported
+ * schedule, through the leg evaluator: the power that speed needs. > 0 (a
+ * note in L) when the model cannot sail it. */
+static int sail_at_speed(const setting_pool *sp, zm_audit_leg *L, const zm_track_point *a,
+                         const zm_track_point *b, zm_error *err)
+{
+    int tsog = L->basis == ZM_AUDIT_SOG;
+    const zm_leg_request lq = {.lat1_deg = a->lat_deg,
+                               .lon1_deg = a->lon_deg,
+                               .lat2_deg = L->model.lat_end_deg,
+                               .lon2_deg = L->model.lon_end_deg,
+                               .t_depart_s = a->t_s,
+                               .speed_mps = tsog ? L->sog_mps : L->stw_mps,
+                               .speed_over_ground = tsog,
+                               .t_arrive_s = b->t_s};
+    zm_leg_result res;
+    int rc = zm_leg_evaluate(sp->at_speed, &lq, &res, err);
+    if (rc)
+        return rc;
+    double la = res.block_lat_deg, lo = res.block_lon_deg;
+    switch (res.block) {
+    case ZM_BLOCK_NONE: break;
+    case ZM_BLOCK_OUTSIDE:
+    case ZM_BLOCK_NO_DATA:
+        snprintf(L->note, sizeof L->note, "no weather at %.3f, %.3f (%s)", la, lo,
+                 zm_sample_status_name(res.block == ZM_BLOCK_OUTSIDE ? ZM_SAMPLE_OUTSIDE
+                                                                     : ZM_SAMPLE_NO_DATA));
+        return 1;
+    case ZM_BLOCK_UNSETTLED:
+        snprintf(L->note, sizeof L->note, "the solver found no balance at %.3f, %.3f", la, lo);
+        return 1;
+    case ZM_BLOCK_MODEL:
+        snprintf(L->note, sizeof L->note, "outside the model: %.120s", res.detail);
+        return 1;
+    case ZM_BLOCK_NO_HEADWAY:
+        snprintf(L->note, sizeof L->note,
+                 "the reported speed needs more than the engine allows at %.3f, %.3f", la, lo);
+        return 1;
+    default:
+        snprintf(L->note, sizeof L->note, "the model cannot sail this leg: %s at %.3f, %.3f",
+                 zm_block_name(res.block), la, lo);
+        return 1;
+    }
+    L->model = res.leg;
+    L->duration_model_s = L->duration_s;
+    L->fuel_model_kg = res.leg.fuel_kg;
+    L->setting.mode = ZM_MODE_POWER;
+    L->setting.value = res.leg.power_w;
+    return ZM_OK;
+}
+
 /* An audited leg into the totals, the exceedances and the statistics. */
 static int tally_leg(zm_audit_report *r, int i, audit_work *w, zm_error *err)
 {
@@ -621,8 +581,7 @@ static int tally_leg(zm_audit_report *r, int i, audit_work *w, zm_error *err)
 }
 
 /* Pass 3: every leg sailed, at its setting or its reported speed. */
-static int sail_legs(const zm_audit_config *cfg, const zm_track *t, zm_audit_report *r,
-                     audit_work *w, zm_error *err)
+static int sail_legs(const zm_track *t, zm_audit_report *r, audit_work *w, zm_error *err)
 {
     r->speed_is_stw = w->speed_stw;
     for (int i = 0; i < r->nlegs; i++) {
@@ -630,14 +589,9 @@ static int sail_legs(const zm_audit_config *cfg, const zm_track *t, zm_audit_rep
         const zm_track_point *a = &t->points[i];
         if (L->basis == ZM_AUDIT_NONE)
             continue;
-        int rc;
-        if (L->basis == ZM_AUDIT_POWER || L->basis == ZM_AUDIT_RPM) {
-            rc = sail_at_setting(&w->sp, w->pk[i], L, a, err);
-        } else {
-            int tsog = L->basis == ZM_AUDIT_SOG;
-            rc = sail_at_speed(cfg, L, a->lat_deg, a->lon_deg, L->model.cog_rad,
-                               tsog ? L->sog_mps : L->stw_mps, tsog, err);
-        }
+        int rc = L->basis == ZM_AUDIT_POWER || L->basis == ZM_AUDIT_RPM
+                     ? sail_at_setting(&w->sp, w->pk[i], L, a, err)
+                     : sail_at_speed(&w->sp, L, a, &t->points[i + 1], err);
         if (rc < 0)
             return rc;
         if (rc > 0) {
@@ -661,6 +615,8 @@ static void audit_work_free(audit_work *w)
     for (int e = 0; e < w->sp.nev; e++)
         zm_leg_evaluator_destroy(w->sp.ev[e]);
     w->sp.nev = 0;
+    zm_leg_evaluator_destroy(w->sp.at_speed);
+    w->sp.at_speed = NULL;
     free(w->pk);
     w->pk = NULL;
 }
@@ -696,11 +652,11 @@ int zm_audit_run(const zm_audit_config *cfg, zm_track *t, zm_audit_report *out,
     }
     rc = read_legs(cfg, t, r, &w, err);
     if (!rc)
-        rc = build_evaluators(cfg, r, &w.sp, err);
+        rc = build_evaluators(cfg, r, &w, err);
     if (!rc && cfg->seakeeping)
         rc = seakeeping_table(cfg, &w, err);
     if (!rc)
-        rc = sail_legs(cfg, t, r, &w, err);
+        rc = sail_legs(t, r, &w, err);
     audit_work_free(&w);
     if (!rc && r->naudited < n)
         zm_warn(&r->warnings, "%d of %d legs not audited (see their notes)", n - r->naudited, n);

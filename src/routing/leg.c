@@ -59,7 +59,7 @@ int zm_leg_evaluator_create(const zm_leg_config *cfg, zm_leg_evaluator **out, zm
     *out = NULL;
     if (!cfg->ship || !cfg->forecast)
         return zm_error_set(err, ZM_EINVAL, "leg evaluator needs a ship and a forecast");
-    if (cfg->nsettings < 1 || cfg->nsettings > ZM_MAX_SETTINGS)
+    if (cfg->nsettings < 0 || cfg->nsettings > ZM_MAX_SETTINGS)
         return zm_error_set(err, ZM_EINVAL, "between 1 and %d engine settings, got %d",
                             ZM_MAX_SETTINGS, cfg->nsettings);
     if (!(cfg->substep_m > 0))
@@ -81,7 +81,8 @@ int zm_leg_evaluator_create(const zm_leg_config *cfg, zm_leg_evaluator **out, zm
     ev->max_current_mps = zm_forecast_max_current(cfg->forecast);
     /* One response model per setting, sharing their wave table, built in
      * parallel (zm_response_build_set), or as the caller's builder does. */
-    int rc = cfg->build_models
+    int rc = cfg->nsettings == 0 ? ZM_OK /* legs at a given speed only */
+             : cfg->build_models
                  ? cfg->build_models(cfg->build_models_user, cfg->ship, cfg->condition,
                                      cfg->settings, cfg->nsettings, ev->model, err)
                  : zm_response_build_set(cfg->ship, cfg->condition, cfg->settings, cfg->nsettings,
@@ -384,9 +385,14 @@ int zm_leg_geometry_init(const zm_leg_evaluator *ev, double lat1, double lon1, d
     return ZM_OK;
 }
 
-/* The engine setting as a user reads it: "setting 2 of 5 (power 6096 kW)". */
+/* The engine setting as a user reads it: "setting 2 of 5 (power 6096 kW)";
+ * setting < 0: the request's speed (speed_mps). */
 static void describe_setting(const zm_leg_evaluator *ev, int setting, char *buf, size_t n)
 {
+    if (setting < 0) {
+        snprintf(buf, n, "a given speed");
+        return;
+    }
     const zm_engine_setting *e = &ev->cfg.settings[setting];
     static const char *const name[] = {"revolutions", "power", "SFOC", "fuel rate", "speed"};
     static const char *const unit[] = {"rpm", "kW", "g/kWh", "t/h", "kn"};
@@ -427,13 +433,70 @@ static int leg_failed(const zm_leg_evaluator *ev, const zm_leg_geometry *g, doub
 static int sail_leg(const zm_leg_evaluator *ev, const zm_leg_geometry *g, const zm_leg_request *q,
                     zm_leg_result *res, zm_error *err);
 
+/* The ship on one piece at the request's speed: the full solver at that
+ * speed holding the course `track`; over the ground, the speed through the
+ * water corrected by the shortfall (at most 6 times, to 1 mm/s). A verdict
+ * of the solver that ends the leg is a block in *why. */
+static int sail_piece_at_speed(const zm_leg_evaluator *ev, const zm_leg_request *q,
+                               const zm_sea_state *sea, double track, zm_response_point *p,
+                               zm_block *why, zm_leg_result *res, zm_error *err)
+{
+    *why = ZM_BLOCK_NONE;
+    zm_speed_request sq;
+    memset(&sq, 0, sizeof sq);
+    sq.ship = ev->cfg.ship;
+    sq.condition = ev->cfg.condition;
+    sq.sea = *sea;
+    sq.heading_rad = track;
+    sq.solve_track = 1;
+    sq.engine.mode = ZM_MODE_SPEED;
+    sq.engine.value = q->speed_mps;
+    zm_speed_result r;
+    for (int it = 0; it < (q->speed_over_ground ? 6 : 1); it++) {
+        int rc = zm_speed_solve(&sq, &r, err);
+        if (rc == ZM_ENOCONV || (rc == ZM_OK && r.status == ZM_SPEED_NO_CONVERGENCE)) {
+            zm_error_clear(err);
+            *why = ZM_BLOCK_UNSETTLED;
+            return ZM_OK;
+        }
+        if (rc == ZM_ERANGE || rc == ZM_EINVAL) {
+            snprintf(res->detail, sizeof res->detail, "%.120s", err ? err->msg : "");
+            zm_error_clear(err);
+            *why = ZM_BLOCK_MODEL;
+            return ZM_OK;
+        }
+        if (rc)
+            return rc;
+        if (r.status == ZM_SPEED_NOT_ATTAINABLE) {
+            *why = ZM_BLOCK_NO_HEADWAY;
+            return ZM_OK;
+        }
+        if (!q->speed_over_ground || fabs(r.sog_mps - q->speed_mps) < 1e-3)
+            break;
+        sq.engine.value = fmax(0.3, sq.engine.value + (q->speed_mps - r.sog_mps));
+    }
+    memset(p, 0, sizeof *p);
+    p->status = r.status == ZM_SPEED_ENGINE_LIMIT ? ZM_RESPONSE_ENGINE_LIMIT : ZM_RESPONSE_OK;
+    p->limit = r.limit;
+    p->stw_mps = r.stw_mps;
+    p->sog_mps = r.sog_mps;
+    p->cog_rad = r.cog_rad;
+    p->heading_rad = r.heading_rad;
+    p->drift_rad = r.drift_rad;
+    p->rudder_rad = r.rudder_rad;
+    p->prop_rev_s = r.prop_rev_s;
+    p->power_w = r.power_w;
+    p->fuel_kg_s = r.fuel_kg_s;
+    return ZM_OK;
+}
+
 int zm_leg_evaluate(const zm_leg_evaluator *ev, const zm_leg_request *q, zm_leg_result *res,
                     zm_error *err)
 {
     const zm_leg_config *cfg = &ev->cfg;
     if (q->geometry)
         return sail_leg(ev, q->geometry, q, res, err);
-    if (q->setting < 0 || q->setting >= cfg->nsettings) {
+    if (!(q->speed_mps > 0) && (q->setting < 0 || q->setting >= cfg->nsettings)) {
         memset(res, 0, sizeof *res);
         return zm_error_set(err, ZM_EINVAL, "engine setting %d out of range 0-%d", q->setting,
                             cfg->nsettings - 1);
@@ -442,7 +505,8 @@ int zm_leg_evaluate(const zm_leg_evaluator *ev, const zm_leg_request *q, zm_leg_
     int rc = zm_leg_geometry_init(ev, q->lat1_deg, q->lon1_deg, q->lat2_deg, q->lon2_deg, &g, err);
     if (rc) {
         memset(res, 0, sizeof *res);
-        return leg_failed(ev, &g, q->t_depart_s, q->setting, (double)NAN, 0, 0, rc, err);
+        return leg_failed(ev, &g, q->t_depart_s, q->speed_mps > 0 ? -1 : q->setting, (double)NAN, 0,
+                          0, rc, err);
     }
     return sail_leg(ev, &g, q, res, err);
 }
@@ -452,11 +516,18 @@ static int sail_leg(const zm_leg_evaluator *ev, const zm_leg_geometry *g, const 
                     zm_leg_result *res, zm_error *err)
 {
     const double t_depart_s = q->t_depart_s;
-    const int setting = q->setting, flags = q->flags;
+    /* at a given speed: on the schedule of duration D (zm_leg_request) */
+    const int at_speed = q->speed_mps > 0;
+    const double D = q->t_arrive_s - t_depart_s;
+    const int setting = at_speed ? -1 : q->setting, flags = q->flags;
     const zm_leg_bound *bound = q->bound;
     memset(res, 0, sizeof *res);
     const zm_leg_config *cfg = &ev->cfg;
-    if (setting < 0 || setting >= cfg->nsettings)
+    if (at_speed && !(D > 0))
+        return zm_error_set(err, ZM_EINVAL,
+                            "a leg at a given speed needs its arrival after its "
+                            "departure");
+    if (!at_speed && (setting < 0 || setting >= cfg->nsettings))
         return zm_error_set(err, ZM_EINVAL, "engine setting %d out of range 0-%d", setting,
                             cfg->nsettings - 1);
     const double lat1 = g->lat1_deg, lon1 = g->lon1_deg;
@@ -473,7 +544,7 @@ static int sail_leg(const zm_leg_evaluator *ev, const zm_leg_geometry *g, const 
         return blocked(res, g->block, g->block_lat_deg, g->block_lon_deg, t_depart_s);
     int n = g->npieces, rc;
     double piece = g->piece_m, t = t_depart_s;
-    double sog_guess = zm_response_calm_speed(ev->model[setting]);
+    double sog_guess = at_speed ? q->speed_mps : zm_response_calm_speed(ev->model[setting]);
     double stw_time = 0, power_time = 0, rev_time = 0;
     double hx = 0, hy = 0, max_wind = -1;
     for (int k = 0; k < n; k++) {
@@ -486,7 +557,8 @@ static int sail_leg(const zm_leg_evaluator *ev, const zm_leg_geometry *g, const 
                                        err))) {
             return leg_failed(ev, g, t_depart_s, setting, (double)NAN, 0, 0, rc, err);
         }
-        double tm = t + 0.5 * piece / fmax(sog_guess, 0.5);
+        double tm =
+            at_speed ? t_depart_s + (k + 0.5) / n * D : t + 0.5 * piece / fmax(sog_guess, 0.5);
         zm_sample smp;
         zm_forecast_sample(cfg->forecast, tm, latm, lonm, &smp);
         zm_sample_status worst = smp.waves;
@@ -506,12 +578,18 @@ static int sail_leg(const zm_leg_evaluator *ev, const zm_leg_geometry *g, const 
         zm_response_point p;
         int fb;
         zm_block why;
-        if ((rc = sail_piece(ev, setting, sea, azim, flags, &p, &fb, &why, err)))
+        if (at_speed) {
+            fb = 1; /* every piece is the full solver's */
+            rc = sail_piece_at_speed(ev, q, sea, azim, &p, &why, res, err);
+        } else {
+            rc = sail_piece(ev, setting, sea, azim, flags, &p, &fb, &why, err);
+        }
+        if (rc)
             return leg_failed(ev, g, t_depart_s, setting, latm, lonm, tm, rc, err);
         if (why != ZM_BLOCK_NONE)
             return blocked(res, why, latm, lonm, tm);
         res->solver_fallbacks += fb;
-        if (!(p.sog_mps > 0.05))
+        if (!at_speed && !(p.sog_mps > 0.05))
             return blocked(res, ZM_BLOCK_NO_HEADWAY, latm, lonm, tm);
         if (ev->sk && sea->hs_m > 0) {
             zm_seakeeping_values sv;
@@ -530,7 +608,7 @@ static int sail_leg(const zm_leg_evaluator *ev, const zm_leg_geometry *g, const 
                          "%s above its warning level", zm_criteria_name(sr.worst_criterion));
             }
         }
-        double dt = piece / p.sog_mps;
+        double dt = at_speed ? D / n : piece / p.sog_mps;
         sog_guess = p.sog_mps;
         t += dt;
         leg->fuel_kg += p.fuel_kg_s * dt;
@@ -565,8 +643,8 @@ static int sail_leg(const zm_leg_evaluator *ev, const zm_leg_geometry *g, const 
             }
         }
     }
-    double T = t - t_depart_s;
-    leg->t_end_s = t;
+    double T = at_speed ? D : t - t_depart_s;
+    leg->t_end_s = at_speed ? t_depart_s + D : t;
     leg->sog_mps = T > 0 ? dist / T : 0;
     leg->stw_mps = T > 0 ? stw_time / T : 0;
     leg->power_w = T > 0 ? power_time / T : 0;
