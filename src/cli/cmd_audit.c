@@ -8,6 +8,7 @@
 #include <strings.h>
 
 #include "../formats/atomic_file.h"
+#include "zermelo/surroundings.h"
 #include "cli.h"
 #include "isotime.h"
 
@@ -566,18 +567,18 @@ static int parse_options(const char *cmd, int argc, char **argv, cli_opt *o, int
     return EXIT_OK;
 }
 
-/* The voyage's surroundings: ship, forecast over the track's region and
- * land mask. */
+/* The ship and the voyage's surroundings (zm_surroundings_open): the
+ * forecast over the track's region, the land mask and the response
+ * models' cache. */
 typedef struct audit_setup {
     zm_ship *ship;
     int condition;
-    zm_forecast *fc;
-    zm_landmask *land;
+    zm_surroundings s; /* refers to itself: stays in place */
 } audit_setup;
 
-/* The track's box with the router's margin and one degree more, the
- * track's longitudes unrolled along it as the router does. */
-static void track_region(zm_track *t, zm_forecast_options *fo)
+/* The track's box {lat_min, lat_max, lon_min, lon_max}, its longitudes
+ * unrolled along it as the router does (in t too). */
+static void track_box(zm_track *t, double box[4])
 {
     double la0 = 90, la1 = -90, lo0 = 1e9, lo1 = -1e9;
     for (int i = 0; i < t->npoints; i++) {
@@ -592,58 +593,56 @@ static void track_region(zm_track *t, zm_forecast_options *fo)
         lo0 = fmin(lo0, lon);
         lo1 = fmax(lo1, lon);
     }
-    double m = fmax(2.0, 0.15 * fmax(la1 - la0, lo1 - lo0)) + 1;
-    fo->region.lat_min_deg = fmax(la0 - m, -89);
-    fo->region.lat_max_deg = fmin(la1 + m, 89);
-    fo->region.lon_min_deg = lo0 - m;
-    fo->region.lon_max_deg = lo1 + m;
+    box[0] = la0;
+    box[1] = la1;
+    box[2] = lo0;
+    box[3] = lo1;
 }
 
 static int set_up(const char *cmd, const audit_opts *a, zm_track *t, audit_setup *su)
 {
-    int code, rc;
+    int code;
     if ((code = cli_load_ship(cmd, a->ship_path, a->condition, &su->ship, &su->condition)))
         return code;
-    zm_forecast_options fo;
-    memset(&fo, 0, sizeof fo);
-    track_region(t, &fo);
+    double box[4];
+    track_box(t, box);
     zm_var_override ov[16];
     int nov = 0;
     if ((code = cli_var_overrides(cmd, a->var, a->vars, ov, 16, &nov)))
         return code;
-    fo.overrides = ov;
-    fo.noverrides = nov;
-    fo.t1_from_hs = a->t1_from_hs;
-    zm_warnings warn = {0};
+    zm_surroundings_request rq;
+    memset(&rq, 0, sizeof rq);
+    rq.leg.ship = su->ship;
+    rq.leg.condition = su->condition;
+    rq.leg.coast_distance_m = a->coast_nm * NM_M;
+    rq.box_deg = box;
+    rq.forecast_paths = a->forecast->values;
+    rq.nforecast = a->forecast->count;
+    rq.overrides = ov;
+    rq.noverrides = nov;
+    rq.t1_from_hs = a->t1_from_hs;
+    rq.land = a->land;
+    rq.resolution_deg = a->res_deg;
+    char dir[1024];
+    rq.cache_dir = cli_cache_dir(cmd, a->no_cache, dir, sizeof dir);
+    rq.evaluator = 0; /* the audit builds its own */
     zm_error err = {0};
-    rc = zm_forecast_open(a->forecast->values, a->forecast->count, &fo, &su->fc, &warn, &err);
-    cli_print_warnings(cmd, &warn);
-    if (rc)
-        return cli_fail(cmd, rc, &err);
-    cli_t1_from_hs_note(cmd, su->fc, fo.t1_from_hs);
-    if ((code = cli_check_forecast(cmd, su->fc)) || (code = cli_need_wave_period(cmd, su->fc)))
-        return code;
-    if (a->land) {
-        zm_landmask_opts lm;
-        memset(&lm, 0, sizeof lm);
-        lm.lat_min_deg = fo.region.lat_min_deg;
-        lm.lat_max_deg = fo.region.lat_max_deg;
-        lm.lon_min_deg = fo.region.lon_min_deg;
-        lm.lon_max_deg = fo.region.lon_max_deg;
-        lm.cell_deg = fmin(0.05, a->res_deg / 4);
-        zm_warnings_clear(&warn);
-        rc = zm_landmask_create(&su->land, &lm, &warn, &err);
-        cli_print_warnings(cmd, &warn);
-        if (rc)
-            return cli_fail(cmd, rc, &err);
-    }
-    return EXIT_OK;
+    int rc = zm_surroundings_open(&rq, &su->s, &err);
+    const zm_surroundings *s = &su->s;
+    cli_print_warnings(cmd, &s->forecast_warnings);
+    if (s->forecast)
+        cli_t1_from_hs_note(cmd, s->forecast, a->t1_from_hs);
+    cli_print_warnings(cmd, &s->land_warnings);
+    if (!rc)
+        return EXIT_OK;
+    if (s->fault == ZM_SETUP_NO_WAVE_PERIOD)
+        return cli_need_wave_period(cmd, s->forecast);
+    return cli_fail(cmd, rc, &err);
 }
 
 static void audit_setup_free(audit_setup *su)
 {
-    zm_landmask_destroy(su->land);
-    zm_forecast_destroy(su->fc);
+    zm_surroundings_close(&su->s);
     zm_ship_destroy(su->ship);
 }
 
@@ -764,8 +763,8 @@ int cmd_audit(int argc, char **argv)
     memset(&ac, 0, sizeof ac);
     ac.ship = su.ship;
     ac.condition = su.condition;
-    ac.forecast = su.fc;
-    ac.land = su.land;
+    ac.forecast = su.s.forecast;
+    ac.land = su.s.land;
     ac.coast_distance_m = a.coast_nm * NM_M;
     ac.seakeeping = a.seakeeping;
     ac.max_gap_s =
@@ -776,18 +775,15 @@ int cmd_audit(int argc, char **argv)
     ac.hindsight = a.hindsight;
     ac.resolution_deg = a.res_deg;
     ac.neighbourhood = 32;
-    cli_models models;
-    cli_models_init(&models, cmd, a.no_cache);
-    ac.build_models = cli_build_models;
-    ac.build_models_user = &models;
+    ac.models = &su.s.models;
     rc = zm_audit_run(&ac, &t, &rep, &prob, &err);
     if (rc) {
         code = cli_fail(cmd, rc, &err);
         goto done;
     }
-    cli_warn_t1_from_hs(su.fc, &rep.warnings);
-    if (models.notes[0]) /* in the report, as before the builder moved here */
-        zm_warn(&rep.warnings, "response-model cache: %.170s", models.notes);
+    cli_warn_t1_from_hs(su.s.forecast, &rep.warnings);
+    if (su.s.models.notes[0]) /* in the report, as before the builder moved here */
+        zm_warn(&rep.warnings, "response-model cache: %.170s", su.s.models.notes);
     for (int i = 0; i < t.nnotes; i++)
         fprintf(stderr, "zermelo %s: warning: %s\n", cmd, t.notes[i].text);
     if (a.calibrate && (code = calibrate(cmd, &a, &ac, &t, &rep, &cal)))

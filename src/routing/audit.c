@@ -12,6 +12,7 @@
 
 #include "zermelo/route.h"
 #include "zermelo/speed.h"
+#include "zermelo/surroundings.h"
 
 #define NM_M 1852.0
 
@@ -197,8 +198,7 @@ static void audit_leg_config(const zm_audit_config *cfg, zm_leg_config *lc)
     lc->condition = cfg->condition;
     lc->forecast = cfg->forecast;
     lc->substep_m = cfg->substep_m > 0 ? cfg->substep_m : 10 * NM_M;
-    lc->build_models = cfg->build_models;
-    lc->build_models_user = cfg->build_models_user;
+    lc->models = cfg->models;
 }
 
 static int hindsight(const zm_audit_config *cfg, const zm_track *t, zm_audit_report *r,
@@ -435,10 +435,10 @@ static int build_evaluators(const zm_audit_config *cfg, zm_audit_report *r, audi
     return ZM_OK;
 }
 
-/* The seakeeping table and criteria. The leg evaluator's table
- * (src/routing/leg.c): T1 1-25 s every 0.25 s, speeds up to 1.2 x the
- * fastest calm-water speed of the settings every 0.5 m/s, so that a
- * replayed route meets the same interpolation. */
+/* The seakeeping table and criteria: the leg evaluator's tables
+ * (zm_seakeeping_tables_build) up to the fastest calm-water speed of the
+ * settings and the reported speeds, so that a replayed route meets the
+ * same interpolation. */
 static int seakeeping_table(const zm_audit_config *cfg, audit_work *w, zm_error *err)
 {
     double vcalm = w->vspeed;
@@ -458,13 +458,12 @@ static int seakeeping_table(const zm_audit_config *cfg, audit_work *w, zm_error 
         return rc;
     if (!(vcalm > 0))
         vcalm = 8;
-    double vtop = 1.2 * vcalm;
     zm_seakeeping_config skc;
     rc = zm_seakeeping_config_default(cfg->ship, cfg->condition, &skc, err);
     if (!rc)
         rc = zm_criteria_for_ship(cfg->ship, cfg->condition, -1, &w->crit, err);
     if (!rc)
-        rc = zm_sk_table_build(&skc, 1.0, 25.0, 97, vtop, (int)ceil(vtop / 0.5) + 1, &w->sk, err);
+        rc = zm_seakeeping_tables_build(&skc, vcalm, &w->sk, err);
     return rc;
 }
 
