@@ -95,8 +95,7 @@ Test(audit, replay_of_a_planned_route, .timeout = 300)
     cr_assert_eq(r->code, 0, "%s\n%s", r->out, r->err);
     /* exceedances in the units of zermelo seakeeping: accelerations in g */
     int nacc = 0;
-    for (const char *p = strstr(r->out, "\nexceedances: "); p && (p = strstr(p, "\n  leg "));
-         p++) {
+    for (const char *p = strstr(r->out, "\nexceedances: "); p && (p = strstr(p, "\n  leg ")); p++) {
         const char *eol = strchr(p + 1, '\n');
         int len = eol ? (int)(eol - p) : (int)strlen(p);
         const char *acc = strstr(p, ": acc_"); /* acc_vert_fp, acc_lat_bridge, ... */
@@ -108,8 +107,7 @@ Test(audit, replay_of_a_planned_route, .timeout = 300)
     }
     free(r);
     char *a = slurp(DIR "/audit.json");
-    for (const char *p = strstr(a, "\"exceedances\": "); (p = strstr(p, "\"criterion\": "));
-         p++) {
+    for (const char *p = strstr(a, "\"exceedances\": "); (p = strstr(p, "\"criterion\": ")); p++) {
         const char *u = strstr(p, "\"unit\": ");
         cr_assert(u && u < strstr(p, "\"limit\": "), "exceedance without its unit");
         if (strncmp(p + 13, "\"acc_", 5) == 0) {
@@ -122,22 +120,21 @@ Test(audit, replay_of_a_planned_route, .timeout = 300)
     const char *tot = section(a, "totals");
     double a_dist = num_after(tot, "distance_nm"), a_dur = num_after(tot, "duration_h"),
            a_dur_model = num_after(tot, "duration_h_model"),
-           a_fuel = num_after(tot, "fuel_t_predicted"), a_fuel_rep = num_after(tot, "fuel_t_reported");
+           a_fuel = num_after(tot, "fuel_t_predicted"),
+           a_fuel_rep = num_after(tot, "fuel_t_reported");
     cr_log_info("replay: distance %.2f / %.2f nm, duration %.3f / %.3f h (model %.3f h), fuel "
                 "%.3f / %.3f t (reported in the RTZ %.3f t)",
                 a_dist, dist, a_dur, dur, a_dur_model, a_fuel, fuel, a_fuel_rep);
     cr_assert(fabs(a_dist - dist) <= 0.005 * dist, "distance %g vs %g", a_dist, dist);
     cr_assert(fabs(a_dur - dur) <= 0.005 * dur, "duration %g vs %g", a_dur, dur);
-    cr_assert(fabs(a_dur_model - dur) <= 0.005 * dur, "model duration %g vs %g", a_dur_model,
-              dur);
+    cr_assert(fabs(a_dur_model - dur) <= 0.005 * dur, "model duration %g vs %g", a_dur_model, dur);
     cr_assert(fabs(a_fuel - fuel) <= 0.005 * fuel, "fuel %g vs %g", a_fuel, fuel);
     cr_assert(fabs(a_fuel_rep - fuel) <= 0.005 * fuel, "reported fuel %g vs %g", a_fuel_rep, fuel);
     cr_assert_eq((int)num_after(tot, "legs_audited"), (int)num_after(tot, "legs"));
     /* every exceedance lies on a leg the route marked (RTZ safety) */
     char *rtz = slurp(DIR "/route.rtz");
     int nexc = 0;
-    for (const char *p = strstr(a, "\"exceedances\": "); (p = strstr(p, "\"criterion\": "));
-         p++) {
+    for (const char *p = strstr(a, "\"exceedances\": "); (p = strstr(p, "\"criterion\": ")); p++) {
         /* the leg number precedes the criterion in the same object */
         const char *obj = p;
         while (obj > a && strncmp(obj, "\"leg\": ", 7) != 0)
@@ -197,8 +194,61 @@ Test(audit, hindsight_of_a_planned_route, .timeout = 300)
     const char *sav = section(h, "savings");
     cr_assert(fabs(num_after(sav, "time_h_min_time_vs_sailed")) <= 0.005 * dur);
     cr_assert(isfinite(num_after(sav, "fuel_t_min_fuel_vs_sailed_predicted")));
-    cr_log_info("hindsight: min time %.3f h (route %.3f h), min fuel %.3f t (sailed %.3f t)",
-                h_dur, dur, h_fuel, fuel);
+    cr_log_info("hindsight: min time %.3f h (route %.3f h), min fuel %.3f t (sailed %.3f t)", h_dur,
+                dur, h_fuel, fuel);
+    free(r);
+}
+
+/* Plan and replay agree from positions and times alone: a route planned at
+ * a setting (CSV), stripped to time, lat and lon, is audited at the speed
+ * made good on each leg and its schedule, through the leg evaluator's
+ * given-speed legs (the full solver at that speed on the same pieces and
+ * the same weather). The power those speeds need gives back the route's
+ * fuel: an independent check of the evaluator's two directions (setting
+ * to speed when planning, speed to power when replaying), within the
+ * replay bound of 0.5 % (the CSV rounds times to 1 s and positions to
+ * 1e-7 deg); and the model keeps the track's schedule. */
+Test(audit, replay_at_the_speed_made_good, .timeout = 300)
+{
+    make_storm();
+    run *r = zm("route --ship " SHIP " --forecast " STORM " --from 45,-45 --to 47,-37 "
+                "--depart 2026-01-12T00:00Z --resolution 1 --no-land --quiet --out " DIR
+                "/sog-route.csv --json");
+    cr_assert_eq(r->code, 0, "%s", r->err);
+    const char *rt = section(r->out, "route");
+    double dur = num_after(rt, "duration_h"), fuel = num_after(rt, "fuel_t");
+    free(r);
+    /* time, lat, lon: the first, third and fourth columns of the route CSV */
+    char *csv = slurp(DIR "/sog-route.csv");
+    FILE *f = fopen(DIR "/sog-track.csv", "w");
+    cr_assert(f);
+    fprintf(f, "time,lat,lon\n");
+    int rows = 0;
+    for (char *line = strchr(csv, '\n'); line && line[1]; line = strchr(line + 1, '\n')) {
+        /* the arrival row leaves wait_h empty */
+        const char *c1 = strchr(line + 1, ','), *c2 = c1 ? strchr(c1 + 1, ',') : NULL;
+        double lat, lon;
+        if (c2 && sscanf(c2 + 1, "%lf,%lf", &lat, &lon) == 2) {
+            fprintf(f, "%.*s,%.7f,%.7f\n", (int)(c1 - line - 1), line + 1, lat, lon);
+            rows++;
+        }
+    }
+    fclose(f);
+    free(csv);
+    cr_assert(rows >= 3, "%d rows", rows);
+    r = zm("audit --ship " SHIP " --forecast " STORM " --track " DIR "/sog-track.csv --no-land "
+           "--no-hindsight --no-seakeeping --json");
+    cr_assert_eq(r->code, 0, "%s", r->err);
+    cr_assert(strstr(r->out, "\"basis\": \"speed over ground made good\""), "%s", r->out);
+    cr_assert(!strstr(r->out, "\"basis\": \"not audited\""), "%s", r->out);
+    const char *tot = section(r->out, "totals");
+    double a_fuel = num_after(tot, "fuel_t_predicted"), a_dur = num_after(tot, "duration_h_model");
+    cr_log_info("replay at the speed made good: fuel %.3f t (route %.3f t), duration %.3f h "
+                "(route %.3f h), %d legs",
+                a_fuel, fuel, a_dur, dur, (int)num_after(tot, "legs"));
+    cr_assert_eq((int)num_after(tot, "legs_audited"), rows - 1);
+    cr_assert(fabs(a_dur - dur) <= 0.005 * dur, "model duration %g vs %g h", a_dur, dur);
+    cr_assert(fabs(a_fuel - fuel) <= 0.005 * fuel, "fuel %g vs the route's %g t", a_fuel, fuel);
     free(r);
 }
 
@@ -241,8 +291,8 @@ Test(audit, bad_tracks_named_and_skipped, .timeout = 300)
         free(r);
         char *j = slurp(DIR "/skip.json");
         const char *tot = section(j, "totals");
-        cr_assert_eq((int)num_after(tot, "legs"), cases[k].legs_skip, "%s: %g legs",
-                     cases[k].file, num_after(tot, "legs"));
+        cr_assert_eq((int)num_after(tot, "legs"), cases[k].legs_skip, "%s: %g legs", cases[k].file,
+                     num_after(tot, "legs"));
         cr_assert(num_after(tot, "fuel_t_predicted") > 0);
         const char *lo = section(j, "left_out");
         cr_assert(strstr(lo, "\"line\": "), "%s: no line left out named", cases[k].file);
@@ -405,8 +455,7 @@ Test(audit, calibration_recovers_known_factors, .timeout = 300)
      * evaluator's (its midpoint time is reckoned at the calm speed):
      * within 20 % */
     double noise_kn = sqrt(noise_ss / nlegs) / 0.514444;
-    cr_log_info("RMS %.4f kn before, %.4f kn after; noise drawn %.4f kn", before, after,
-                noise_kn);
+    cr_log_info("RMS %.4f kn before, %.4f kn after; noise drawn %.4f kn", before, after, noise_kn);
     cr_assert(after < 1.2 * noise_kn && after > 0.8 * noise_kn, "RMS after %g kn, noise %g kn",
               after, noise_kn);
     free(j);
