@@ -79,7 +79,10 @@ typedef struct zm_audit_leg {
     double stw_mps, power_w, prop_rev_s, fuel_kg;
     /* model: the leg evaluator's leg (weather met, heading, speeds, power)
      * at the setting; fuel at the model's fuel rate over the reported
-     * duration; duration_model_s the time the model needs at that setting */
+     * duration; duration_model_s the time the model needs at that setting.
+     * A leg at its reported speed (basis STW or SOG) is the evaluator's leg
+     * at that speed on the reported schedule (zm_leg_request.speed_mps):
+     * the power it needs, duration_model_s the reported duration. */
     zm_leg model;
     double duration_model_s, fuel_model_kg;
     /* seakeeping at the model's speed and heading in the leg's worst sea */

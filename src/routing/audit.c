@@ -1,7 +1,7 @@
 /* Voyage audit: a sailed track replayed leg by leg through the leg
- * evaluator at the reported engine settings (or the full solver at the
- * reported speed), with seakeeping, model-against-reported statistics and
- * the hindsight routes through the same weather.
+ * evaluator at the reported engine settings (or at the reported speed on
+ * the reported schedule), with seakeeping, model-against-reported
+ * statistics and the hindsight routes through the same weather.
  * SPDX-License-Identifier: MIT */
 #include "zermelo/audit.h"
 
