@@ -211,6 +211,39 @@ static int crab_fixed_point(const zm_response *m, const zm_sea_state *sea, doubl
     return 1;
 }
 
+/* The full solver on one piece: the ship at setting e holding the course
+ * `track` in sea. */
+static int solve_piece(const zm_leg_evaluator *ev, const zm_sea_state *sea, double track,
+                       const zm_engine_setting *e, zm_speed_result *r, zm_error *err)
+{
+    zm_speed_request q;
+    memset(&q, 0, sizeof q);
+    q.ship = ev->cfg.ship;
+    q.condition = ev->cfg.condition;
+    q.sea = *sea;
+    q.heading_rad = track;
+    q.solve_track = 1;
+    q.engine = *e;
+    return zm_speed_solve(&q, r, err);
+}
+
+/* The full solver's state r as a response point (no headway where the
+ * setting is not attainable). */
+static void point_from_solver(const zm_speed_result *r, zm_response_point *p)
+{
+    p->status = r->status == ZM_SPEED_ENGINE_LIMIT ? ZM_RESPONSE_ENGINE_LIMIT : ZM_RESPONSE_OK;
+    p->limit = r->limit;
+    p->stw_mps = r->status == ZM_SPEED_NOT_ATTAINABLE ? 0 : r->stw_mps;
+    p->sog_mps = r->status == ZM_SPEED_NOT_ATTAINABLE ? 0 : r->sog_mps;
+    p->cog_rad = r->cog_rad;
+    p->heading_rad = r->heading_rad;
+    p->drift_rad = r->drift_rad;
+    p->rudder_rad = r->rudder_rad;
+    p->prop_rev_s = r->prop_rev_s;
+    p->power_w = r->power_w;
+    p->fuel_kg_s = r->fuel_kg_s;
+}
+
 /* The ship on one piece: sea state there and then, and the attainable
  * state making good `track`. */
 static int sail_piece(const zm_leg_evaluator *ev, int setting, const zm_sea_state *sea,
@@ -291,16 +324,8 @@ static int sail_piece(const zm_leg_evaluator *ev, int setting, const zm_sea_stat
     }
     /* The tables do not cover this point: ask the full solver. */
     *fallback = 1;
-    zm_speed_request q;
-    memset(&q, 0, sizeof q);
-    q.ship = ev->cfg.ship;
-    q.condition = ev->cfg.condition;
-    q.sea = *sea;
-    q.heading_rad = track;
-    q.solve_track = 1;
-    q.engine = ev->cfg.settings[setting];
     zm_speed_result r;
-    int rc = zm_speed_solve(&q, &r, err);
+    int rc = solve_piece(ev, sea, track, &ev->cfg.settings[setting], &r, err);
     if (rc == ZM_ENOCONV) {
         zm_error_clear(err);
         p->stw_mps = p->sog_mps = 0; /* no steady state: treated as no headway */
@@ -316,17 +341,7 @@ static int sail_piece(const zm_leg_evaluator *ev, int setting, const zm_sea_stat
         *why = ZM_BLOCK_STEERING;
         return ZM_OK;
     }
-    p->status = r.status == ZM_SPEED_ENGINE_LIMIT ? ZM_RESPONSE_ENGINE_LIMIT : ZM_RESPONSE_OK;
-    p->limit = r.limit;
-    p->stw_mps = r.status == ZM_SPEED_NOT_ATTAINABLE ? 0 : r.stw_mps;
-    p->sog_mps = r.status == ZM_SPEED_NOT_ATTAINABLE ? 0 : r.sog_mps;
-    p->cog_rad = r.cog_rad;
-    p->heading_rad = r.heading_rad;
-    p->drift_rad = r.drift_rad;
-    p->rudder_rad = r.rudder_rad;
-    p->prop_rev_s = r.prop_rev_s;
-    p->power_w = r.power_w;
-    p->fuel_kg_s = r.fuel_kg_s;
+    point_from_solver(&r, p);
     return ZM_OK;
 }
 
@@ -442,18 +457,13 @@ static int sail_piece_at_speed(const zm_leg_evaluator *ev, const zm_leg_request 
                                zm_block *why, zm_leg_result *res, zm_error *err)
 {
     *why = ZM_BLOCK_NONE;
-    zm_speed_request sq;
-    memset(&sq, 0, sizeof sq);
-    sq.ship = ev->cfg.ship;
-    sq.condition = ev->cfg.condition;
-    sq.sea = *sea;
-    sq.heading_rad = track;
-    sq.solve_track = 1;
-    sq.engine.mode = ZM_MODE_SPEED;
-    sq.engine.value = q->speed_mps;
+    zm_engine_setting e;
+    memset(&e, 0, sizeof e);
+    e.mode = ZM_MODE_SPEED;
+    e.value = q->speed_mps;
     zm_speed_result r;
     for (int it = 0; it < (q->speed_over_ground ? 6 : 1); it++) {
-        int rc = zm_speed_solve(&sq, &r, err);
+        int rc = solve_piece(ev, sea, track, &e, &r, err);
         if (rc == ZM_ENOCONV || (rc == ZM_OK && r.status == ZM_SPEED_NO_CONVERGENCE)) {
             zm_error_clear(err);
             *why = ZM_BLOCK_UNSETTLED;
@@ -473,20 +483,10 @@ static int sail_piece_at_speed(const zm_leg_evaluator *ev, const zm_leg_request 
         }
         if (!q->speed_over_ground || fabs(r.sog_mps - q->speed_mps) < 1e-3)
             break;
-        sq.engine.value = fmax(0.3, sq.engine.value + (q->speed_mps - r.sog_mps));
+        e.value = fmax(0.3, e.value + (q->speed_mps - r.sog_mps));
     }
     memset(p, 0, sizeof *p);
-    p->status = r.status == ZM_SPEED_ENGINE_LIMIT ? ZM_RESPONSE_ENGINE_LIMIT : ZM_RESPONSE_OK;
-    p->limit = r.limit;
-    p->stw_mps = r.stw_mps;
-    p->sog_mps = r.sog_mps;
-    p->cog_rad = r.cog_rad;
-    p->heading_rad = r.heading_rad;
-    p->drift_rad = r.drift_rad;
-    p->rudder_rad = r.rudder_rad;
-    p->prop_rev_s = r.prop_rev_s;
-    p->power_w = r.power_w;
-    p->fuel_kg_s = r.fuel_kg_s;
+    point_from_solver(&r, p);
     return ZM_OK;
 }
 
