@@ -252,6 +252,65 @@ Test(audit, replay_at_the_speed_made_good, .timeout = 300)
     free(r);
 }
 
+/* The leg evaluator's legs at a given speed, as the audit sails a track
+ * that reports only its speed: an evaluator without settings sails them
+ * (and refuses a setting), each keeps the given schedule to the second
+ * (the duration is the schedule's, not the ship's), a speed through the
+ * water is held on every piece (so the leg's time-weighted STW is that
+ * speed to the solver's tolerance), a speed over the ground is made good
+ * (distance over duration), and a schedule that ends before it begins is
+ * refused. */
+Test(audit, legs_at_a_given_speed, .timeout = 300)
+{
+    make_storm();
+    zm_ship *ship = load_ship("bulker-185.ship");
+    const char *paths[1] = {STORM};
+    zm_forecast *fc = NULL;
+    zm_error err = {0};
+    cr_assert_eq(zm_forecast_open(paths, 1, NULL, &fc, NULL, &err), ZM_OK, "%s", err.msg);
+    zm_leg_config lc;
+    memset(&lc, 0, sizeof lc);
+    lc.ship = ship;
+    lc.forecast = fc;
+    lc.substep_m = 10 * 1852.0;
+    zm_leg_evaluator *ev = NULL;
+    cr_assert_eq(zm_leg_evaluator_create(&lc, &ev, &err), ZM_OK, "%s", err.msg);
+    double t0 = 20465.0 * 86400 + 12 * 3600; /* 2026-01-12T12:00Z */
+    /* 30 nm east-north-east in 2.5 h: three pieces */
+    zm_leg_request q = {.lat1_deg = 45,
+                        .lon1_deg = -30,
+                        .lat2_deg = 45.2,
+                        .lon2_deg = -29.3,
+                        .t_depart_s = t0,
+                        .speed_mps = 6.0,
+                        .t_arrive_s = t0 + 9000};
+    zm_leg_result res;
+    cr_assert_eq(zm_leg_evaluate(ev, &q, &res, &err), ZM_OK, "%s", err.msg);
+    cr_assert_eq(res.block, ZM_BLOCK_NONE, "%s", zm_block_name(res.block));
+    cr_assert_eq(res.leg.t_end_s, t0 + 9000);
+    cr_assert_float_eq(res.leg.stw_mps, 6.0, 1e-3, "STW %g", res.leg.stw_mps);
+    cr_assert(res.leg.power_w > 0 && res.leg.fuel_kg > 0);
+    cr_assert_eq(res.solver_fallbacks, (int)ceil(res.leg.distance_m / lc.substep_m));
+    q.speed_over_ground = 1;
+    q.speed_mps = res.leg.distance_m / 9000;
+    cr_assert_eq(zm_leg_evaluate(ev, &q, &res, &err), ZM_OK, "%s", err.msg);
+    cr_assert_eq(res.block, ZM_BLOCK_NONE, "%s", zm_block_name(res.block));
+    cr_assert_float_eq(res.leg.sog_mps, q.speed_mps, 1e-12);
+    /* the storm has no current: the speed through the water the pieces
+     * settled on is the ground speed asked for (the iteration's 1 mm/s) */
+    cr_assert_float_eq(res.leg.stw_mps, q.speed_mps, 2e-3, "STW %g", res.leg.stw_mps);
+    cr_log_info("30 nm at %.3f m/s over the ground: STW %.3f m/s, %.0f kW, %.3f t", q.speed_mps,
+                res.leg.stw_mps, res.leg.power_w / 1000, res.leg.fuel_kg / 1000);
+    q.t_arrive_s = t0;
+    cr_assert_eq(zm_leg_evaluate(ev, &q, &res, &err), ZM_EINVAL);
+    q.speed_mps = 0; /* a setting, which this evaluator has not */
+    cr_assert_eq(zm_leg_evaluate(ev, &q, &res, &err), ZM_EINVAL);
+    cr_assert(strstr(err.msg, "without settings"), "%s", err.msg);
+    zm_leg_evaluator_destroy(ev);
+    zm_forecast_destroy(fc);
+    zm_ship_destroy(ship);
+}
+
 /* Issue 6, test 3: tracks with a gap, duplicate or unordered times, a
  * position on land, a time outside the hindcast and an unknown column: a
  * message naming the line and a distinct exit code; with --skip-bad the

@@ -448,6 +448,18 @@ static int leg_failed(const zm_leg_evaluator *ev, const zm_leg_geometry *g, doub
 static int sail_leg(const zm_leg_evaluator *ev, const zm_leg_geometry *g, const zm_leg_request *q,
                     zm_leg_result *res, zm_error *err);
 
+/* A setting number the evaluator does not have. */
+static int bad_setting(const zm_leg_evaluator *ev, int setting, zm_error *err)
+{
+    if (ev->cfg.nsettings == 0)
+        return zm_error_set(err, ZM_EINVAL,
+                            "engine setting %d asked of a leg evaluator without settings (it "
+                            "sails legs at a given speed only)",
+                            setting);
+    return zm_error_set(err, ZM_EINVAL, "engine setting %d out of range 0-%d", setting,
+                        ev->cfg.nsettings - 1);
+}
+
 /* The ship on one piece at the request's speed: the full solver at that
  * speed holding the course `track`; over the ground, the speed through the
  * water corrected by the shortfall (at most 6 times, to 1 mm/s). A verdict
@@ -498,8 +510,7 @@ int zm_leg_evaluate(const zm_leg_evaluator *ev, const zm_leg_request *q, zm_leg_
         return sail_leg(ev, q->geometry, q, res, err);
     if (!(q->speed_mps > 0) && (q->setting < 0 || q->setting >= cfg->nsettings)) {
         memset(res, 0, sizeof *res);
-        return zm_error_set(err, ZM_EINVAL, "engine setting %d out of range 0-%d", q->setting,
-                            cfg->nsettings - 1);
+        return bad_setting(ev, q->setting, err);
     }
     zm_leg_geometry g;
     int rc = zm_leg_geometry_init(ev, q->lat1_deg, q->lon1_deg, q->lat2_deg, q->lon2_deg, &g, err);
@@ -528,8 +539,7 @@ static int sail_leg(const zm_leg_evaluator *ev, const zm_leg_geometry *g, const 
                             "a leg at a given speed needs its arrival after its "
                             "departure");
     if (!at_speed && (setting < 0 || setting >= cfg->nsettings))
-        return zm_error_set(err, ZM_EINVAL, "engine setting %d out of range 0-%d", setting,
-                            cfg->nsettings - 1);
+        return bad_setting(ev, setting, err);
     const double lat1 = g->lat1_deg, lon1 = g->lon1_deg;
     zm_leg *leg = &res->leg;
     leg->lat_start_deg = lat1;
