@@ -32,6 +32,10 @@ extern "C" {
 #define ZM_NMILE_M GSL_CONST_MKSA_NAUTICAL_MILE
 /* One knot [m/s]: a nautical mile per hour (GSL's value, 5.14444444444e-1). */
 #define ZM_KNOT_MPS GSL_CONST_MKSA_KNOT
+/* Knots per m/s, for figures printed in knots: 1/0.514444444444444, 15
+ * digits of 3600/1852 where GSL's knot has 12 (the two differ by 9e-13
+ * relative); kept so that printed figures stay bit for bit as before. */
+#define ZM_KN_PER_MPS (1.0 / 0.514444444444444)
 
 /* A force and moment in ship axes. */
 typedef struct zm_force {

@@ -132,7 +132,7 @@ static int bench_response(const zm_ship *ship, int ci, const zm_engine_setting *
             printf("response model: %ld evaluations in %.2f s = %.0f evaluations/s (%.1f %% "
                    "outside the tables; mean speed %.2f kn)\n",
                    evals, dt, (double)evals / dt, 100.0 * (double)outside / (double)evals,
-                   speed / (double)evals * KN_PER_MPS);
+                   speed / (double)evals * ZM_KN_PER_MPS);
         *sink += speed;
     }
     zm_response_destroy(m);

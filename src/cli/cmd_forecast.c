@@ -590,13 +590,13 @@ static void sample_human(const zm_forecast *fc, double t, double lat, double lon
         printf("  waves    %s\n", zm_sample_status_name(s->waves));
     if (s->wind == ZM_SAMPLE_OK)
         printf("  wind     %.1f m/s (%.1f kn) from %.0f deg\n", e->wind_speed_mps,
-               e->wind_speed_mps * KN_PER_MPS, deg360(e->wind_from_rad));
+               e->wind_speed_mps * ZM_KN_PER_MPS, deg360(e->wind_from_rad));
     else
         printf("  wind     %s\n", zm_sample_status_name(s->wind));
     if (s->current == ZM_SAMPLE_OK)
         printf("  current  %.2f m/s (%.2f kn) to %.0f deg (east %.3f, north %.3f m/s)\n",
                hypot(e->current_east_mps, e->current_north_mps),
-               hypot(e->current_east_mps, e->current_north_mps) * KN_PER_MPS,
+               hypot(e->current_east_mps, e->current_north_mps) * ZM_KN_PER_MPS,
                deg360(atan2(e->current_east_mps, e->current_north_mps)), e->current_east_mps,
                e->current_north_mps);
     else

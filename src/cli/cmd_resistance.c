@@ -67,7 +67,7 @@ int cmd_resistance(int argc, char **argv)
     zm_error err = {0};
     zm_warnings warn = {0};
     const zm_condition *c = &ship->cond[ci];
-    rc = zm_resistance_calm(&c->hull, m, ship->resistance_curve, &ship->water, kn / KN_PER_MPS,
+    rc = zm_resistance_calm(&c->hull, m, ship->resistance_curve, &ship->water, kn / ZM_KN_PER_MPS,
                             &r, &warn, &err);
     cli_print_warnings(cmd, &warn);
     if (rc) {

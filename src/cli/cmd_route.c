@@ -12,7 +12,6 @@
 #include "cli.h"
 #include "time_option.h"
 
-#define NM_M ZM_NMILE_M
 
 static int parse_pos(const char *cmd, const char *opt, const char *text, double *lat, double *lon)
 {
@@ -36,7 +35,7 @@ static void json_voyage(json_w *j, const char *key, const zm_voyage *v, int with
     zm_iso_time_format(v->t_arrive_s, b, sizeof b);
     json_obj(j, key);
     json_str(j, "name", v->name);
-    json_num(j, "distance_nm", v->distance_m / NM_M, 2);
+    json_num(j, "distance_nm", v->distance_m / ZM_NMILE_M, 2);
     json_num(j, "duration_h", (v->t_arrive_s - v->t_depart_s) / 3600, 3);
     double wait_dep_s, wait_way_s, wait_fuel_kg;
     zm_voyage_waits(v, &wait_dep_s, &wait_way_s, &wait_fuel_kg);
@@ -63,8 +62,8 @@ static void json_voyage(json_w *j, const char *key, const zm_voyage *v, int with
             json_str(j, "time", t);
             json_num(j, "lat", l->lat_start_deg, 5);
             json_num(j, "lon", l->lon_start_deg, 5);
-            json_num(j, "sog_kn", l->sog_mps * KN_PER_MPS, 3);
-            json_num(j, "stw_kn", l->stw_mps * KN_PER_MPS, 3);
+            json_num(j, "sog_kn", l->sog_mps * ZM_KN_PER_MPS, 3);
+            json_num(j, "stw_kn", l->stw_mps * ZM_KN_PER_MPS, 3);
             json_num(j, "heading_deg", l->heading_rad * DEG_PER_RAD, 2);
             json_num(j, "power_kw", l->power_w / 1000, 1);
             json_num(j, "fuel_kg", l->fuel_kg, 2);
@@ -88,7 +87,7 @@ static void print_voyage(const zm_voyage *v)
     zm_iso_time_format(v->t_arrive_s, b, sizeof b);
     printf("%-14s %8.1f nm %8.2f h  %s -> %s  fuel %7.2f t  CO2 %7.2f t  max Hs %5.2f m  "
            "max wind %5.1f m/s",
-           v->name, v->distance_m / NM_M, (v->t_arrive_s - v->t_depart_s) / 3600, a, b,
+           v->name, v->distance_m / ZM_NMILE_M, (v->t_arrive_s - v->t_depart_s) / 3600, a, b,
            v->fuel_kg / 1000, v->co2_kg / 1000, v->max_hs_m, v->max_wind_mps);
     /* the duration counts the waits; say where they are */
     double wait_dep_s, wait_way_s;
@@ -108,14 +107,14 @@ static int baseline_for(const zm_route_request *q, const zm_ship *ship, zm_basel
 {
     zm_error e = {0};
     if (eta <= 0) {
-        if (zm_route_baseline(q, kind, 0, 10 * NM_M, v, &e) == ZM_OK)
+        if (zm_route_baseline(q, kind, 0, 10 * ZM_NMILE_M, v, &e) == ZM_OK)
             return 1;
         snprintf(why, nwhy, "%s", e.msg);
         return 0;
     }
     zm_engine_setting at;
     int fitted;
-    if (zm_route_baseline_by(q, kind, eta, 10 * NM_M, v, &at, &fitted, &e) != ZM_OK) {
+    if (zm_route_baseline_by(q, kind, eta, 10 * ZM_NMILE_M, v, &at, &fitted, &e) != ZM_OK) {
         snprintf(why, nwhy, "%s", e.msg);
         return 0;
     }
@@ -698,8 +697,8 @@ static int leg_setup(route_opts *ro, zm_ship **ship, zm_leg_config *cfg)
         cfg->criteria_set = 1 + (int)set;
     cfg->max_hs_m = ro->max_hs;
     cfg->max_wind_mps = ro->max_wind;
-    cfg->coast_distance_m = ro->coast_nm * NM_M;
-    cfg->substep_m = 10 * NM_M;
+    cfg->coast_distance_m = ro->coast_nm * ZM_NMILE_M;
+    cfg->substep_m = 10 * ZM_NMILE_M;
     cfg->ukc_m = ro->ukc;
     return EXIT_OK;
 }
@@ -719,7 +718,7 @@ static int report_setup(route_opts *ro, const zm_surroundings *s, int rc, const 
         const zm_setup_point *p = &s->point[k];
         if (p->moved)
             fprintf(stderr, "zermelo %s: warning: %s %.4f,%.4f is %s; moved %.1f nm to %.4f,%.4f\n",
-                    cmd, p->name, p->given_lat_deg, p->given_lon_deg, p->where, p->moved_m / NM_M,
+                    cmd, p->name, p->given_lat_deg, p->given_lon_deg, p->where, p->moved_m / ZM_NMILE_M,
                     p->lat_deg, p->lon_deg);
     }
     if (s->ev)
@@ -794,7 +793,7 @@ static int setup_voyage(route_opts *ro, const zm_leg_config *cfg, zm_surrounding
     rq.t1_from_hs = given(ro, "t1-from-hs");
     rq.land = !given(ro, "no-land");
     rq.resolution_deg = q->resolution_deg;
-    rq.snap_limit_m = ro->snap_nm * NM_M;
+    rq.snap_limit_m = ro->snap_nm * ZM_NMILE_M;
     rq.bathymetry_path = opt(ro, "bathymetry")->value;
     char dir[1024];
     rq.cache_dir = cli_cache_dir(cmd, given(ro, "no-cache"), dir, sizeof dir);

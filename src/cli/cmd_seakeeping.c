@@ -41,7 +41,7 @@ static void print_json(const zm_ship *ship, const zm_condition *c, double stw_mp
     json_obj(&j, NULL);
     json_str(&j, "ship", ship->name);
     json_str(&j, "condition", c->name);
-    json_num(&j, "speed_kn", stw_mps * KN_PER_MPS, 4);
+    json_num(&j, "speed_kn", stw_mps * ZM_KN_PER_MPS, 4);
     json_num(&j, "heading_deg", fmod(fmod(heading_rad * DEG_PER_RAD, 360) + 360, 360), 3);
     json_num(&j, "roll_sig_deg", v->roll_sig_rad * DEG_PER_RAD, 4);
     json_num(&j, "pitch_sig_deg", v->pitch_sig_rad * DEG_PER_RAD, 4);
@@ -83,7 +83,7 @@ static void print_human(const zm_ship *ship, const zm_condition *c, double stw_m
 {
     const zm_seakeeping_values *v = &r->v;
     printf("%s, condition %s, %.2f kn; waves Hs %.2f m, T1 %.2f s\n", ship->name, c->name,
-           stw_mps * KN_PER_MPS, sea->hs_m, sea->t1_s);
+           stw_mps * ZM_KN_PER_MPS, sea->hs_m, sea->t1_s);
     printf("  roll (significant)      %8.2f deg\n", v->roll_sig_rad * DEG_PER_RAD);
     printf("  pitch (significant)     %8.2f deg\n", v->pitch_sig_rad * DEG_PER_RAD);
     printf("  heave (significant)     %8.2f m\n", v->heave_sig_m);
@@ -124,7 +124,7 @@ static int polar(const char *cmd, cli_opt *o, int n, const zm_seakeeping_config 
         for (double h = h0; h <= h1 + 1e-9 * dh; h += dh) {
             zm_seakeeping_result r;
             zm_error err = {0};
-            if ((rc = zm_seakeeping_evaluate(cfg, s / KN_PER_MPS, h / DEG_PER_RAD, sea, cr, &r,
+            if ((rc = zm_seakeeping_evaluate(cfg, s / ZM_KN_PER_MPS, h / DEG_PER_RAD, sea, cr, &r,
                                              &err)))
                 return cli_fail(cmd, rc, &err);
             if (r.extrapolated && !warned) {
@@ -237,7 +237,7 @@ int cmd_seakeeping(int argc, char **argv)
         zm_ship_destroy(ship);
         return rc;
     }
-    double stw = speed_kn / KN_PER_MPS, heading = heading_deg / DEG_PER_RAD;
+    double stw = speed_kn / ZM_KN_PER_MPS, heading = heading_deg / DEG_PER_RAD;
     if (en->value) {
         zm_speed_request q;
         memset(&q, 0, sizeof q);

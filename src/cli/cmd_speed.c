@@ -51,10 +51,10 @@ static void print_human(const zm_ship *ship, const zm_condition *c, const zm_spe
     printf("  status             %s%s%s\n", zm_speed_status_name(r->status),
            r->limit ? ", limit: " : "", r->limit ? zm_engine_limit_name(r->limit) : "");
     printf("  speed through water %8.2f kn   (calm %.2f kn, loss %.2f kn)\n",
-           r->stw_mps * KN_PER_MPS, r->calm_stw_mps * KN_PER_MPS,
-           cli_nz((r->calm_stw_mps - r->stw_mps) * KN_PER_MPS, 2));
+           r->stw_mps * ZM_KN_PER_MPS, r->calm_stw_mps * ZM_KN_PER_MPS,
+           cli_nz((r->calm_stw_mps - r->stw_mps) * ZM_KN_PER_MPS, 2));
     printf("  speed over ground   %8.2f kn   course over ground %.1f deg\n",
-           r->sog_mps * KN_PER_MPS, deg360(r->cog_rad));
+           r->sog_mps * ZM_KN_PER_MPS, deg360(r->cog_rad));
     printf("  heading             %8.1f deg  drift %.2f deg, rudder %.2f deg\n",
            deg360(r->heading_rad), cli_nz(r->drift_rad * DEG_PER_RAD, 2),
            cli_nz(r->rudder_rad * DEG_PER_RAD, 2));
@@ -137,10 +137,10 @@ static void print_json(const zm_ship *ship, const zm_condition *c, const zm_spee
     json_obj(&j, NULL);
     json_str(&j, "ship", ship->name);
     json_str(&j, "condition", c->name);
-    json_num(&j, "speed_kn", r->stw_mps * KN_PER_MPS, 4);
-    json_num(&j, "calm_speed_kn", r->calm_stw_mps * KN_PER_MPS, 4);
-    json_num(&j, "speed_loss_kn", (r->calm_stw_mps - r->stw_mps) * KN_PER_MPS, 4);
-    json_num(&j, "sog_kn", r->sog_mps * KN_PER_MPS, 4);
+    json_num(&j, "speed_kn", r->stw_mps * ZM_KN_PER_MPS, 4);
+    json_num(&j, "calm_speed_kn", r->calm_stw_mps * ZM_KN_PER_MPS, 4);
+    json_num(&j, "speed_loss_kn", (r->calm_stw_mps - r->stw_mps) * ZM_KN_PER_MPS, 4);
+    json_num(&j, "sog_kn", r->sog_mps * ZM_KN_PER_MPS, 4);
     json_num(&j, "cog_deg", deg360(r->cog_rad), 3);
     json_num(&j, "heading_deg", deg360(r->heading_rad), 3);
     json_num(&j, "drift_deg", r->drift_rad * DEG_PER_RAD, 4);

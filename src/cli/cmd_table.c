@@ -249,7 +249,7 @@ static void print_row(table_ctx *t, const double *val, const zm_speed_request *q
 {
     const char *status = zm_speed_status_name(res->status);
     const char *limit = zm_engine_limit_name(res->limit);
-    double V = res->stw_mps * KN_PER_MPS, calm = t->calm_mps * KN_PER_MPS;
+    double V = res->stw_mps * ZM_KN_PER_MPS, calm = t->calm_mps * ZM_KN_PER_MPS;
     int nr = t->nr;
     if (t->json) {
         json_w *j = &t->j;

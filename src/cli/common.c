@@ -290,7 +290,7 @@ int cli_engine_setting(const char *cmd, const char *text, const zm_ship *ship,
         if ((rc = setting_value(cmd, text, val, u, 2, &v, &unit)))
             return rc;
         out->mode = ZM_MODE_SPEED;
-        out->value = v / KN_PER_MPS;
+        out->value = v / ZM_KN_PER_MPS;
     } else {
         fprintf(stderr, "zermelo %s: --engine '%s': unknown mode (rpm, power, sfoc, fuel, speed)\n",
                 cmd, text);
@@ -371,7 +371,7 @@ void cli_describe_setting(const zm_ship *ship, const zm_engine_setting *s, char 
         snprintf(buf, len, "constant fuel rate %.0f kg/h (%s)", s->value * 3600, range);
         break;
     case ZM_MODE_SPEED:
-        snprintf(buf, len, "constant speed %.2f kn (%s)", s->value * KN_PER_MPS, range);
+        snprintf(buf, len, "constant speed %.2f kn (%s)", s->value * ZM_KN_PER_MPS, range);
         break;
     }
 }

@@ -1,7 +1,7 @@
 /* Voyage audit: a sailed track replayed leg by leg through the leg
- * evaluator at the reported engine settings (or the full solver at the
- * reported speed), with seakeeping, model-against-reported statistics and
- * the hindsight routes through the same weather.
+ * evaluator at the reported engine settings (or at the reported speed on
+ * the reported schedule), with seakeeping, model-against-reported
+ * statistics and the hindsight routes through the same weather.
  * SPDX-License-Identifier: MIT */
 #include "zermelo/audit.h"
 
@@ -14,7 +14,6 @@
 #include "zermelo/speed.h"
 #include "zermelo/surroundings.h"
 
-#define NM_M ZM_NMILE_M
 
 const char *zm_audit_basis_name(zm_audit_basis b)
 {
@@ -41,12 +40,11 @@ int zm_audit_check_track(const zm_audit_config *cfg, zm_track *t, zm_track_probl
         zm_sample smp;
         if (have_range && (p->t_s < ts || p->t_s > te)) {
             kind = ZM_TRACK_OUTSIDE_HINDCAST;
-            snprintf(why, sizeof why,
-                     "time lies outside the weather files (%.1f h %s their %s)",
+            snprintf(why, sizeof why, "time lies outside the weather files (%.1f h %s their %s)",
                      (p->t_s < ts ? ts - p->t_s : p->t_s - te) / 3600,
                      p->t_s < ts ? "before" : "after", p->t_s < ts ? "start" : "end");
-        } else if (cfg->land && zm_landmask_classify(cfg->land, p->lat_deg, p->lon_deg, 0) ==
-                                    ZM_GEO_LAND) {
+        } else if (cfg->land &&
+                   zm_landmask_classify(cfg->land, p->lat_deg, p->lon_deg, 0) == ZM_GEO_LAND) {
             kind = ZM_TRACK_ON_LAND;
             snprintf(why, sizeof why, "position %.4f, %.4f is on land (GSHHG)", p->lat_deg,
                      p->lon_deg);
@@ -54,8 +52,9 @@ int zm_audit_check_track(const zm_audit_config *cfg, zm_track *t, zm_track_probl
             zm_forecast_sample(cfg->forecast, p->t_s, p->lat_deg, p->lon_deg, &smp);
             if (smp.waves == ZM_SAMPLE_OUTSIDE) {
                 kind = ZM_TRACK_OUTSIDE_HINDCAST;
-                snprintf(why, sizeof why, "position %.4f, %.4f lies outside the weather files' "
-                                          "grid",
+                snprintf(why, sizeof why,
+                         "position %.4f, %.4f lies outside the weather files' "
+                         "grid",
                          p->lat_deg, p->lon_deg);
             } else if (smp.waves == ZM_SAMPLE_NO_DATA) {
                 kind = ZM_TRACK_OUTSIDE_HINDCAST;
@@ -85,11 +84,12 @@ int zm_audit_check_track(const zm_audit_config *cfg, zm_track *t, zm_track_probl
 typedef struct setting_pool {
     const zm_audit_config *cfg;
     zm_leg_config lc;
-    int n;                          /* settings so far */
+    int n; /* settings so far */
     zm_engine_setting set[64];
-    double weight[64];              /* summed durations, for the representative */
+    double weight[64]; /* summed durations, for the representative */
     int nev;
-    zm_leg_evaluator *ev[8];        /* evaluator k holds settings 8k .. 8k+7 */
+    zm_leg_evaluator *ev[8];    /* evaluator k holds settings 8k .. 8k+7 */
+    zm_leg_evaluator *at_speed; /* the legs sailed at their reported speed */
 } setting_pool;
 
 static int pool_find(setting_pool *sp, zm_engine_mode mode, double v, double tol)
@@ -140,106 +140,6 @@ static void acc_stats(const acc *a, zm_audit_stats *s)
 
 /* ---- the legs ------------------------------------------------------------ */
 
-/* The ship at the reported speed: the setting needed for it, piece by
- * piece with the weather at the reported times (full solver, holding the
- * course). target_sog: iterate STW until the speed over ground matches. */
-static int sail_at_speed(const zm_audit_config *cfg, zm_audit_leg *L, double lat1, double lon1,
-                         double azi1, double speed_mps, int target_sog, zm_error *err)
-{
-    double sub = cfg->substep_m > 0 ? cfg->substep_m : 10 * NM_M;
-    int n = (int)ceil(L->distance_m / sub);
-    if (n < 1)
-        n = 1;
-    double piece = L->distance_m / n;
-    double fuel_rate_time = 0, stw_t = 0, power_t = 0, rev_t = 0, hx = 0, hy = 0;
-    zm_leg *m = &L->model;
-    for (int k = 0; k < n; k++) {
-        double la, lo, az;
-        int rc = zm_geo_direct(lat1, lon1, azi1, (k + 0.5) * piece, &la, &lo, &az, err);
-        if (rc)
-            return rc;
-        double tm = L->t_start_s + (k + 0.5) / n * L->duration_s;
-        zm_sample smp;
-        zm_forecast_sample(cfg->forecast, tm, la, lo, &smp);
-        if (smp.waves != ZM_SAMPLE_OK) {
-            snprintf(L->note, sizeof L->note, "no weather at %.3f, %.3f (%s)", la, lo,
-                     zm_sample_status_name(smp.waves));
-            return 1;
-        }
-        zm_speed_request q;
-        memset(&q, 0, sizeof q);
-        q.ship = cfg->ship;
-        q.condition = cfg->condition;
-        q.sea = smp.sea;
-        q.heading_rad = az;
-        q.solve_track = 1;
-        q.engine.mode = ZM_MODE_SPEED;
-        q.engine.value = speed_mps;
-        zm_speed_result r;
-        for (int it = 0; it < (target_sog ? 6 : 1); it++) {
-            rc = zm_speed_solve(&q, &r, err);
-            if (rc == ZM_ENOCONV || (rc == ZM_OK && r.status == ZM_SPEED_NO_CONVERGENCE)) {
-                zm_error_clear(err);
-                snprintf(L->note, sizeof L->note, "the solver found no balance at %.3f, %.3f",
-                         la, lo);
-                return 1;
-            }
-            if (rc == ZM_ERANGE || rc == ZM_EINVAL) {
-                snprintf(L->note, sizeof L->note, "outside the model: %.120s", err->msg);
-                zm_error_clear(err);
-                return 1;
-            }
-            if (rc)
-                return rc;
-            if (r.status == ZM_SPEED_NOT_ATTAINABLE) {
-                snprintf(L->note, sizeof L->note,
-                         "the reported speed needs more than the engine allows at %.3f, %.3f",
-                         la, lo);
-                return 1;
-            }
-            if (!target_sog || fabs(r.sog_mps - speed_mps) < 1e-3)
-                break;
-            q.engine.value = fmax(0.3, q.engine.value + (speed_mps - r.sog_mps));
-        }
-        double dt = L->duration_s / n;
-        fuel_rate_time += r.fuel_kg_s * dt;
-        stw_t += r.stw_mps * dt;
-        power_t += r.power_w * dt;
-        rev_t += r.prop_rev_s * dt;
-        hx += sin(r.heading_rad) * dt;
-        hy += cos(r.heading_rad) * dt;
-        const zm_sea_state *sea = &smp.sea;
-        if (k == 0 || sea->hs_m > m->hs_m) {
-            m->hs_m = sea->hs_m;
-            m->t1_s = sea->t1_s;
-            m->wave_from_rad = sea->wave_from_rad;
-        }
-        if (k == 0 || sea->wind_speed_mps > m->wind_speed_mps) {
-            m->wind_speed_mps = sea->wind_speed_mps;
-            m->wind_from_rad = sea->wind_from_rad;
-        }
-        if (k == n / 2) {
-            m->current_east_mps = sea->current_east_mps;
-            m->current_north_mps = sea->current_north_mps;
-        }
-    }
-    double T = L->duration_s;
-    m->t_start_s = L->t_start_s;
-    m->t_end_s = L->t_start_s + T;
-    m->sog_mps = L->distance_m / T;
-    m->stw_mps = stw_t / T;
-    m->power_w = power_t / T;
-    m->prop_rev_s = rev_t / T;
-    m->fuel_kg = fuel_rate_time;
-    double hd = atan2(hx, hy);
-    m->heading_rad = hd < 0 ? hd + 2 * M_PI : hd;
-    L->duration_model_s = T;
-    L->fuel_model_kg = fuel_rate_time;
-    L->setting.mode = ZM_MODE_POWER;
-    L->setting.value = m->power_w;
-    return ZM_OK;
-}
-
 static void leg_seakeeping(const zm_sk_table *sk, const zm_criteria *crit, zm_audit_leg *L)
 {
     const zm_leg *m = &L->model;
@@ -288,6 +188,18 @@ static int add_exceedances(zm_audit_report *r, int li, const zm_criteria *crit)
     return ZM_OK;
 }
 
+/* The leg evaluators' configuration common to the legs and the hindsight
+ * routes. */
+static void audit_leg_config(const zm_audit_config *cfg, zm_leg_config *lc)
+{
+    memset(lc, 0, sizeof *lc);
+    lc->ship = cfg->ship;
+    lc->condition = cfg->condition;
+    lc->forecast = cfg->forecast;
+    lc->substep_m = cfg->substep_m > 0 ? cfg->substep_m : 10 * ZM_NMILE_M;
+    lc->models = cfg->models;
+}
+
 static int hindsight(const zm_audit_config *cfg, const zm_track *t, zm_audit_report *r,
                      zm_error *err)
 {
@@ -314,15 +226,10 @@ static int hindsight(const zm_audit_config *cfg, const zm_track *t, zm_audit_rep
     h->setting.mode = use_rpm ? ZM_MODE_REVS : ZM_MODE_POWER;
     h->setting.value = v[use_rpm] / w[use_rpm];
     zm_leg_config lc;
-    memset(&lc, 0, sizeof lc);
-    lc.ship = cfg->ship;
-    lc.condition = cfg->condition;
-    lc.forecast = cfg->forecast;
+    audit_leg_config(cfg, &lc);
     lc.land = cfg->land;
     lc.coast_distance_m = cfg->coast_distance_m;
-    lc.substep_m = cfg->substep_m > 0 ? cfg->substep_m : 10 * NM_M;
     lc.seakeeping = cfg->seakeeping;
-    lc.models = cfg->models;
     /* as zermelo route: voluntary speed reduction and the minimum-fuel
      * choice */
     lc.nsettings = zm_leg_reduced_settings(&h->setting, lc.settings);
@@ -385,6 +292,333 @@ void zm_audit_report_free(zm_audit_report *r)
     memset(r, 0, sizeof *r);
 }
 
+/* What the audit carries from one pass over the legs to the next. */
+typedef struct audit_work {
+    setting_pool sp;
+    int *pk;         /* per leg: its setting in sp (legs at a reported setting) */
+    int speed_stw;   /* 1: some leg reports its speed through water */
+    double vspeed;   /* fastest reported speed of a leg sailed at its speed */
+    int nspeed;      /* legs sailed at their reported speed */
+    zm_sk_table *sk; /* NULL: seakeeping off */
+    zm_criteria crit;
+    acc as[3], af[3]; /* speed and fuel statistics: all, calm, heavy */
+} audit_work;
+
+/* A leg's setting from its report: power, else rpm; 0 when it reports
+ * neither (then it is sailed at its reported speed). */
+static int reported_setting(zm_audit_leg *L, zm_engine_mode *mode, double *val)
+{
+    if (L->power_w > 0) {
+        L->basis = ZM_AUDIT_POWER;
+        *mode = ZM_MODE_POWER;
+        *val = L->power_w;
+        return 1;
+    }
+    if (L->prop_rev_s > 0) {
+        L->basis = ZM_AUDIT_RPM;
+        *mode = ZM_MODE_REVS;
+        *val = L->prop_rev_s;
+        return 1;
+    }
+    L->basis = L->stw_mps > 0 ? ZM_AUDIT_STW : ZM_AUDIT_SOG;
+    return 0;
+}
+
+/* The pool's setting for (mode, val) in *kp: an existing one within the
+ * relative tolerance, else a new one. */
+static int pool_add(setting_pool *sp, const zm_audit_config *cfg, const zm_track *t,
+                    zm_engine_mode mode, double val, double tol, int *kp, zm_error *err)
+{
+    int k = *kp = pool_find(sp, mode, val, tol);
+    if (k >= 0)
+        return ZM_OK;
+    if (sp->n == 64)
+        return zm_error_set(err, ZM_ERANGE,
+                            "%s: more than 64 distinct engine settings (relative tolerance %g); "
+                            "raise the tolerance",
+                            t->path, tol);
+    k = *kp = sp->n++;
+    memset(&sp->set[k], 0, sizeof sp->set[k]);
+    sp->set[k].mode = mode;
+    sp->set[k].value = val;
+    /* the continuous service range, as the router plans, unless the report
+     * lies beyond it */
+    const zm_engine *eng = &cfg->ship->engine;
+    sp->set[k].overload = mode == ZM_MODE_POWER ? val > eng->mcr_power_w * (1 + 1e-9)
+                                                : zm_engine_engine_rev(eng, val) >
+                                                      zm_engine_max_rev(eng, 0) * (1 + 1e-9);
+    return ZM_OK;
+}
+
+/* Pass 1: the legs' reported values, their basis and the settings. */
+static int read_legs(const zm_audit_config *cfg, const zm_track *t, zm_audit_report *r,
+                     audit_work *w, zm_error *err)
+{
+    double tol = cfg->setting_tolerance > 0 ? cfg->setting_tolerance : 0.005;
+    for (int i = 0; i < r->nlegs; i++) {
+        const zm_track_point *a = &t->points[i], *b = &t->points[i + 1];
+        zm_audit_leg *L = &r->legs[i];
+        L->from = i;
+        L->to = i + 1;
+        L->line = b->line;
+        L->t_start_s = a->t_s;
+        L->duration_s = b->t_s - a->t_s;
+        double az1, az2;
+        int rc = zm_geo_inverse(a->lat_deg, a->lon_deg, b->lat_deg, b->lon_deg, &L->distance_m,
+                                &az1, &az2, err);
+        if (rc)
+            return rc;
+        r->distance_m += L->distance_m;
+        L->sog_mps = L->distance_m / L->duration_s;
+        L->stw_mps = b->stw_mps;
+        L->power_w = b->power_w;
+        L->prop_rev_s = b->prop_rev_s;
+        L->fuel_kg = b->fuel_kg;
+        L->model.lat_start_deg = a->lat_deg;
+        L->model.lon_start_deg = a->lon_deg;
+        L->model.lat_end_deg = b->lat_deg;
+        L->model.lon_end_deg = b->lon_deg;
+        L->model.distance_m = L->distance_m;
+        L->model.cog_rad = az1;
+        L->duration_model_s = L->fuel_model_kg = NAN;
+        w->speed_stw |= !isnan(L->stw_mps);
+        if (b->gap_before) {
+            snprintf(L->note, sizeof L->note, "gap of %.1f h: not audited", L->duration_s / 3600);
+            continue;
+        }
+        if (L->distance_m < 100) {
+            snprintf(L->note, sizeof L->note, "stationary (%.0f m in %.1f h): not audited",
+                     L->distance_m, L->duration_s / 3600);
+            continue;
+        }
+        zm_engine_mode mode;
+        double val;
+        if (!reported_setting(L, &mode, &val)) {
+            w->vspeed = fmax(w->vspeed, L->basis == ZM_AUDIT_STW ? L->stw_mps : L->sog_mps);
+            w->nspeed++;
+            continue;
+        }
+        int k;
+        if ((rc = pool_add(&w->sp, cfg, t, mode, val, tol, &k, err)))
+            return rc;
+        w->sp.weight[k] += L->duration_s;
+        w->pk[i] = k;
+    }
+    return ZM_OK;
+}
+
+/* Pass 2: the evaluators of the pool's settings, eight to each, and one
+ * without settings for the legs at their reported speed (seakeeping off:
+ * the audit judges seakeeping itself, reporting rather than blocking). */
+static int build_evaluators(const zm_audit_config *cfg, zm_audit_report *r, audit_work *w,
+                            zm_error *err)
+{
+    setting_pool *sp = &w->sp;
+    zm_leg_config lc;
+    audit_leg_config(cfg, &lc);
+    if (w->nspeed) {
+        int rc = zm_leg_evaluator_create(&lc, &sp->at_speed, err);
+        if (rc)
+            return rc;
+    }
+    for (int e = 0; e * 8 < sp->n; e++) {
+        lc.nsettings = sp->n - 8 * e < 8 ? sp->n - 8 * e : 8;
+        for (int k = 0; k < lc.nsettings; k++)
+            lc.settings[k] = sp->set[8 * e + k];
+        int rc = zm_leg_evaluator_create(&lc, &sp->ev[e], err);
+        if (rc)
+            return rc;
+        sp->nev++;
+        r->nsettings_built += lc.nsettings;
+    }
+    return ZM_OK;
+}
+
+/* The seakeeping table and criteria: the leg evaluator's tables
+ * (zm_leg_seakeeping_tables) up to the fastest calm-water speed of the
+ * settings and the reported speeds, so that a replayed route meets the
+ * same interpolation. */
+static int seakeeping_table(const zm_audit_config *cfg, audit_work *w, zm_error *err)
+{
+    double vcalm = w->vspeed;
+    int rc = ZM_OK;
+    for (int k = 0; k < w->sp.n && !rc; k++) {
+        zm_speed_request q;
+        memset(&q, 0, sizeof q);
+        q.ship = cfg->ship;
+        q.condition = cfg->condition;
+        q.engine = w->sp.set[k];
+        zm_speed_result sr;
+        rc = zm_speed_solve(&q, &sr, err);
+        if (rc == ZM_OK && sr.status != ZM_SPEED_NOT_ATTAINABLE)
+            vcalm = fmax(vcalm, sr.stw_mps);
+    }
+    if (rc)
+        return rc;
+    if (!(vcalm > 0))
+        vcalm = 8;
+    zm_seakeeping_config skc;
+    rc = zm_seakeeping_config_default(cfg->ship, cfg->condition, &skc, err);
+    if (!rc)
+        rc = zm_criteria_for_ship(cfg->ship, cfg->condition, -1, &w->crit, err);
+    if (!rc)
+        rc = zm_leg_seakeeping_tables(&skc, vcalm, &w->sk, err);
+    return rc;
+}
+
+/* A leg at its reported setting k of the pool: > 0 (a note in L) when the
+ * model cannot sail it. */
+static int sail_at_setting(const setting_pool *sp, int k, zm_audit_leg *L, const zm_track_point *a,
+                           zm_error *err)
+{
+    L->setting = sp->set[k];
+    zm_leg_result res;
+    const zm_leg_request lq = {.lat1_deg = a->lat_deg,
+                               .lon1_deg = a->lon_deg,
+                               .lat2_deg = L->model.lat_end_deg,
+                               .lon2_deg = L->model.lon_end_deg,
+                               .t_depart_s = a->t_s,
+                               .setting = k % 8};
+    int rc = zm_leg_evaluate(sp->ev[k / 8], &lq, &res, err);
+    if (rc)
+        return rc;
+    if (res.block != ZM_BLOCK_NONE) {
+        snprintf(L->note, sizeof L->note, "the model cannot sail this leg: %s at %.3f, %.3f",
+                 zm_block_name(res.block), res.block_lat_deg, res.block_lon_deg);
+        return 1;
+    }
+    L->model = res.leg;
+    L->duration_model_s = res.leg.t_end_s - res.leg.t_start_s;
+    /* fuel at the model's rate over the time the ship took */
+    L->fuel_model_kg = res.leg.fuel_kg / L->duration_model_s * L->duration_s;
+    return ZM_OK;
+}
+
+/* A leg at its reported speed (over the ground: made good) on its reported
+ * schedule, through the leg evaluator: the power that speed needs. > 0 (a
+ * note in L) when the model cannot sail it. */
+static int sail_at_speed(const setting_pool *sp, zm_audit_leg *L, const zm_track_point *a,
+                         const zm_track_point *b, zm_error *err)
+{
+    int tsog = L->basis == ZM_AUDIT_SOG;
+    const zm_leg_request lq = {.lat1_deg = a->lat_deg,
+                               .lon1_deg = a->lon_deg,
+                               .lat2_deg = L->model.lat_end_deg,
+                               .lon2_deg = L->model.lon_end_deg,
+                               .t_depart_s = a->t_s,
+                               .speed_mps = tsog ? L->sog_mps : L->stw_mps,
+                               .speed_over_ground = tsog,
+                               .t_arrive_s = b->t_s};
+    zm_leg_result res;
+    int rc = zm_leg_evaluate(sp->at_speed, &lq, &res, err);
+    if (rc)
+        return rc;
+    double la = res.block_lat_deg, lo = res.block_lon_deg;
+    switch (res.block) {
+    case ZM_BLOCK_NONE: break;
+    case ZM_BLOCK_OUTSIDE:
+    case ZM_BLOCK_NO_DATA:
+        snprintf(L->note, sizeof L->note, "no weather at %.3f, %.3f (%s)", la, lo,
+                 zm_sample_status_name(res.block == ZM_BLOCK_OUTSIDE ? ZM_SAMPLE_OUTSIDE
+                                                                     : ZM_SAMPLE_NO_DATA));
+        return 1;
+    case ZM_BLOCK_UNSETTLED:
+        snprintf(L->note, sizeof L->note, "the solver found no balance at %.3f, %.3f", la, lo);
+        return 1;
+    case ZM_BLOCK_MODEL:
+        snprintf(L->note, sizeof L->note, "outside the model: %.120s", res.detail);
+        return 1;
+    case ZM_BLOCK_NO_HEADWAY:
+        snprintf(L->note, sizeof L->note,
+                 "the reported speed needs more than the engine allows at %.3f, %.3f", la, lo);
+        return 1;
+    default:
+        snprintf(L->note, sizeof L->note, "the model cannot sail this leg: %s at %.3f, %.3f",
+                 zm_block_name(res.block), la, lo);
+        return 1;
+    }
+    L->model = res.leg;
+    L->duration_model_s = L->duration_s;
+    L->fuel_model_kg = res.leg.fuel_kg;
+    L->setting.mode = ZM_MODE_POWER;
+    L->setting.value = res.leg.power_w;
+    return ZM_OK;
+}
+
+/* An audited leg into the totals, the exceedances and the statistics. */
+static int tally_leg(zm_audit_report *r, int i, audit_work *w, zm_error *err)
+{
+    zm_audit_leg *L = &r->legs[i];
+    r->naudited++;
+    const zm_leg *m = &L->model;
+    L->heavy = !(m->hs_m < ZM_AUDIT_CALM_HS_M && m->wind_speed_mps < ZM_AUDIT_CALM_WIND_MPS);
+    if (w->sk) {
+        leg_seakeeping(w->sk, &w->crit, L);
+        if (L->have_seakeeping && L->sk.worst != ZM_SK_SAFE && add_exceedances(r, i, &w->crit))
+            return zm_error_set(err, ZM_ENOMEM, "audit: out of memory");
+    }
+    r->duration_model_s += L->duration_model_s;
+    r->fuel_model_kg += L->fuel_model_kg;
+    if (!isnan(L->fuel_kg)) {
+        r->nfuel++;
+        r->fuel_reported_kg += L->fuel_kg;
+        r->fuel_model_on_reported_kg += L->fuel_model_kg;
+        acc_add(&w->af[0], L->fuel_model_kg, L->fuel_kg);
+        acc_add(&w->af[1 + L->heavy], L->fuel_model_kg, L->fuel_kg);
+    }
+    /* speed: only where the model predicts it (a reported setting) */
+    if (L->basis == ZM_AUDIT_POWER || L->basis == ZM_AUDIT_RPM) {
+        double rep = w->speed_stw ? L->stw_mps : L->sog_mps;
+        double mod = w->speed_stw ? m->stw_mps : m->sog_mps;
+        if (!isnan(rep)) {
+            acc_add(&w->as[0], mod, rep);
+            acc_add(&w->as[1 + L->heavy], mod, rep);
+        }
+    }
+    return ZM_OK;
+}
+
+/* Pass 3: every leg sailed, at its setting or its reported speed. */
+static int sail_legs(const zm_track *t, zm_audit_report *r, audit_work *w, zm_error *err)
+{
+    r->speed_is_stw = w->speed_stw;
+    for (int i = 0; i < r->nlegs; i++) {
+        zm_audit_leg *L = &r->legs[i];
+        const zm_track_point *a = &t->points[i];
+        if (L->basis == ZM_AUDIT_NONE)
+            continue;
+        int rc = L->basis == ZM_AUDIT_POWER || L->basis == ZM_AUDIT_RPM
+                     ? sail_at_setting(&w->sp, w->pk[i], L, a, err)
+                     : sail_at_speed(&w->sp, L, a, &t->points[i + 1], err);
+        if (rc < 0)
+            return rc;
+        if (rc > 0) {
+            L->basis = ZM_AUDIT_NONE;
+            continue;
+        }
+        if ((rc = tally_leg(r, i, w, err)))
+            return rc;
+    }
+    for (int k = 0; k < 3; k++) {
+        acc_stats(&w->as[k], &r->speed[k]);
+        acc_stats(&w->af[k], &r->fuel[k]);
+    }
+    return ZM_OK;
+}
+
+static void audit_work_free(audit_work *w)
+{
+    zm_sk_table_destroy(w->sk);
+    w->sk = NULL;
+    for (int e = 0; e < w->sp.nev; e++)
+        zm_leg_evaluator_destroy(w->sp.ev[e]);
+    w->sp.nev = 0;
+    zm_leg_evaluator_destroy(w->sp.at_speed);
+    w->sp.at_speed = NULL;
+    free(w->pk);
+    w->pk = NULL;
+}
+
 int zm_audit_run(const zm_audit_config *cfg, zm_track *t, zm_audit_report *out,
                  zm_track_problem *problem, zm_error *err)
 {
@@ -407,241 +641,26 @@ int zm_audit_run(const zm_audit_config *cfg, zm_track *t, zm_audit_report *out,
     r->t_depart_s = t->points[0].t_s;
     r->t_arrive_s = t->points[n].t_s;
     r->duration_s = r->t_arrive_s - r->t_depart_s;
-    double tol = cfg->setting_tolerance > 0 ? cfg->setting_tolerance : 0.005;
-
-    /* pass 1: the reported values, the basis and the settings */
-    setting_pool sp;
-    memset(&sp, 0, sizeof sp);
-    int speed_stw = 0;
-    double vspeed = 0; /* fastest reported speed of a leg sailed at its speed */
-    int *pk = calloc((size_t)n, sizeof *pk);
-    if (!pk) {
+    audit_work w;
+    memset(&w, 0, sizeof w);
+    w.pk = calloc((size_t)n, sizeof *w.pk);
+    if (!w.pk) {
         zm_audit_report_free(r);
         return zm_error_set(err, ZM_ENOMEM, "audit: out of memory");
     }
-    for (int i = 0; i < n; i++) {
-        const zm_track_point *a = &t->points[i], *b = &t->points[i + 1];
-        zm_audit_leg *L = &r->legs[i];
-        L->from = i;
-        L->to = i + 1;
-        L->line = b->line;
-        L->t_start_s = a->t_s;
-        L->duration_s = b->t_s - a->t_s;
-        double az1, az2;
-        if ((rc = zm_geo_inverse(a->lat_deg, a->lon_deg, b->lat_deg, b->lon_deg, &L->distance_m,
-                                 &az1, &az2, err)))
-            goto fail;
-        r->distance_m += L->distance_m;
-        L->sog_mps = L->distance_m / L->duration_s;
-        L->stw_mps = b->stw_mps;
-        L->power_w = b->power_w;
-        L->prop_rev_s = b->prop_rev_s;
-        L->fuel_kg = b->fuel_kg;
-        L->model.lat_start_deg = a->lat_deg;
-        L->model.lon_start_deg = a->lon_deg;
-        L->model.lat_end_deg = b->lat_deg;
-        L->model.lon_end_deg = b->lon_deg;
-        L->model.distance_m = L->distance_m;
-        L->model.cog_rad = az1;
-        L->duration_model_s = L->fuel_model_kg = NAN;
-        speed_stw |= !isnan(L->stw_mps);
-        if (b->gap_before) {
-            snprintf(L->note, sizeof L->note, "gap of %.1f h: not audited", L->duration_s / 3600);
-            continue;
-        }
-        if (L->distance_m < 100) {
-            snprintf(L->note, sizeof L->note, "stationary (%.0f m in %.1f h): not audited",
-                     L->distance_m, L->duration_s / 3600);
-            continue;
-        }
-        zm_engine_mode mode;
-        double val;
-        if (L->power_w > 0) {
-            L->basis = ZM_AUDIT_POWER;
-            mode = ZM_MODE_POWER;
-            val = L->power_w;
-        } else if (L->prop_rev_s > 0) {
-            L->basis = ZM_AUDIT_RPM;
-            mode = ZM_MODE_REVS;
-            val = L->prop_rev_s;
-        } else {
-            L->basis = L->stw_mps > 0 ? ZM_AUDIT_STW : ZM_AUDIT_SOG;
-            vspeed = fmax(vspeed, L->basis == ZM_AUDIT_STW ? L->stw_mps : L->sog_mps);
-            continue;
-        }
-        int k = pool_find(&sp, mode, val, tol);
-        if (k < 0) {
-            if (sp.n == 64) {
-                rc = zm_error_set(err, ZM_ERANGE,
-                                  "%s: more than 64 distinct engine settings (relative "
-                                  "tolerance %g); raise the tolerance",
-                                  t->path, tol);
-                goto fail;
-            }
-            k = sp.n++;
-            memset(&sp.set[k], 0, sizeof sp.set[k]);
-            sp.set[k].mode = mode;
-            sp.set[k].value = val;
-            /* the continuous service range, as the router plans, unless the
-             * report lies beyond it */
-            const zm_engine *eng = &cfg->ship->engine;
-            sp.set[k].overload =
-                mode == ZM_MODE_POWER
-                    ? val > eng->mcr_power_w * (1 + 1e-9)
-                    : zm_engine_engine_rev(eng, val) > zm_engine_max_rev(eng, 0) * (1 + 1e-9);
-        }
-        sp.weight[k] += L->duration_s;
-        pk[i] = k;
-    }
-    /* pass 2: build the evaluators (seakeeping off: the audit judges
-     * seakeeping itself, reporting rather than blocking) */
-    zm_leg_config lc;
-    memset(&lc, 0, sizeof lc);
-    lc.ship = cfg->ship;
-    lc.condition = cfg->condition;
-    lc.forecast = cfg->forecast;
-    lc.substep_m = cfg->substep_m > 0 ? cfg->substep_m : 10 * NM_M;
-    lc.models = cfg->models;
-    for (int e = 0; e * 8 < sp.n; e++) {
-        lc.nsettings = sp.n - 8 * e < 8 ? sp.n - 8 * e : 8;
-        for (int k = 0; k < lc.nsettings; k++)
-            lc.settings[k] = sp.set[8 * e + k];
-        if ((rc = zm_leg_evaluator_create(&lc, &sp.ev[e], err)))
-            goto fail;
-        sp.nev++;
-        r->nsettings_built += lc.nsettings;
-    }
-    zm_sk_table *sk = NULL;
-    zm_criteria crit;
-    if (cfg->seakeeping) {
-        zm_seakeeping_config skc;
-        /* the leg evaluator's tables (zm_leg_seakeeping_tables) up to
-         * the fastest calm-water speed of the settings, so that a replayed
-         * route meets the same interpolation */
-        double vcalm = vspeed;
-        for (int k = 0; k < sp.n && !rc; k++) {
-            zm_speed_request q;
-            memset(&q, 0, sizeof q);
-            q.ship = cfg->ship;
-            q.condition = cfg->condition;
-            q.engine = sp.set[k];
-            zm_speed_result sr;
-            rc = zm_speed_solve(&q, &sr, err);
-            if (rc == ZM_OK && sr.status != ZM_SPEED_NOT_ATTAINABLE)
-                vcalm = fmax(vcalm, sr.stw_mps);
-        }
-        if (rc)
-            goto fail_ev;
-        if (!(vcalm > 0))
-            vcalm = 8;
-        rc = zm_seakeeping_config_default(cfg->ship, cfg->condition, &skc, err);
-        if (!rc)
-            rc = zm_criteria_for_ship(cfg->ship, cfg->condition, -1, &crit, err);
-        if (!rc)
-            rc = zm_leg_seakeeping_tables(&skc, vcalm, &sk, err);
-        if (rc)
-            goto fail_ev;
-    }
-
-    /* pass 3: sail every leg */
-    acc as[3], af[3];
-    memset(as, 0, sizeof as);
-    memset(af, 0, sizeof af);
-    r->speed_is_stw = speed_stw;
-    for (int i = 0; i < n; i++) {
-        zm_audit_leg *L = &r->legs[i];
-        const zm_track_point *a = &t->points[i];
-        if (L->basis == ZM_AUDIT_NONE)
-            continue;
-        if (L->basis == ZM_AUDIT_POWER || L->basis == ZM_AUDIT_RPM) {
-            int k = pk[i];
-            L->setting = sp.set[k];
-            zm_leg_result res;
-            const zm_leg_request lq = {.lat1_deg = a->lat_deg,
-                                       .lon1_deg = a->lon_deg,
-                                       .lat2_deg = L->model.lat_end_deg,
-                                       .lon2_deg = L->model.lon_end_deg,
-                                       .t_depart_s = a->t_s,
-                                       .setting = k % 8};
-            rc = zm_leg_evaluate(sp.ev[k / 8], &lq, &res, err);
-            if (rc)
-                goto fail_sk;
-            if (res.block != ZM_BLOCK_NONE) {
-                snprintf(L->note, sizeof L->note, "the model cannot sail this leg: %s at %.3f, %.3f",
-                         zm_block_name(res.block), res.block_lat_deg, res.block_lon_deg);
-                L->basis = ZM_AUDIT_NONE;
-                continue;
-            }
-            L->model = res.leg;
-            L->duration_model_s = res.leg.t_end_s - res.leg.t_start_s;
-            /* fuel at the model's rate over the time the ship took */
-            L->fuel_model_kg = res.leg.fuel_kg / L->duration_model_s * L->duration_s;
-        } else {
-            int tsog = L->basis == ZM_AUDIT_SOG;
-            rc = sail_at_speed(cfg, L, a->lat_deg, a->lon_deg, L->model.cog_rad,
-                               tsog ? L->sog_mps : L->stw_mps, tsog, err);
-            if (rc < 0)
-                goto fail_sk;
-            if (rc > 0) {
-                L->basis = ZM_AUDIT_NONE;
-                rc = ZM_OK;
-                continue;
-            }
-        }
-        r->naudited++;
-        const zm_leg *m = &L->model;
-        L->heavy = !(m->hs_m < ZM_AUDIT_CALM_HS_M && m->wind_speed_mps < ZM_AUDIT_CALM_WIND_MPS);
-        if (sk) {
-            leg_seakeeping(sk, &crit, L);
-            if (L->have_seakeeping && L->sk.worst != ZM_SK_SAFE &&
-                add_exceedances(r, i, &crit)) {
-                rc = zm_error_set(err, ZM_ENOMEM, "audit: out of memory");
-                goto fail_sk;
-            }
-        }
-        r->duration_model_s += L->duration_model_s;
-        r->fuel_model_kg += L->fuel_model_kg;
-        if (!isnan(L->fuel_kg)) {
-            r->nfuel++;
-            r->fuel_reported_kg += L->fuel_kg;
-            r->fuel_model_on_reported_kg += L->fuel_model_kg;
-            acc_add(&af[0], L->fuel_model_kg, L->fuel_kg);
-            acc_add(&af[1 + L->heavy], L->fuel_model_kg, L->fuel_kg);
-        }
-        /* speed: only where the model predicts it (a reported setting) */
-        if (L->basis == ZM_AUDIT_POWER || L->basis == ZM_AUDIT_RPM) {
-            double rep = speed_stw ? L->stw_mps : L->sog_mps;
-            double mod = speed_stw ? m->stw_mps : m->sog_mps;
-            if (!isnan(rep)) {
-                acc_add(&as[0], mod, rep);
-                acc_add(&as[1 + L->heavy], mod, rep);
-            }
-        }
-    }
-    for (int k = 0; k < 3; k++) {
-        acc_stats(&as[k], &r->speed[k]);
-        acc_stats(&af[k], &r->fuel[k]);
-    }
-    zm_sk_table_destroy(sk);
-    sk = NULL;
-    for (int e = 0; e < sp.nev; e++)
-        zm_leg_evaluator_destroy(sp.ev[e]);
-    sp.nev = 0;
-    free(pk);
-    pk = NULL;
-    if (r->naudited < n)
+    rc = read_legs(cfg, t, r, &w, err);
+    if (!rc)
+        rc = build_evaluators(cfg, r, &w, err);
+    if (!rc && cfg->seakeeping)
+        rc = seakeeping_table(cfg, &w, err);
+    if (!rc)
+        rc = sail_legs(t, r, &w, err);
+    audit_work_free(&w);
+    if (!rc && r->naudited < n)
         zm_warn(&r->warnings, "%d of %d legs not audited (see their notes)", n - r->naudited, n);
-    if (cfg->hindsight && (rc = hindsight(cfg, t, r, err)))
-        goto fail;
-    return ZM_OK;
-
-fail_sk:
-    zm_sk_table_destroy(sk);
-fail_ev:
-    for (int e = 0; e < sp.nev; e++)
-        zm_leg_evaluator_destroy(sp.ev[e]);
-fail:
-    free(pk);
-    zm_audit_report_free(r);
+    if (!rc && cfg->hindsight)
+        rc = hindsight(cfg, t, r, err);
+    if (rc)
+        zm_audit_report_free(r);
     return rc;
 }

@@ -16,7 +16,6 @@
 #include "segments.h"
 
 #define DEG (M_PI / 180.0)
-#define NM_M ZM_NMILE_M
 
 /* A point of an isochrone: where and when the ship is, how it got there. */
 typedef struct iso_node {
@@ -272,7 +271,7 @@ static int iso_options(const zm_route_request *q, const zm_isochrone_opts *opts,
     memset(o, 0, sizeof *o);
     if (opts)
         *o = *opts;
-    double res_m = q->resolution_deg * 60 * NM_M;
+    double res_m = q->resolution_deg * 60 * ZM_NMILE_M;
     if (!(o->time_step_s > 0))
         o->time_step_s = 2 * res_m / v_ref;
     if (!(o->sector_rad > 0))

@@ -27,7 +27,7 @@ void zm_route_keep_best_baseline(const zm_route_request *q, double eta_s, zm_voy
     for (int kind = 0; kind < 2; kind++) {
         zm_baseline_path path; /* the same at every setting: found once */
         zm_error pe = {0};
-        if (zm_route_baseline_path(q, (zm_baseline)kind, 10 * 1852.0, &path, &pe) != ZM_OK)
+        if (zm_route_baseline_path(q, (zm_baseline)kind, 10 * ZM_NMILE_M, &path, &pe) != ZM_OK)
             continue;
         for (int s = 0; s < ns; s++) {
             zm_voyage b;

@@ -15,8 +15,6 @@
 #include "zermelo/isotime.h"
 #include "zermelo/types.h"
 
-#define NM_M 1852.0
-#define KN_PER_MPS (1.0 / 0.514444444444444)
 
 double zm_route_margin_deg(double span_deg)
 {
@@ -202,8 +200,8 @@ static int snap_point(const zm_surroundings_request *rq, zm_surroundings *s, int
         return zm_error_set(err, ZM_ERANGE,
                             "%s %.4f,%.4f is %s, with no navigable water (at least %.1f nm from "
                             "the coast) within %.0f nm",
-                            p->name, p->lat_deg, p->lon_deg, p->where, safety_m / NM_M,
-                            search_m / NM_M);
+                            p->name, p->lat_deg, p->lon_deg, p->where, safety_m / ZM_NMILE_M,
+                            search_m / ZM_NMILE_M);
     if (rc)
         return rc;
     if (dm > snap_m) {
@@ -212,8 +210,8 @@ static int snap_point(const zm_surroundings_request *rq, zm_surroundings *s, int
                             "%s %.4f,%.4f is %s: the nearest navigable water (at least %.1f nm "
                             "from the coast) is %.1f nm away at %.4f,%.4f, beyond the snap limit "
                             "of %.1f nm",
-                            p->name, p->lat_deg, p->lon_deg, p->where, safety_m / NM_M, dm / NM_M,
-                            wl, wo, snap_m / NM_M);
+                            p->name, p->lat_deg, p->lon_deg, p->where, safety_m / ZM_NMILE_M, dm / ZM_NMILE_M,
+                            wl, wo, snap_m / ZM_NMILE_M);
     }
     p->lat_deg = wl;
     p->lon_deg = wo;
@@ -253,7 +251,7 @@ static int open_land(const zm_surroundings_request *rq, zm_surroundings *s, zm_e
                                 "%s %.4f,%.4f lies in water not connected to the departure's "
                                 "sea: no passage at least %.1f nm from the coast joins them "
                                 "within %.1f..%.1f N, %.1f..%.1f E",
-                                s->point[k].name, plat[k], plon[k], safety_m / NM_M, lm.lat_min_deg,
+                                s->point[k].name, plat[k], plon[k], safety_m / ZM_NMILE_M, lm.lat_min_deg,
                                 lm.lat_max_deg, lm.lon_min_deg, lm.lon_max_deg);
     return ZM_OK;
 }
@@ -282,7 +280,7 @@ static int check_arrival(const zm_surroundings_request *rq, zm_surroundings *s, 
                             "no route can arrive within the forecast: the shortest way through "
                             "the waypoints, %.1f nm, at the greatest possible speed over ground "
                             "(%.1f kn) arrives at %s, after the forecast's end (it runs %s)",
-                            dist_m / NM_M, vmax * KN_PER_MPS, a, cover);
+                            dist_m / ZM_NMILE_M, vmax * ZM_KN_PER_MPS, a, cover);
     }
     return ZM_OK;
 }
