@@ -479,7 +479,7 @@ static void guarded_equals_direct(const char *path, int remote)
     zm_error e;
     zm_guard_set_remote_copy(remote);
     cr_assert_eq(zm_read_netcdf(path, NULL, &fd, &nd, &wd, &e), ZM_OK, "%s", e.msg);
-    int rg = zm_read_guarded(0, path, NULL, &fg, &ng, &wg, &e);
+    int rg = zm_read_guarded(zm_read_netcdf, 1, path, NULL, &fg, &ng, &wg, &e);
     zm_guard_set_remote_copy(1);
     cr_assert_eq(rg, ZM_OK, "%s", e.msg);
     cr_assert_eq(nd, ng);
@@ -525,7 +525,7 @@ Test(damaged, guarded_read_equals_direct, .init = mkdir_tmp, .fini = rm_tmp)
     write_bytes(bad, "CDF\001garbage", 11);
     zm_error e1, e2;
     int r1 = zm_read_netcdf(bad, NULL, &fd, &nd, &wd, &e1);
-    int r2 = zm_read_guarded(0, bad, NULL, &fg, &ng, &wg, &e2);
+    int r2 = zm_read_guarded(zm_read_netcdf, 1, bad, NULL, &fg, &ng, &wg, &e2);
     cr_assert_eq(r1, r2);
     cr_assert_neq(r1, ZM_OK);
     cr_assert_str_eq(e1.msg, e2.msg);
@@ -594,7 +594,7 @@ Test(damaged, guarded_read_copies_values_once, .init = mkdir_tmp, .fini = rm_tmp
     int n = 0;
     zm_error e;
     double t0 = now_s();
-    cr_assert_eq(zm_read_guarded(0, path, NULL, &f, &n, NULL, &e), ZM_OK, "%s", e.msg);
+    cr_assert_eq(zm_read_guarded(zm_read_netcdf, 1, path, NULL, &f, &n, NULL, &e), ZM_OK, "%s", e.msg);
     double took = now_s() - t0;
     size_t total = 0;
     for (int k = 0; k < n; k++) {
@@ -669,7 +669,7 @@ Test(damaged, big_fields_ask_for_huge_pages, .init = mkdir_tmp, .fini = rm_tmp, 
     }
     free(f);
     /* and so do the guarded read's copies */
-    cr_assert_eq(zm_read_guarded(0, path, NULL, &f, &n, NULL, &e), ZM_OK, "%s", e.msg);
+    cr_assert_eq(zm_read_guarded(zm_read_netcdf, 1, path, NULL, &f, &n, NULL, &e), ZM_OK, "%s", e.msg);
     for (int k = 0; k < n; k++) {
         size_t bytes = (size_t)f[k].nt * (size_t)f[k].nlat * (size_t)f[k].nlon * sizeof(float);
         cr_assert_eq(advised_huge((const char *)f[k].data + bytes / 2), 1, "%s",

@@ -216,6 +216,13 @@ typedef struct zm_leg_request {
 int zm_leg_evaluate(const zm_leg_evaluator *ev, const zm_leg_request *q, zm_leg_result *res,
                     zm_error *err);
 
+/* The seakeeping tables the leg evaluator (and so the router and the
+ * audit) interpolates: T1 from 1 to 25 s every 0.25 s (97 rows), speeds
+ * from 0 to 1.2 x vmax_mps every 0.5 m/s (vmax_mps: the fastest calm-water
+ * speed of the settings). Errors of zm_sk_table_build. */
+int zm_leg_seakeeping_tables(const zm_seakeeping_config *cfg, double vmax_mps, zm_sk_table **out,
+                             zm_error *err);
+
 #ifdef __cplusplus
 }
 #endif

@@ -43,13 +43,6 @@ int zm_surroundings_box(int n, const double *lat_deg, const double *lon_deg, dou
  * all times. */
 void zm_surroundings_region(const double box_deg[4], zm_region *out);
 
-/* The seakeeping tables the leg evaluator (and so the router and the
- * audit) interpolates: T1 from 1 to 25 s every 0.25 s (97 rows), speeds
- * from 0 to 1.2 x vmax_mps every 0.5 m/s (vmax_mps: the fastest calm-water
- * speed of the settings). Errors of zm_sk_table_build. */
-int zm_leg_seakeeping_tables(const zm_seakeeping_config *cfg, double vmax_mps, zm_sk_table **out,
-                             zm_error *err);
-
 /* What the forecast covers, for messages: with_box, the box common to its
  * wave (and wind, current) fields as read ("lat A..B, lon C..D" or "all
  * longitudes") and its time span ("from T0 to T1", ISO 8601 UTC). */

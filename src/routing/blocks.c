@@ -107,21 +107,3 @@ int zm_block_is_weather(zm_block b)
            b == ZM_BLOCK_STEERING || b == ZM_BLOCK_SLOW || b == ZM_BLOCK_SEAKEEPING ||
            b == ZM_BLOCK_MODEL || b == ZM_BLOCK_UNSETTLED;
 }
-
-const char *zm_format_position(char *buf, size_t n, double lat, double lon)
-{
-    lon = remainder(lon, 360.0);
-    snprintf(buf, n, "%.2f %c %.2f %c", fabs(lat), lat < 0 ? 'S' : 'N', fabs(lon),
-             lon < 0 ? 'W' : 'E');
-    return buf;
-}
-
-const char *zm_format_utc_minute(char *buf, size_t n, double t_s)
-{
-    time_t t = (time_t)t_s;
-    struct tm tm;
-    snprintf(buf, n, "?");
-    if (isfinite(t_s) && gmtime_r(&t, &tm))
-        strftime(buf, n, "%Y-%m-%dT%H:%MZ", &tm);
-    return buf;
-}

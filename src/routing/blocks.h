@@ -1,13 +1,14 @@
 /* Internal to src/routing: what blocked the legs a search tried, kept for
  * the message when nothing gets through ("every route is blocked, mostly
  * by ..., between ... and ... from ..."), shared by the grid search and the
- * isochrones; and the position and time formats of those messages.
+ * isochrones (positions and times in them: messages.h).
  * SPDX-License-Identifier: MIT */
 #ifndef ZERMELO_ROUTING_BLOCKS_H
 #define ZERMELO_ROUTING_BLOCKS_H
 
 #include <stddef.h>
 
+#include "messages.h"
 #include "zermelo/leg.h"
 
 typedef struct zm_block_stats {
@@ -47,11 +48,5 @@ double zm_block_forecast_end(const zm_leg_evaluator *ev);
 /* 1 where weather (which may pass: waiting may cure it) blocked a leg, 0
  * for land, depth and the forecast's edge. */
 int zm_block_is_weather(zm_block b);
-
-/* "50.37 N 41.33 W" (longitude wrapped to [-180, 180)); returns buf. */
-const char *zm_format_position(char *buf, size_t n, double lat_deg, double lon_deg);
-
-/* UTC seconds as "2026-01-14T11:00Z" ("?" if out of range); returns buf. */
-const char *zm_format_utc_minute(char *buf, size_t n, double t_s);
 
 #endif

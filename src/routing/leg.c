@@ -11,8 +11,7 @@
 
 #include "zermelo/model_cache.h"
 #include "zermelo/speed.h"
-#include "blocks.h"
-#include "zermelo/surroundings.h"
+#include "messages.h"
 
 struct zm_leg_evaluator {
     zm_leg_config cfg;
@@ -654,4 +653,11 @@ static int sail_leg(const zm_leg_evaluator *ev, const zm_leg_geometry *g, const 
     double hd = atan2(hx, hy);
     leg->heading_rad = hd < 0 ? hd + 2 * M_PI : hd;
     return ZM_OK;
+}
+
+int zm_leg_seakeeping_tables(const zm_seakeeping_config *cfg, double vmax_mps, zm_sk_table **out,
+                             zm_error *err)
+{
+    double vtop = 1.2 * vmax_mps;
+    return zm_sk_table_build(cfg, 1.0, 25.0, 97, vtop, (int)ceil(vtop / 0.5) + 1, out, err);
 }

@@ -42,111 +42,7 @@ typedef struct edge_ctx {
     edge_tls tls[ZM_SEARCH_MAX_THREADS];
 } edge_ctx;
 
-/* A question to judge_leg: one leg (its geometry) from a departure time,
- * the settings to try, the bounds and the waiting allowed. */
-typedef struct leg_question {
-    const zm_leg_evaluator *ev;
-    const zm_wait_policy *wait;     /* NULL or max_s 0: no waiting */
-    const zm_leg_geometry *geo;     /* the leg (zm_leg_geometry_init) */
-    double t_s;                     /* departure before any wait [s, Unix time] */
-    int s_first;                    /* without delay: settings s_first..s_hi, fastest first */
-    int s_lo, s_hi;                 /* after a wait: settings s_lo..s_hi */
-    int flags;                      /* the leg evaluator's flags without delay */
-    const zm_leg_bound *bound;      /* the bound without delay (NULL: none) */
-    const zm_leg_bound *wait_bound; /* the search's budget for a wait (NULL: none) */
-} leg_question;
 
-/* judge_leg's answer: the leg sailed (r.leg.t_start_s after the wait), at
- * which setting, after how long a wait [s]. */
-typedef struct leg_verdict {
-    zm_leg_result r;
-    int setting;
-    double wait_s;
-} leg_verdict;
-
-/* Waiting out weather: where a leg is blocked by weather at every setting
- * it may take, the ship waits at the leg's start (hove-to, burning the
- * evaluator's idle fuel rate) in steps of wait->step_s, up to wait->max_s,
- * and leaves at the first time a setting gets through. Settings tried at
- * each time: s_lo..s_hi, fastest first; when nothing gets through the
- * verdict is the blocked leg at the first time. Without delay only
- * s_first..s_hi are tried (the caller knows the others are blocked then),
- * with flags. One function for the search and for the legs it reports, so
- * that the two agree. Adds the solver fallbacks to *fallbacks. */
-static int judge_leg(const leg_question *lq, leg_verdict *out, long *fallbacks, zm_error *err)
-{
-    const zm_leg_evaluator *ev = lq->ev;
-    const zm_wait_policy *w = lq->wait;
-    const zm_leg_bound *wait_bound = lq->wait_bound;
-    zm_leg_result first, *r = &out->r;
-    out->wait_s = 0;
-    int nwait = w && w->step_s > 0 ? (int)floor(w->max_s / w->step_s + 1e-9) : 0;
-    double travel_s = -1; /* a lower bound of the leg's time after a wait (-1: not yet) */
-    for (int k = 0; k <= nwait; k++) {
-        double d = k > 0 ? k * w->step_s : 0;
-        /* A wait whose lower bound of cost (the wait at the idle fuel rate,
-         * the leg at the bound of the speed over ground, no fuel) reaches
-         * the search's budget cannot improve the end node; longer ones
-         * neither (exact). */
-        if (k > 0 && wait_bound && isfinite(wait_bound->max_cost) && wait_bound->max_sog_mps > 0) {
-            if (travel_s < 0)
-                travel_s = lq->geo->distance_m / wait_bound->max_sog_mps;
-            double lam = wait_bound->lambda_kg_per_s;
-            double lb = lam >= 0 ? zm_leg_evaluator_idle_fuel_rate(ev) * d + lam * (d + travel_s)
-                                 : d + travel_s;
-            if (lb >= wait_bound->max_cost)
-                break;
-        }
-        int weather = 1;
-        for (int s = k ? lq->s_lo : lq->s_first; s <= lq->s_hi; s++) {
-            /* the retries after a wait use the response model only: in the
-             * heavy weather that made the ship wait the full solver would be
-             * asked for thousands of pieces; where the model's tables end
-             * the ship keeps waiting (conservative) */
-            const zm_leg_request req = {.t_depart_s = lq->t_s + d,
-                                        .setting = s,
-                                        .flags = k ? ZM_LEG_MODEL_ONLY : lq->flags,
-                                        .bound = k ? NULL : lq->bound,
-                                        .geometry = lq->geo};
-            int rc = zm_leg_evaluate(ev, &req, r, err);
-            if (rc)
-                return rc;
-            *fallbacks += r->solver_fallbacks;
-            if (r->given_up) { /* the caller's bound: neither blocked nor a leg */
-                out->setting = s;
-                return ZM_OK;
-            }
-            if (k == 0 && s == lq->s_first)
-                first = *r;
-            if (r->block == ZM_BLOCK_NONE) {
-                out->setting = s;
-                out->wait_s = d;
-                if (d > 0) {
-                    r->leg.wait_fuel_kg = d * zm_leg_evaluator_idle_fuel_rate(ev);
-                    r->leg.fuel_kg += r->leg.wait_fuel_kg;
-                }
-                return ZM_OK;
-            }
-            weather &= zm_block_is_weather(r->block);
-        }
-        if (!weather)
-            break;
-    }
-    *r = first;
-    out->setting = lq->s_first;
-    return ZM_OK;
-}
-
-/* Minimum fuel offers the lower settings only where the response model
- * answers: a setting the model cannot judge on an edge (heavy weather, low
- * power: the full solver would take milliseconds for each of thousands of
- * pieces) is left out there, which can only cost optimality, never a
- * deadline or a limit. The highest setting, and minimum time, use the
- * full solver where the model is outside. */
-static int setting_flags(int first_feasible, int setting)
-{
-    return !first_feasible && setting > 0 ? ZM_LEG_MODEL_ONLY : 0;
-}
 
 static int grid_edge(void *ctx, int thread, int from, int to, double t_dep, int setting,
                      zm_edge *out)
@@ -157,7 +53,7 @@ static int grid_edge(void *ctx, int thread, int from, int to, double t_dep, int 
     /* Settings come fastest first, each edge's in one thread (route_search.c
      * eval_cand). Every setting is sailed when the ship leaves the node;
      * when the lowest one is blocked by weather as every higher one was,
-     * the wait (judge_leg) tries them all again, fastest first, at later
+     * the wait (zm_route_judge_leg) tries them all again, fastest first, at later
      * times. Minimum time stops at the first feasible setting, so reaching
      * the lowest means the higher ones were blocked; minimum fuel tries them
      * all and the flag says whether all were blocked by weather. */
@@ -181,19 +77,19 @@ static int grid_edge(void *ctx, int thread, int from, int to, double t_dep, int 
         }
         tl->have_geo = 1;
     }
-    leg_question lq = {.ev = c->ev,
+    zm_route_leg_question lq = {.ev = c->ev,
                        .wait = NULL,
                        .geo = geo,
                        .t_s = t_dep,
                        .s_first = setting,
                        .s_lo = setting,
                        .s_hi = setting,
-                       .flags = setting_flags(c->first_feasible, setting),
+                       .flags = zm_route_setting_flags(c->first_feasible, setting),
                        .bound = isfinite(out->max_cost) ? &bound : NULL,
                        .wait_bound = NULL};
-    leg_verdict lv;
+    zm_route_leg_verdict lv;
     const zm_leg_result *r = &lv.r;
-    int rc = judge_leg(&lq, &lv, &tl->fallbacks, err);
+    int rc = zm_route_judge_leg(&lq, &lv, &tl->fallbacks, err);
     if (!rc && r->given_up) {
         tl->higher_weather_blocked = 0;
         tl->given_up++;
@@ -208,7 +104,7 @@ static int grid_edge(void *ctx, int thread, int from, int to, double t_dep, int 
         lq.s_lo = 0;
         lq.bound = NULL;
         lq.wait_bound = &wait_bound;
-        rc = judge_leg(&lq, &lv, &tl->fallbacks, err);
+        rc = zm_route_judge_leg(&lq, &lv, &tl->fallbacks, err);
     }
     if (rc) {
         zm_error_prefix(err, "route search: ");
@@ -233,82 +129,6 @@ int zm_route_threads(int requested)
     return 1;
 }
 
-int zm_route_append_leg(const zm_leg_evaluator *ev, const zm_wait_policy *w, int cascade,
-                        const zm_leg_request *leg, int first_setting, zm_voyage *v, zm_error *err)
-{
-    const int nominal = leg->setting;
-    const double t = leg->t_depart_s;
-    int ns = zm_leg_evaluator_nsettings(ev), rc;
-    zm_leg_result top;
-    long fb = 0;
-    int s0 = first_setting > nominal ? first_setting : nominal;
-    zm_leg_geometry g;
-    if ((rc = zm_leg_geometry_init(ev, leg->lat1_deg, leg->lon1_deg, leg->lat2_deg, leg->lon2_deg,
-                                   &g, err)))
-        return rc;
-    const zm_leg_request tq = {.t_depart_s = t, .setting = nominal, .geometry = &g};
-    if ((rc = zm_leg_evaluate(ev, &tq, &top, err)))
-        return rc;
-    /* without waiting first */
-    leg_question lq = {.ev = ev,
-                       .wait = NULL,
-                       .geo = &g,
-                       .t_s = t,
-                       .s_first = s0,
-                       .s_lo = s0,
-                       .s_hi = cascade ? ns - 1 : s0,
-                       .flags = setting_flags(cascade, s0)};
-    leg_verdict lv;
-    rc = judge_leg(&lq, &lv, &fb, err);
-    /* the search waits only where its lowest setting is blocked by weather
-     * (after every higher one was): then all settings again, fastest first */
-    if (!rc && lv.r.block != ZM_BLOCK_NONE && zm_block_is_weather(lv.r.block) && w &&
-        w->max_s > 0 && (cascade || s0 == ns - 1)) {
-        lq.wait = w;
-        lq.s_first = ns - 1;
-        lq.s_lo = nominal;
-        lq.s_hi = ns - 1;
-        lq.flags = setting_flags(cascade, ns - 1);
-        rc = judge_leg(&lq, &lv, &fb, err);
-    }
-    if (rc)
-        return rc;
-    zm_leg_result r = lv.r;
-    int used = lv.setting;
-    double wait = lv.wait_s;
-    if (r.block != ZM_BLOCK_NONE) {
-        /* the reason at the nominal setting, where the ship would sail:
-         * the lower settings (slower, with less rudder flow) often block
-         * earlier on the leg and for reasons of their own */
-        if (top.block != ZM_BLOCK_NONE)
-            r = top;
-        char p0[40], when[32];
-        zm_format_utc_minute(when, sizeof when, r.block_time_s);
-        return zm_error_set(
-            err, ZM_ENOTATTAINABLE, "%s%s%s at %s at %s%s", zm_block_name(r.block),
-            r.block == ZM_BLOCK_SEAKEEPING && r.leg.safety_detail[0] ? ": " : "",
-            r.block == ZM_BLOCK_SEAKEEPING ? r.leg.safety_detail : "",
-            zm_format_position(p0, sizeof p0, r.block_lat_deg, r.block_lon_deg), when,
-            w && w->max_s > 0 && zm_block_is_weather(r.block) ? ", and waiting does not help" : "");
-    }
-    zm_leg *legs = realloc(v->legs, (size_t)(v->nlegs + 1) * sizeof *legs);
-    if (!legs)
-        return zm_error_set(err, ZM_ENOMEM, "route: out of memory");
-    v->legs = legs;
-    zm_leg *out = &v->legs[v->nlegs++];
-    *out = r.leg;
-    out->wait_s = wait;
-    const char *why = top.block == ZM_BLOCK_SEAKEEPING && top.leg.safety_detail[0]
-                          ? top.leg.safety_detail
-                          : zm_block_name(top.block);
-    if (wait > 0)
-        snprintf(out->reduced_because, sizeof out->reduced_because, "waited %.0f h: %.60s",
-                 wait / 3600, why);
-    else if (used > nominal && top.block != ZM_BLOCK_NONE)
-        snprintf(out->reduced_because, sizeof out->reduced_because, "%.70s at the higher setting",
-                 why);
-    return ZM_OK;
-}
 
 /* Marks the nodes of g within half_deg (of latitude; longitude scaled by
  * 1/cos) of the polyline through the coarse legs[0..n-1]. */

@@ -27,6 +27,48 @@ typedef struct zm_wait_policy {
 int zm_route_plan(const zm_route_request *q, double lambda, const char *name, zm_voyage *v,
                   zm_route_stats *stats, zm_error *err);
 
+/* A question to zm_route_judge_leg: one leg (its geometry) from a departure time,
+ * the settings to try, the bounds and the waiting allowed. */
+typedef struct zm_route_leg_question {
+    const zm_leg_evaluator *ev;
+    const zm_wait_policy *wait;     /* NULL or max_s 0: no waiting */
+    const zm_leg_geometry *geo;     /* the leg (zm_leg_geometry_init) */
+    double t_s;                     /* departure before any wait [s, Unix time] */
+    int s_first;                    /* without delay: settings s_first..s_hi, fastest first */
+    int s_lo, s_hi;                 /* after a wait: settings s_lo..s_hi */
+    int flags;                      /* the leg evaluator's flags without delay */
+    const zm_leg_bound *bound;      /* the bound without delay (NULL: none) */
+    const zm_leg_bound *wait_bound; /* the search's budget for a wait (NULL: none) */
+} zm_route_leg_question;
+
+/* zm_route_judge_leg's answer: the leg sailed (r.leg.t_start_s after the wait), at
+ * which setting, after how long a wait [s]. */
+typedef struct zm_route_leg_verdict {
+    zm_leg_result r;
+    int setting;
+    double wait_s;
+} zm_route_leg_verdict;
+
+/* Waiting out weather: where a leg is blocked by weather at every setting
+ * it may take, the ship waits at the leg's start (hove-to, burning the
+ * evaluator's idle fuel rate) in steps of wait->step_s, up to wait->max_s,
+ * and leaves at the first time a setting gets through. Settings tried at
+ * each time: s_lo..s_hi, fastest first; when nothing gets through the
+ * verdict is the blocked leg at the first time. Without delay only
+ * s_first..s_hi are tried (the caller knows the others are blocked then),
+ * with flags. One function for the search and for the legs it reports, so
+ * that the two agree. Adds the solver fallbacks to *fallbacks. */
+int zm_route_judge_leg(const zm_route_leg_question *lq, zm_route_leg_verdict *out, long *fallbacks,
+                        zm_error *err);
+
+/* Minimum fuel offers the lower settings only where the response model
+ * answers: a setting the model cannot judge on an edge (heavy weather, low
+ * power: the full solver would take milliseconds for each of thousands of
+ * pieces) is left out there, which can only cost optimality, never a
+ * deadline or a limit. The highest setting, and minimum time, use the
+ * full solver where the model is outside. */
+int zm_route_setting_flags(int first_feasible, int setting);
+
 /* Appends to v the leg `leg` (its end points, departure and nominal
  * setting) judged as the search judged it: in cascade mode at first_setting
  * or, where blocked, the lower settings, and after a wait (w) all settings

@@ -56,13 +56,6 @@ void zm_surroundings_region(const double box_deg[4], zm_region *out)
     out->lon_max_deg = d + m;
 }
 
-int zm_leg_seakeeping_tables(const zm_seakeeping_config *cfg, double vmax_mps, zm_sk_table **out,
-                             zm_error *err)
-{
-    double vtop = 1.2 * vmax_mps;
-    return zm_sk_table_build(cfg, 1.0, 25.0, 97, vtop, (int)ceil(vtop / 0.5) + 1, out, err);
-}
-
 /* ---- messages ------------------------------------------------------------ */
 
 void zm_surroundings_cover(const zm_forecast *fc, int with_box, char *buf, size_t len)

@@ -377,7 +377,8 @@ static void release_values(void *p, size_t bytes)
 }
 
 typedef struct read_job {
-    int kind;
+    zm_field_reader read;
+    int uses_hdf5;
     const char *path;
     const zm_forecast_options *opt;
     int cmd[2]; /* socketpair: [0] the parent's end, [1] the child's */
@@ -394,10 +395,9 @@ static int read_child(void *arg, int fd)
     /* HDF5's error stack is per thread in its thread-safe builds, and
      * netCDF-C silenced it in the thread that first opened a file: silence
      * it in this one too, or HDF5 prints its traces on stderr */
-    if (!j->kind)
+    if (j->uses_hdf5)
         H5Eset_auto2(H5E_DEFAULT, NULL, NULL);
-    int rc = j->kind ? zm_read_grib(j->path, j->opt, &f, &n, &h.warn, &h.err)
-                     : zm_read_netcdf(j->path, j->opt, &f, &n, &h.warn, &h.err);
+    int rc = j->read(j->path, j->opt, &f, &n, &h.warn, &h.err);
     h.magic = MAGIC_ANSWER;
     h.rc = rc;
     h.nfields = rc == ZM_OK ? n : 0;
@@ -519,16 +519,16 @@ static void free_fields(zm_field *f, int n)
     free(f);
 }
 
-int zm_read_guarded(int kind, const char *path, const zm_forecast_options *opt,
+int zm_read_guarded(zm_field_reader read, int uses_hdf5, const char *path,
+                    const zm_forecast_options *opt,
                     zm_field **fields, int *nfields, zm_warnings *warn, zm_error *err)
 {
     *fields = NULL;
     *nfields = 0;
     if (!guard_on)
-        return kind ? zm_read_grib(path, opt, fields, nfields, warn, err)
-                    : zm_read_netcdf(path, opt, fields, nfields, warn, err);
+        return read(path, opt, fields, nfields, warn, err);
     last_by_pipe = last_copied = 0;
-    read_job j = {kind, path, opt, {-1, -1}};
+    read_job j = {read, uses_hdf5, path, opt, {-1, -1}};
     if (socketpair(AF_UNIX, SOCK_STREAM | SOCK_CLOEXEC, 0, j.cmd) != 0)
         return zm_error_set(err, ZM_EIO, "%s: cannot start the guarded reader: socketpair: %s",
                             path, strerror(errno));

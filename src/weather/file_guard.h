@@ -47,11 +47,19 @@ typedef struct zm_guard_limits {
     double memory_mb;
 } zm_guard_limits;
 
-/* The reader of kind (1: GRIB, 0: netCDF; zm_forecast_sniff) on path, as
- * zm_read_grib / zm_read_netcdf, but in a guarded child (see above). With
- * guarding off (zm_forecast_set_guard), the reader runs in this process. */
-int zm_read_guarded(int kind, const char *path, const zm_forecast_options *opt,
-                    zm_field **fields, int *nfields, zm_warnings *warn, zm_error *err);
+/* A forecast file reader: zm_read_netcdf or zm_read_grib (weather_internal.h). */
+typedef int (*zm_field_reader)(const char *path, const zm_forecast_options *opt,
+                               zm_field **fields, int *nfields, zm_warnings *warn, zm_error *err);
+
+/* read(path, ...) in a guarded child (see above); uses_hdf5: the reader
+ * goes through HDF5, whose error printing is silenced in the child. The
+ * guard is handed the reader rather than naming it, so that the readers,
+ * which report internal failures through zm_guard_child_fail, and the guard
+ * do not call each other. With guarding off (zm_forecast_set_guard), the
+ * reader runs in this process. */
+int zm_read_guarded(zm_field_reader read, int uses_hdf5, const char *path,
+                    const zm_forecast_options *opt, zm_field **fields, int *nfields,
+                    zm_warnings *warn, zm_error *err);
 
 /* The guard itself, for any function: fn(arg, fd) runs in the child and
  * writes its answer to fd; the parent reads it with zm_guard_recv and ends

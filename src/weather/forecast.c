@@ -85,54 +85,6 @@ const char *zm_sample_status_name(zm_sample_status s)
     }
 }
 
-/* Asks for transparent huge pages in the 2 MB-aligned interior of a block
- * of 8 MB or more (weather_internal.h, zm_field_data_alloc). */
-static void advise_huge(void *p, size_t bytes)
-{
-#ifdef MADV_HUGEPAGE
-    const size_t huge = (size_t)2 << 20;
-    if (p && bytes >= 4 * huge) {
-        uintptr_t a = ((uintptr_t)p + huge - 1) & ~(uintptr_t)(huge - 1);
-        uintptr_t z = ((uintptr_t)p + bytes) & ~(uintptr_t)(huge - 1);
-        if (z > a)
-            madvise((void *)a, z - a, MADV_HUGEPAGE);
-    }
-#else
-    (void)p, (void)bytes;
-#endif
-}
-
-void *zm_field_data_alloc(size_t bytes)
-{
-#ifdef MADV_HUGEPAGE
-    /* a big block on whole huge pages: no 4 kB pages at its ends (up to
-     * 2 MB of the last huge page unused) */
-    const size_t huge = (size_t)2 << 20;
-    if (bytes >= 4 * huge && bytes <= SIZE_MAX - huge) {
-        size_t whole = (bytes + huge - 1) / huge * huge;
-        void *p = NULL;
-        if (posix_memalign(&p, huge, whole) == 0) {
-            madvise(p, whole, MADV_HUGEPAGE);
-            return p;
-        }
-        return NULL;
-    }
-#endif
-    void *p = malloc(bytes);
-    advise_huge(p, bytes);
-    return p;
-}
-
-void zm_field_free(zm_field *f)
-{
-    if (!f)
-        return;
-    free(f->time_s);
-    free(f->data);
-    f->time_s = NULL;
-    f->data = NULL;
-}
-
 int zm_forecast_create(zm_forecast **out, zm_error *err)
 {
     if (!out)
@@ -285,7 +237,7 @@ static int lane_for(zm_forecast *fc, int q, int g, size_t n)
         pk->data = aligned_alloc(sizeof(v4f), bytes);
         if (!pk->data)
             return -1;
-        advise_huge(pk->data, bytes);
+        zm_field_advise_huge(pk->data, bytes);
         const v4f zero = {0, 0, 0, 0};
         v4f *pd = pk->data;
 #pragma omp parallel for schedule(static)
@@ -1006,7 +958,8 @@ int zm_forecast_open(const char *const *paths, int npaths, const zm_forecast_opt
         }
         zm_field *fields = NULL;
         int nf = 0;
-        rc = zm_read_guarded(kind, paths[p], opt, &fields, &nf, warn, err);
+        rc = zm_read_guarded(kind ? zm_read_grib : zm_read_netcdf, !kind, paths[p], opt, &fields,
+                             &nf, warn, err);
         zm_field *grown = rc == ZM_OK ? realloc(all, (size_t)(nall + nf) * sizeof *all) : NULL;
         if (rc == ZM_OK && nf > 0 && !grown)
             rc = zm_error_set(err, ZM_ENOMEM, "forecast: out of memory");

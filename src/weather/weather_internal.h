@@ -36,4 +36,8 @@ void zm_field_free(zm_field *f);
  * with huge pages one per 2 MB. */
 void *zm_field_data_alloc(size_t bytes);
 
+/* Asks for transparent huge pages in the 2 MB-aligned interior of a block
+ * of 8 MB or more (field.c; a no-op where madvise has no MADV_HUGEPAGE). */
+void zm_field_advise_huge(void *p, size_t bytes);
+
 #endif
