@@ -148,17 +148,40 @@ Test(audit, replay_of_a_planned_route, .timeout = 300)
     free(csv);
 }
 
+/* The storm forecast, made if absent, opened whole. */
+static zm_forecast *open_storm(void)
+{
+    make_storm();
+    const char *paths[1] = {STORM};
+    zm_forecast *fc = NULL;
+    zm_error err = {0};
+    cr_assert_eq(zm_forecast_open(paths, 1, NULL, &fc, NULL, &err), ZM_OK, "%s", err.msg);
+    return fc;
+}
+
+/* A short voyage planned at 1 deg in the storm (45 N 45 W to 47 N 37 W,
+ * without land), written to out; the route command's run (JSON on its
+ * standard output), which succeeded. */
+static run *plan_short_voyage(const char *out)
+{
+    make_storm();
+    char cmd[1024];
+    snprintf(cmd, sizeof cmd,
+             "route --ship " SHIP " --forecast " STORM " --from 45,-45 --to 47,-37 "
+             "--depart 2026-01-12T00:00Z --resolution 1 --no-land --quiet --out %s --json",
+             out);
+    run *r = zm(cmd);
+    cr_assert_eq(r->code, 0, "%s", r->err);
+    return r;
+}
+
 /* Hindsight: replaying a minimum-time route, the minimum-time route at the
  * same setting on the same grid is that route: it saves nothing (within
  * 0.5 %, the replay tolerance), and the minimum-fuel route arriving as late
  * burns no more than the sailed track. */
 Test(audit, hindsight_of_a_planned_route, .timeout = 300)
 {
-    make_storm();
-    run *r = zm("route --ship " SHIP " --forecast " STORM " --from 45,-45 --to 47,-37 "
-                "--depart 2026-01-12T00:00Z --resolution 1 --no-land --quiet --out " DIR
-                "/short.rtz --json");
-    cr_assert_eq(r->code, 0, "%s", r->err);
+    run *r = plan_short_voyage(DIR "/short.rtz");
     double dur = num_after(section(r->out, "route"), "duration_h");
     free(r);
     r = zm("audit --ship " SHIP " --forecast " STORM " --track " DIR "/short.rtz --no-land "
@@ -193,11 +216,7 @@ Test(audit, hindsight_of_a_planned_route, .timeout = 300)
  * 1e-7 deg); and the model keeps the track's schedule. */
 Test(audit, replay_at_the_speed_made_good, .timeout = 300)
 {
-    make_storm();
-    run *r = zm("route --ship " SHIP " --forecast " STORM " --from 45,-45 --to 47,-37 "
-                "--depart 2026-01-12T00:00Z --resolution 1 --no-land --quiet --out " DIR
-                "/sog-route.csv --json");
-    cr_assert_eq(r->code, 0, "%s", r->err);
+    run *r = plan_short_voyage(DIR "/sog-route.csv");
     const char *rt = section(r->out, "route");
     double dur = num_after(rt, "duration_h"), fuel = num_after(rt, "fuel_t");
     free(r);
@@ -245,12 +264,9 @@ Test(audit, replay_at_the_speed_made_good, .timeout = 300)
  * refused. */
 Test(audit, legs_at_a_given_speed, .timeout = 300)
 {
-    make_storm();
     zm_ship *ship = load_ship("bulker-185.ship");
-    const char *paths[1] = {STORM};
-    zm_forecast *fc = NULL;
+    zm_forecast *fc = open_storm();
     zm_error err = {0};
-    cr_assert_eq(zm_forecast_open(paths, 1, NULL, &fc, NULL, &err), ZM_OK, "%s", err.msg);
     zm_leg_config lc;
     memset(&lc, 0, sizeof lc);
     lc.ship = ship;
@@ -404,12 +420,9 @@ static double normal(unsigned long long *s)
  * of the leg evaluator, sampled at their midpoints as the generator does. */
 Test(audit, calibration_recovers_known_factors, .timeout = 300)
 {
-    make_storm();
     zm_ship *ship = load_ship("bulker-185.ship");
-    const char *paths[1] = {STORM};
-    zm_forecast *fc = NULL;
+    zm_forecast *fc = open_storm();
     zm_error err = {0};
-    cr_assert_eq(zm_forecast_open(paths, 1, NULL, &fc, NULL, &err), ZM_OK, "%s", err.msg);
     zm_ship truth = *ship; /* shallow copy: only the corrections differ */
     truth.corrections.calm_resistance = 1.15;
     truth.corrections.wind = 1.4;
