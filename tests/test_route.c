@@ -189,7 +189,7 @@ Test(route, minimum_fuel_meets_the_deadline, .timeout = 120)
                 T / 3600, fast.fuel_kg / 1000, (eco.t_arrive_s - eco.t_depart_s) / 3600,
                 eco.fuel_kg / 1000, 1.25 * T / 3600, st.searches);
     cr_assert(eco.t_arrive_s <= eta, "arrives after the deadline");
-    /* the weight search's stopping rule (route.c: 0.25 % of the duration,
+    /* the weight search's stopping rule (route_fuel.c: 0.25 % of the duration,
      * or a bracket within 1 % of lambda, where five discrete settings leave
      * steps in the arrival): within 2 % of the deadline */
     cr_assert(eta - eco.t_arrive_s < 0.02 * 1.25 * T, "arrives %.2f h early",
@@ -201,7 +201,7 @@ Test(route, minimum_fuel_meets_the_deadline, .timeout = 120)
                  ZM_ENOTATTAINABLE);
     cr_assert(strstr(err.msg, "deadline cannot be met"), "%s", err.msg);
     /* A grid finer than 0.25 deg: the weight placed on 1 deg, then 0.25 deg,
-     * then the grid (route.c); the same rules hold. */
+     * then the grid (route_fuel.c); the same rules hold. */
     zm_route_request q2 = q;
     q2.resolution_deg = 0.2;
     zm_voyage fast2, eco2;

@@ -1,6 +1,7 @@
 /* The response model's tables: their sizes and layout, shared by the
- * model's build and evaluation (response.c) and its file cache
- * (response_cache.c). Private to the library.
+ * model's build (response.c), evaluation (response_eval.c) and encoding
+ * into the bytes the file cache keeps (response_io.c). Private to the
+ * physics layer.
  * SPDX-License-Identifier: MIT */
 #ifndef ZM_RESPONSE_TABLES_H
 #define ZM_RESPONSE_TABLES_H
