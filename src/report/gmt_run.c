@@ -26,6 +26,7 @@
 
 #include <gmt.h>
 
+#include "../core/fork_thread.h"
 #include "../formats/atomic_file.h"
 
 static double now_s(void)
@@ -132,8 +133,6 @@ typedef struct child_job {
     zm_gmt_draw_fn fn;
     void *user;
     int fds[2];
-    pid_t pid;
-    int fork_errno;
 } child_job;
 
 static void report_and_exit(int fd, const zm_error *e)
@@ -144,8 +143,9 @@ static void report_and_exit(int fd, const zm_error *e)
     _exit(1);
 }
 
-static void child_main(child_job *j)
+static void child_main(void *arg)
 {
+    child_job *j = arg;
     close(j->fds[0]);
     /* what the parent had buffered is the parent's to write, not ours
      * again; GMT and Ghostscript print nothing on the caller's terminal
@@ -206,19 +206,6 @@ static void child_main(child_job *j)
     if (rc != ZM_OK)
         report_and_exit(j->fds[1], &e);
     _exit(0);
-}
-
-/* Forks from a thread of its own (as the forecast reader's guard does): the
- * child's only thread owns no OpenMP pool. */
-static void *fork_thread(void *arg)
-{
-    child_job *j = arg;
-    pid_t pid = fork();
-    if (pid == 0)
-        child_main(j); /* does not return */
-    j->pid = pid;
-    j->fork_errno = pid < 0 ? errno : 0;
-    return NULL;
 }
 
 /* ---- the parent -------------------------------------------------------- */
@@ -375,29 +362,28 @@ int zm_gmt_start(zm_gmt_job *job, const char *path, const char *convert, zm_gmt_
         live_drop(job->slot);
         return zm_error_set(err, ZM_EINVAL, "GMT figure options '%s' contain a space", convert);
     }
-    child_job j = {job->dir, job->fmt, convert, fn, user, {-1, -1}, -1, 0};
+    child_job j = {job->dir, job->fmt, convert, fn, user, {-1, -1}};
     if (pipe(j.fds) != 0) {
         rc = zm_error_set(err, ZM_EIO, "%s: cannot start GMT: pipe: %s", path, strerror(errno));
         remove_dir(job->dir);
         live_drop(job->slot);
         return rc;
     }
-    pthread_t th;
-    int e = pthread_create(&th, NULL, fork_thread, &j);
-    if (e == 0)
-        pthread_join(th, NULL);
+    /* from a thread of its own (as the forecast reader's guard): the
+     * child's only thread owns no OpenMP pool */
+    int e = 0;
+    pid_t pid = zm_fork_from_thread(child_main, &j, &e);
     close(j.fds[1]);
-    if (e != 0 || j.pid < 0) {
+    if (pid < 0) {
         close(j.fds[0]);
         remove_dir(job->dir);
         live_drop(job->slot);
-        return zm_error_set(err, ZM_EIO, "%s: cannot start GMT: %s", path,
-                            strerror(e ? e : j.fork_errno));
+        return zm_error_set(err, ZM_EIO, "%s: cannot start GMT: %s", path, strerror(e));
     }
-    job->pid = j.pid;
+    job->pid = pid;
     job->fd = j.fds[0];
     if (job->slot >= 0)
-        live_pid[job->slot] = j.pid;
+        live_pid[job->slot] = pid;
     job->deadline_s = now_s() + ZM_GMT_TIMEOUT_S;
     return ZM_OK;
 }
