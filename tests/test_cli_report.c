@@ -8,6 +8,7 @@
  * SPDX-License-Identifier: MIT */
 #include <criterion/criterion.h>
 #include "helpers.h"
+#include "support/cli_fixtures.h"
 #include <fcntl.h>
 #include <signal.h>
 #include <stdio.h>
@@ -21,14 +22,7 @@ static char dir[64];
 
 static void setup(void)
 {
-    temp_dir_make(dir, sizeof dir, "clireport");
-    char a[256];
-    snprintf(a, sizeof a,
-             "synth --scenario calm --region 38,46,-32,-18 --res 0.5 --hours 48 --out %s/calm.nc",
-             dir);
-    run *r = zm(a);
-    cr_assert_eq(r->code, 0, "%s", r->err);
-    free(r);
+    zt_calm_forecast(dir, sizeof dir, "clireport", 48);
 }
 
 static void teardown(void)
@@ -40,12 +34,7 @@ static void teardown(void)
  * frames 12 h apart. */
 static run *route(const char *more)
 {
-    char a[1024];
-    snprintf(a, sizeof a,
-             "route --ship ships/bulker-185.ship --forecast %s/calm.nc --from 42,-28 --to 42,-22 "
-             "--depart 2026-01-10T06:00Z --resolution 2 --no-land --quiet %s",
-             dir, more);
-    return zm(a);
+    return zt_calm_route(dir, "2", more);
 }
 
 static char *slurp(const char *path)

@@ -11,6 +11,7 @@
 #include <stdlib.h>
 #include <string.h>
 
+#include "support/cli_fixtures.h"
 #include "zermelo/depart_window.h"
 #include "zermelo/zermelo.h"
 
@@ -256,15 +257,6 @@ Test(depart_window, risk_and_a_plugged_planner, .timeout = 240)
     zm_ship_destroy(s);
 }
 
-/* The number after "key": at or after `from` in json (NAN if absent). */
-static double num_after(const char *from, const char *key)
-{
-    char pat[80];
-    snprintf(pat, sizeof pat, "\"%s\": ", key);
-    const char *p = from ? strstr(from, pat) : NULL;
-    return p ? strtod(p + strlen(pat), NULL) : (double)NAN;
-}
-
 /* The command line: `zermelo route --depart-window` on the demo's storm
  * scenario (1 deg, 6-hourly, 120 h, written here), three departures 12 h apart,
  * against `zermelo route --depart` at each: the same duration and fuel as
@@ -301,9 +293,9 @@ Test(depart_window, cli_window_matches_single_routes, .timeout = 300)
         run *one = zm(args);
         cr_assert_eq(one->code, 0, "%s", one->err);
         const char *r = strstr(one->out, "\"route\"");
-        cr_assert_eq(num_after(d, "duration_h"), num_after(r, "duration_h"), "%s: duration",
+        cr_assert_eq(zt_num_after(d, "duration_h"), zt_num_after(r, "duration_h"), "%s: duration",
                      when[i]);
-        cr_assert_eq(num_after(d, "fuel_t"), num_after(r, "fuel_t"), "%s: fuel", when[i]);
+        cr_assert_eq(zt_num_after(d, "fuel_t"), zt_num_after(r, "fuel_t"), "%s: fuel", when[i]);
         free(one);
     }
     struct stat st;

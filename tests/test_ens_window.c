@@ -12,7 +12,9 @@
 #include <string.h>
 
 #include "helpers.h"
+#include "support/cli_fixtures.h"
 #include "support/ens_files.h"
+#include "support/storm_fixture.h"
 #include "zermelo/ensemble_route.h"
 #include "zermelo/zermelo.h"
 
@@ -20,82 +22,25 @@
 #define NMEM 4
 #define KN (1852.0 / 3600)
 
-/* The storm of tests/test_ensemble_route.c (storm_member there): Hs 1 m +
- * A exp(-r^2 / (2 sigma^2)), A 6 m, sigma 1.2 deg, centred at 40 + d N,
- * moving east from 35 W at 0.05 deg/h; T1 10 s, waves from the east, no
- * wind or current; 1 deg grid, 6-hourly for 72 h. passing: the storm dies
- * away, A 6 m to 24 h, then falling linearly to 0 at 36 h (a ship departing
- * later meets less of it). */
-static zm_forecast *storm_member(double d_deg, int passing)
-{
-    zm_forecast *fc = NULL;
-    zm_error err = {0};
-    cr_assert_eq(zm_forecast_create(&fc, &err), ZM_OK);
-    const zm_field_role roles[] = {ZM_ROLE_HS,       ZM_ROLE_T1,     ZM_ROLE_WAVE_FROM,
-                                   ZM_ROLE_WIND_U,   ZM_ROLE_WIND_V, ZM_ROLE_CURRENT_U,
-                                   ZM_ROLE_CURRENT_V};
-    const double sigma = 1.2, c40 = cos(40 * M_PI / 180);
-    for (int r = 0; r < 7; r++) {
-        zm_field f = test_field_times(roles[r], 13, 6 * 3600.0);
-        for (int t = 0; t < f.nt; t++) {
-            double lon_c = -35 + 0.05 * 6 * t, lat_c = 40 + d_deg;
-            double amp = passing ? 6 * fmin(1, fmax(0, (36 - 6.0 * t) / 12)) : 6;
-            for (int j = 0; j < 46; j++)
-                for (int i = 0; i < 91; i++) {
-                    double lat = 20 + j, lon = -80 + i, v = 0;
-                    double dy = lat - lat_c, dx = (lon - lon_c) * c40;
-                    if (roles[r] == ZM_ROLE_HS)
-                        v = 1 + amp * exp(-(dx * dx + dy * dy) / (2 * sigma * sigma));
-                    else if (roles[r] == ZM_ROLE_T1)
-                        v = 10;
-                    else if (roles[r] == ZM_ROLE_WAVE_FROM)
-                        v = M_PI / 2;
-                    f.data[((size_t)t * 46 + j) * 91 + i] = (float)v;
-                }
-        }
-        cr_assert_eq(zm_forecast_add_field(fc, &f, &err), ZM_OK, "%s", err.msg);
-    }
-    return fc;
-}
-
+/* The members' storm offsets [deg] (support/storm_fixture.h's storm, as
+ * tests/test_ensemble_route.c's: Hs 1 m + A exp(-r^2 / (2 sigma^2)), A 6 m,
+ * sigma 1.2 deg, centred at 40 + d N, moving east from 35 W at 0.05 deg/h;
+ * passing: dying away from 24 to 36 h). */
 static const double offset_deg[NMEM] = {0.3, -1.0, 1.0, 0.6}; /* member 0: the control */
 
-typedef struct fixture {
-    zm_ship *ship;
-    zm_model_cache models;
-    zm_forecast *fc[NMEM];
-    zm_leg_evaluator *ev; /* on member 0 */
-} fixture;
+typedef zt_storm_fixture fixture;
 
 /* The bulk carrier at its service rating (or at speed_mps > 0 through the
  * water) with the reduced settings as `zermelo route` sets them, seakeeping
  * on; members of the storm (calm: uniform calm seas). */
 static void fixture_open(fixture *fx, int degenerate, int calm, double speed_mps, int passing)
 {
-    memset(fx, 0, sizeof *fx);
-    fx->ship = load_ship("bulker-185.ship");
-    zm_error err = {0};
-    cr_assert_eq(zm_model_cache_init(&fx->models, getenv("ZERMELO_CACHE_DIR"), &err), ZM_OK);
-    for (int k = 0; k < NMEM; k++)
-        fx->fc[k] = calm ? uniform_forecast(0, 0)
-                         : storm_member(degenerate ? offset_deg[0] : offset_deg[k], passing);
-    zm_leg_config cfg = test_leg_config(fx->ship, fx->fc[0]);
-    zm_engine_setting base = cfg.settings[0];
-    if (speed_mps > 0)
-        base = (zm_engine_setting){.mode = ZM_MODE_SPEED, .value = speed_mps, .overload = 0};
-    cfg.nsettings = zm_leg_reduced_settings(&base, cfg.settings);
-    cfg.models = &fx->models;
-    cfg.block_unsettled = 1;
-    cfg.seakeeping = 1;
-    cr_assert_eq(zm_leg_evaluator_create(&cfg, &fx->ev, &err), ZM_OK, "%s", err.msg);
+    zt_storm_open(fx, offset_deg, NMEM, degenerate, calm, speed_mps, passing);
 }
 
 static void fixture_close(fixture *fx)
 {
-    zm_leg_evaluator_destroy(fx->ev);
-    for (int k = 0; k < NMEM; k++)
-        zm_forecast_destroy(fx->fc[k]);
-    zm_ship_destroy(fx->ship);
+    zt_storm_close(fx);
 }
 
 /* 40 N 42 W to 40 N 28 W (about 640 nm, 46 h at 14 kn) on a 1 deg grid, 16
@@ -105,20 +50,7 @@ static zm_ens_window_request window_request(const fixture *fx)
 {
     zm_ens_window_request q;
     memset(&q, 0, sizeof q);
-    zm_route_request *r = &q.ens.route;
-    r->ev = fx->ev;
-    r->lat_from_deg = 40;
-    r->lon_from_deg = -42;
-    r->lat_to_deg = 40;
-    r->lon_to_deg = -28;
-    r->resolution_deg = 1;
-    r->neighbourhood = 16;
-    q.ens.nmembers = NMEM;
-    q.ens.members = (const zm_forecast *const *)fx->fc;
-    q.ens.control_member = 0;
-    q.ens.risk.kind = ZM_RISK_MEAN;
-    q.ens.max_exceedance_probability = 1;
-    q.ens.threads = 2;
+    q.ens = zt_storm_request(fx, 1, 0, 2);
     q.t_first_s = T0;
     q.t_last_s = T0 + 12 * 3600.0;
     q.step_s = 6 * 3600.0;
@@ -347,15 +279,6 @@ Test(ens_window, constant_speed_in_ensemble_and_window, .timeout = 300)
     fixture_close(&fx);
 }
 
-/* The number after "key": at or after `from` in json (NAN if absent). */
-static double num_after(const char *from, const char *key)
-{
-    char pat[80];
-    snprintf(pat, sizeof pat, "\"%s\": ", key);
-    const char *p = from ? strstr(from, pat) : NULL;
-    return p ? strtod(p + strlen(pat), NULL) : (double)NAN;
-}
-
 /* The command line: `zermelo route --ensemble --depart-window` on a
  * generated NetCDF ensemble (5 members, tests/support/ens_files.h), two
  * departures 6 h apart, against `zermelo route --ensemble --depart` at each:
@@ -368,10 +291,7 @@ Test(ens_window, cli_window_matches_single_ensembles, .timeout = 300)
     temp_dir_make(dir, sizeof dir, "enswin");
     snprintf(path, sizeof path, "%s/ens.nc", dir);
     snprintf(out, sizeof out, "%s/best.geojson", dir);
-    const zt_ens_grid g = {46.0, -46.0, 1.0, 13, 23};
-    const int numbers[5] = {0, 1, 2, 3, 4};
-    cr_assert_eq(zt_ens_write_netcdf(path, &g, "number", numbers, 5, 1, T0, 6, 13), 0, "%s",
-                 zt_ens_error);
+    zt_ens_cli_file(path, T0);
     char common[1024];
     snprintf(common, sizeof common,
              "route --ship ships/bulker-185.ship --forecast %s --from 40,-42 --to 40,-28 "
@@ -413,10 +333,11 @@ Test(ens_window, cli_window_matches_single_ensembles, .timeout = 300)
         const char *c = strstr(cands, pat);
         cr_assert(c && c < ch);
         const char *dd = strstr(dc, "\"duration_h\""), *cd = strstr(c, "\"duration_h\"");
-        cr_assert_eq(num_after(dd, "p50"), num_after(cd, "p50"), "%s: P50", when[i]);
-        cr_assert_eq(num_after(dd, "p90"), num_after(cd, "p90"), "%s: P90", when[i]);
-        cr_assert_eq(num_after(dc, "p_exceedance"), num_after(c, "p_exceedance"), "%s", when[i]);
-        cr_log_info("%s: %s, P50 %.3f h", when[i], name, num_after(cd, "p50"));
+        cr_assert_eq(zt_num_after(dd, "p50"), zt_num_after(cd, "p50"), "%s: P50", when[i]);
+        cr_assert_eq(zt_num_after(dd, "p90"), zt_num_after(cd, "p90"), "%s: P90", when[i]);
+        cr_assert_eq(zt_num_after(dc, "p_exceedance"), zt_num_after(c, "p_exceedance"), "%s",
+                     when[i]);
+        cr_log_info("%s: %s, P50 %.3f h", when[i], name, zt_num_after(cd, "p50"));
         free(one);
     }
     char *geo = read_text(out);

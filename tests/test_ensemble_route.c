@@ -13,7 +13,9 @@
 #include <string.h>
 
 #include "helpers.h"
+#include "support/cli_fixtures.h"
 #include "support/ens_files.h"
+#include "support/storm_fixture.h"
 #include "zermelo/ensemble_route.h"
 #include "../src/routing/ens_internal.h"
 #include "zermelo/zermelo.h"
@@ -121,100 +123,32 @@ Test(ensemble_route, replay_flags_from_the_legs)
 
 /* ---- the synthetic storm ------------------------------------------------- */
 
-/* Member with storm offset d_deg: Hs = 1 + 6 exp(-r^2 / (2 sigma^2)) m,
- * sigma 1.2 deg, r the distance in degrees (longitude scaled by cos 40 deg)
- * from the centre at 40 + d N, moving east from 35 W at 0.05 deg/h; T1 10 s,
- * waves from the east (head seas for the eastbound ship), no wind, no
- * current; 1 deg grid, 6-hourly for 72 h (helpers.h's test_field_times). */
-static zm_forecast *storm_member(double d_deg)
-{
-    zm_forecast *fc = NULL;
-    zm_error err = {0};
-    cr_assert_eq(zm_forecast_create(&fc, &err), ZM_OK);
-    const zm_field_role roles[] = {ZM_ROLE_HS,       ZM_ROLE_T1,     ZM_ROLE_WAVE_FROM,
-                                   ZM_ROLE_WIND_U,   ZM_ROLE_WIND_V, ZM_ROLE_CURRENT_U,
-                                   ZM_ROLE_CURRENT_V};
-    const double sigma = 1.2, c40 = cos(40 * M_PI / 180);
-    for (int r = 0; r < 7; r++) {
-        zm_field f = test_field_times(roles[r], 13, 6 * 3600.0);
-        for (int t = 0; t < f.nt; t++) {
-            double lon_c = -35 + 0.05 * 6 * t, lat_c = 40 + d_deg;
-            for (int j = 0; j < 46; j++)
-                for (int i = 0; i < 91; i++) {
-                    double lat = 20 + j, lon = -80 + i, v = 0;
-                    double dy = lat - lat_c, dx = (lon - lon_c) * c40;
-                    if (roles[r] == ZM_ROLE_HS)
-                        v = 1 + 6 * exp(-(dx * dx + dy * dy) / (2 * sigma * sigma));
-                    else if (roles[r] == ZM_ROLE_T1)
-                        v = 10;
-                    else if (roles[r] == ZM_ROLE_WAVE_FROM)
-                        v = M_PI / 2;
-                    f.data[((size_t)t * 46 + j) * 91 + i] = (float)v;
-                }
-        }
-        cr_assert_eq(zm_forecast_add_field(fc, &f, &err), ZM_OK, "%s", err.msg);
-    }
-    return fc;
-}
-
-/* The members' offsets [deg], member 0 the control (numbers 0..6). */
+/* The members' offsets [deg], member 0 the control (numbers 0..6), of
+ * support/storm_fixture.h's storm (zt_storm_member: Hs 1 + 6 exp(-r^2 /
+ * (2 sigma^2)) m, sigma 1.2 deg, centred at 40 + d N, moving east from
+ * 35 W at 0.05 deg/h, head seas for the eastbound ship). */
 static const double offset_deg[NMEM] = {0.3, -1.5, -1.0, -0.5, 0.6, 1.0, 1.5};
 
-typedef struct fixture {
-    zm_ship *ship;
-    zm_model_cache models;
-    zm_forecast *fc[NMEM];
-    zm_leg_evaluator *ev; /* on the control (member 0) */
-} fixture;
+typedef zt_storm_fixture fixture;
 
 /* The bulk carrier at its service rating and the reduced settings (80 ..
- * 30 %, as `zermelo route`), models through the tests' cache. */
+ * 30 %, as `zermelo route`), models through the tests' cache
+ * (zt_storm_open). */
 static void fixture_open(fixture *fx, int degenerate)
 {
-    memset(fx, 0, sizeof *fx);
-    fx->ship = load_ship("bulker-185.ship");
-    zm_error err = {0};
-    cr_assert_eq(zm_model_cache_init(&fx->models, getenv("ZERMELO_CACHE_DIR"), &err), ZM_OK);
-    for (int k = 0; k < NMEM; k++)
-        fx->fc[k] = storm_member(degenerate ? offset_deg[0] : offset_deg[k]);
-    zm_leg_config cfg = test_leg_config(fx->ship, fx->fc[0]);
-    zm_engine_setting base = cfg.settings[0];
-    cfg.nsettings = zm_leg_reduced_settings(&base, cfg.settings);
-    cfg.models = &fx->models;
-    cfg.block_unsettled = 1;
-    cfg.seakeeping = 1;
-    cr_assert_eq(zm_leg_evaluator_create(&cfg, &fx->ev, &err), ZM_OK, "%s", err.msg);
+    zt_storm_open(fx, offset_deg, NMEM, degenerate, 0, 0, 0);
 }
 
 static void fixture_close(fixture *fx)
 {
-    zm_leg_evaluator_destroy(fx->ev);
-    for (int k = 0; k < NMEM; k++)
-        zm_forecast_destroy(fx->fc[k]);
-    zm_ship_destroy(fx->ship);
+    zt_storm_close(fx);
 }
 
 /* 40 N 42 W to 40 N 28 W (about 640 nm, 46 h at 14 kn): the ship meets the
  * storm near 34 W after about a day. 0.5 deg grid, 16 directions. */
 static zm_ens_request request(const fixture *fx, int threads)
 {
-    zm_ens_request q;
-    memset(&q, 0, sizeof q);
-    q.route.ev = fx->ev;
-    q.route.lat_from_deg = 40;
-    q.route.lon_from_deg = -42;
-    q.route.lat_to_deg = 40;
-    q.route.lon_to_deg = -28;
-    q.route.t_depart_s = T0;
-    q.route.resolution_deg = 0.5;
-    q.route.neighbourhood = 16;
-    q.nmembers = NMEM;
-    q.members = (const zm_forecast *const *)fx->fc;
-    q.control_member = 0;
-    q.risk.kind = ZM_RISK_MEAN;
-    q.max_exceedance_probability = 1;
-    q.threads = threads;
-    return q;
+    return zt_storm_request(fx, 0.5, T0, threads);
 }
 
 /* The route's farthest point from 40 N [deg, signed]. */
@@ -429,10 +363,7 @@ Test(ensemble_route, cli_json_and_text, .timeout = 240)
     snprintf(path, sizeof path, "%s/ens.nc", dir);
     snprintf(det, sizeof det, "%s/det.nc", dir);
     snprintf(out, sizeof out, "%s/best.geojson", dir);
-    const zt_ens_grid g = {46.0, -46.0, 1.0, 13, 23};
-    const int numbers[5] = {0, 1, 2, 3, 4};
-    cr_assert_eq(zt_ens_write_netcdf(path, &g, "number", numbers, 5, 1, T0, 6, 13), 0, "%s",
-                 zt_ens_error);
+    zt_ens_cli_file(path, T0);
     const char *common = "route --ship ships/bulker-185.ship --from 40,-42 --to 40,-28 "
                          "--depart 2026-01-01T00:00Z --resolution 0.5 --neighbourhood 16 "
                          "--no-land --threads 2 --ensemble";
