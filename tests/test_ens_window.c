@@ -58,6 +58,23 @@ static zm_ens_window_request window_request(const fixture *fx)
     return q;
 }
 
+/* The deterministic window of q's voyage and departures on its control
+ * (zm_depart_window's default planner, minimum time: the earliest
+ * arrival), each departure's search on one thread, two at once. */
+static zm_window_request deterministic_window(const zm_ens_window_request *q)
+{
+    zm_window_request dq;
+    memset(&dq, 0, sizeof dq);
+    dq.route = q->ens.route;
+    dq.route.threads = 1;
+    dq.t_first_s = q->t_first_s;
+    dq.t_last_s = q->t_last_s;
+    dq.step_s = q->step_s;
+    dq.objective = ZM_WINDOW_ARRIVAL;
+    dq.threads = 2;
+    return dq;
+}
+
 static void same_dist(const zm_ens_dist *a, const zm_ens_dist *b, const char *what, int i)
 {
     cr_assert(a->p10 == b->p10 && a->p50 == b->p50 && a->p90 == b->p90 && a->mean == b->mean &&
@@ -174,15 +191,7 @@ Test(ens_window, degenerate_ensemble_is_the_deterministic_window, .timeout = 300
     zm_ens_window w;
     zm_error err = {0};
     cr_assert_eq(zm_ens_depart_window(&q, &w, &err), ZM_OK, "%s", err.msg);
-    zm_window_request dq;
-    memset(&dq, 0, sizeof dq);
-    dq.route = q.ens.route;
-    dq.route.threads = 1;
-    dq.t_first_s = q.t_first_s;
-    dq.t_last_s = q.t_last_s;
-    dq.step_s = q.step_s;
-    dq.objective = ZM_WINDOW_ARRIVAL;
-    dq.threads = 2;
+    zm_window_request dq = deterministic_window(&q);
     zm_window d;
     cr_assert_eq(zm_depart_window(&dq, &d, &err), ZM_OK, "%s", err.msg);
     cr_assert_eq(w.window.n, d.n);
@@ -252,15 +261,7 @@ Test(ens_window, constant_speed_in_ensemble_and_window, .timeout = 300)
 
     fixture_open(&fx, 0, 0, V, 0);
     q = window_request(&fx);
-    zm_window_request dq;
-    memset(&dq, 0, sizeof dq);
-    dq.route = q.ens.route;
-    dq.route.threads = 1;
-    dq.t_first_s = q.t_first_s;
-    dq.t_last_s = q.t_last_s;
-    dq.step_s = q.step_s;
-    dq.objective = ZM_WINDOW_ARRIVAL;
-    dq.threads = 2;
+    zm_window_request dq = deterministic_window(&q);
     zm_window d;
     cr_assert_eq(zm_depart_window(&dq, &d, &err), ZM_OK, "%s", err.msg);
     for (int i = 0; i < d.n; i++) {

@@ -5,6 +5,7 @@
  * SPDX-License-Identifier: MIT */
 #include <criterion/criterion.h>
 #include "helpers.h"
+#include "support/route_fixtures.h"
 #include <math.h>
 #include <stdio.h>
 #include <stdlib.h>
@@ -27,17 +28,7 @@ static zm_leg_evaluator *evaluator(const zm_ship *s, const zm_forecast *fc, cons
 static zm_route_request request(const zm_leg_evaluator *ev, double la1, double lo1, double la2,
                                 double lo2, double res)
 {
-    zm_route_request q;
-    memset(&q, 0, sizeof q);
-    q.ev = ev;
-    q.lat_from_deg = la1;
-    q.lon_from_deg = lo1;
-    q.lat_to_deg = la2;
-    q.lon_to_deg = lo2;
-    q.t_depart_s = T0 + 6 * 3600;
-    q.resolution_deg = res;
-    q.neighbourhood = 32;
-    return q;
+    return zt_route_request(ev, la1, lo1, la2, lo2, res, 32);
 }
 
 /* Totals equal the sum of the legs, which join up in space and time. */
@@ -125,21 +116,9 @@ Test(isochrone, uniform_current_matches_vector_triangle, .timeout = 120)
         zm_route_stats st;
         zm_route_request q = request(ev, 40, -40, 45, -40, 0.25);
         cr_assert_eq(zm_route_isochrone(&q, NULL, NULL, &v, &st, &err), ZM_OK, "%s", err.msg);
-        zm_speed_request r;
-        memset(&r, 0, sizeof r);
-        r.ship = s;
-        r.engine = zm_speed_default_setting(s);
-        r.sea.current_east_mps = cur[c][0];
-        r.sea.current_north_mps = cur[c][1];
-        r.heading_rad = 0;
-        r.solve_track = 1;
-        zm_speed_result sr;
-        cr_assert_eq(zm_speed_solve(&r, &sr, &err), ZM_OK, "%s", err.msg);
-        double V = sr.stw_mps, ce = cur[c][0], cn = cur[c][1];
-        double sog = cn + sqrt(V * V - ce * ce);
-        double geo, a1, a2;
-        zm_geo_inverse(40, -40, 45, -40, &geo, &a1, &a2, NULL);
-        double t_expect = geo / sog, t = v.t_arrive_s - v.t_depart_s;
+        double ce = cur[c][0], cn = cur[c][1];
+        double t_expect = zt_vector_triangle_s(s, ce, cn, 40, 45, -40);
+        double t = v.t_arrive_s - v.t_depart_s;
         cr_log_info("isochrones, current %.1f/%.1f: %.4f h vs %.4f h (%+.4f %%)", ce, cn, t / 3600,
                     t_expect / 3600, 100 * (t / t_expect - 1));
         cr_assert_float_eq(t, t_expect, 0.005 * t_expect, "%.1f s vs %.1f s", t, t_expect);

@@ -5,6 +5,7 @@
  * SPDX-License-Identifier: MIT */
 #include <criterion/criterion.h>
 #include "helpers.h"
+#include "support/route_fixtures.h"
 #include <math.h>
 #include <stdio.h>
 #include <stdlib.h>
@@ -40,16 +41,7 @@ static zm_leg_evaluator *evaluator(const zm_ship *s, const zm_forecast *fc, int 
 static zm_route_request request(const zm_leg_evaluator *ev, double la1, double lo1, double la2,
                                 double lo2, double res)
 {
-    zm_route_request q;
-    memset(&q, 0, sizeof q);
-    q.ev = ev;
-    q.lat_from_deg = la1;
-    q.lon_from_deg = lo1;
-    q.lat_to_deg = la2;
-    q.lon_to_deg = lo2;
-    q.t_depart_s = T0 + 6 * 3600;
-    q.resolution_deg = res;
-    q.neighbourhood = 32;
+    zm_route_request q = zt_route_request(ev, la1, lo1, la2, lo2, res, 32);
     q.grid_path_only = 1; /* the grid path, not a baseline that beats it: what refinement improves */
     return q;
 }

@@ -5,6 +5,7 @@
  * SPDX-License-Identifier: MIT */
 #include <criterion/criterion.h>
 #include "helpers.h"
+#include "support/route_fixtures.h"
 #include <math.h>
 #include <stdio.h>
 #include <stdlib.h>
@@ -23,17 +24,26 @@ static zm_leg_evaluator *evaluator(const zm_ship *s, const zm_forecast *fc)
 static zm_route_request request(const zm_leg_evaluator *ev, double la1, double lo1, double la2,
                                 double lo2, int nb)
 {
-    zm_route_request q;
-    memset(&q, 0, sizeof q);
-    q.ev = ev;
-    q.lat_from_deg = la1;
-    q.lon_from_deg = lo1;
-    q.lat_to_deg = la2;
-    q.lon_to_deg = lo2;
-    q.t_depart_s = 1767225600 + 6 * 3600;
-    q.resolution_deg = 0.25;
-    q.neighbourhood = nb;
-    return q;
+    return zt_route_request(ev, la1, lo1, la2, lo2, 0.25, nb);
+}
+
+/* The service rating and 80/60/45/30 % of it, as `zermelo route` uses
+ * them (zm_leg_reduced_settings; their number in *nsettings), pieces of
+ * 10 nm. */
+static zm_leg_evaluator *reduced_evaluator(const zm_ship *s, const zm_forecast *fc, int *nsettings)
+{
+    zm_leg_config cfg;
+    memset(&cfg, 0, sizeof cfg);
+    cfg.ship = s;
+    cfg.forecast = fc;
+    cfg.substep_m = 10 * NM;
+    zm_engine_setting base = zm_speed_default_setting(s);
+    cfg.nsettings = zm_leg_reduced_settings(&base, cfg.settings);
+    zm_leg_evaluator *ev = NULL;
+    zm_error err = {0};
+    cr_assert_eq(zm_leg_evaluator_create(&cfg, &ev, &err), ZM_OK, "%s", err.msg);
+    *nsettings = cfg.nsettings;
+    return ev;
 }
 
 /* Calm sea: the fastest route is the geodesic. Along a meridian the grid
@@ -115,22 +125,10 @@ Test(route, uniform_current_matches_vector_triangle, .timeout = 60)
         zm_route_stats st;
         zm_route_request q = request(ev, 40, -40, 45, -40, 16);
         cr_assert_eq(zm_route_min_time(&q, &v, &st, &err), ZM_OK, "%s", err.msg);
-        zm_speed_request r;
-        memset(&r, 0, sizeof r);
-        r.ship = s;
-        r.engine = zm_speed_default_setting(s);
-        r.sea.current_east_mps = cur[c][0];
-        r.sea.current_north_mps = cur[c][1];
-        r.heading_rad = 0;
-        r.solve_track = 1;
-        zm_speed_result sr;
-        cr_assert_eq(zm_speed_solve(&r, &sr, &err), ZM_OK, "%s", err.msg);
         /* vector triangle: ground speed along the track */
-        double V = sr.stw_mps, ce = cur[c][0], cn = cur[c][1];
-        double sog = cn + sqrt(V * V - ce * ce);
-        double geo, a1, a2;
-        zm_geo_inverse(40, -40, 45, -40, &geo, &a1, &a2, NULL);
-        double t_expect = geo / sog, t = v.t_arrive_s - v.t_depart_s;
+        double ce = cur[c][0], cn = cur[c][1];
+        double t_expect = zt_vector_triangle_s(s, ce, cn, 40, 45, -40);
+        double t = v.t_arrive_s - v.t_depart_s;
         cr_log_info("current %.1f/%.1f: %.4f h vs %.4f h", ce, cn, t / 3600, t_expect / 3600);
         cr_assert_float_eq(t, t_expect, 0.005 * t_expect, "%.1f s vs %.1f s", t, t_expect);
         zm_voyage_free(&v);
@@ -167,16 +165,9 @@ Test(route, minimum_fuel_meets_the_deadline, .timeout = 120)
 {
     zm_ship *s = load_ship("bulker-185.ship");
     zm_forecast *fc = uniform_forecast(0, 0);
-    zm_leg_config cfg;
-    memset(&cfg, 0, sizeof cfg);
-    cfg.ship = s;
-    cfg.forecast = fc;
-    cfg.substep_m = 10 * NM;
-    zm_engine_setting base = zm_speed_default_setting(s);
-    cfg.nsettings = zm_leg_reduced_settings(&base, cfg.settings);
-    zm_leg_evaluator *ev = NULL;
+    int nsettings;
+    zm_leg_evaluator *ev = reduced_evaluator(s, fc, &nsettings);
     zm_error err = {0};
-    cr_assert_eq(zm_leg_evaluator_create(&cfg, &ev, &err), ZM_OK, "%s", err.msg);
     zm_route_request q = request(ev, 40, -40, 43, -40, 16);
     q.resolution_deg = 0.5;
     zm_voyage fast, eco;
@@ -217,7 +208,7 @@ Test(route, minimum_fuel_meets_the_deadline, .timeout = 120)
      * lowest setting all the way) meets it: that route. */
     zm_voyage slow, loose;
     cr_assert_eq(
-        zm_route_baseline(&q, ZM_BASELINE_GREAT_CIRCLE, cfg.nsettings - 1, 10 * NM, &slow, &err),
+        zm_route_baseline(&q, ZM_BASELINE_GREAT_CIRCLE, nsettings - 1, 10 * NM, &slow, &err),
         ZM_OK, "%s", err.msg);
     double eta3 = slow.t_arrive_s + 0.5 * T;
     cr_assert_eq(zm_route_min_fuel(&q, eta3, &loose, &st, &err), ZM_OK, "%s", err.msg);
@@ -314,16 +305,9 @@ Test(route, pareto_front_is_non_dominated, .timeout = 120)
 {
     zm_ship *s = load_ship("bulker-185.ship");
     zm_forecast *fc = uniform_forecast(0, 0);
-    zm_leg_config cfg;
-    memset(&cfg, 0, sizeof cfg);
-    cfg.ship = s;
-    cfg.forecast = fc;
-    cfg.substep_m = 10 * NM;
-    zm_engine_setting base = zm_speed_default_setting(s);
-    cfg.nsettings = zm_leg_reduced_settings(&base, cfg.settings);
-    zm_leg_evaluator *ev = NULL;
+    int nsettings;
+    zm_leg_evaluator *ev = reduced_evaluator(s, fc, &nsettings);
     zm_error err = {0};
-    cr_assert_eq(zm_leg_evaluator_create(&cfg, &ev, &err), ZM_OK, "%s", err.msg);
     zm_route_request q = request(ev, 40, -40, 42, -38, 16);
     q.resolution_deg = 0.5;
     zm_voyage *p, fast;
