@@ -208,8 +208,8 @@ Test(route, minimum_fuel_meets_the_deadline, .timeout = 120)
      * lowest setting all the way) meets it: that route. */
     zm_voyage slow, loose;
     cr_assert_eq(
-        zm_route_baseline(&q, ZM_BASELINE_GREAT_CIRCLE, nsettings - 1, 10 * NM, &slow, &err),
-        ZM_OK, "%s", err.msg);
+        zm_route_baseline(&q, ZM_BASELINE_GREAT_CIRCLE, nsettings - 1, 10 * NM, &slow, &err), ZM_OK,
+        "%s", err.msg);
     double eta3 = slow.t_arrive_s + 0.5 * T;
     cr_assert_eq(zm_route_min_fuel(&q, eta3, &loose, &st, &err), ZM_OK, "%s", err.msg);
     cr_log_info("loose deadline: %.2f h %.2f t; the great circle at the lowest setting %.2f h "

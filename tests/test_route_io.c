@@ -19,6 +19,7 @@
 #include "zermelo/route_io.h"
 #include "zermelo/voyage.h"
 #include "helpers.h"
+#include "support/voyage_fixture.h"
 
 #define KNOT GSL_CONST_MKSA_KNOT
 #define RTZ_XSD ZM_RTZ_XSD
@@ -54,21 +55,11 @@ static const double cur_n[4] = {-0.05, 0.25, 0.0, 0.0};
 
 static zm_voyage make_voyage(void)
 {
-    zm_voyage v;
-    memset(&v, 0, sizeof v);
-    snprintf(v.name, sizeof v.name, "minimum time");
-    snprintf(v.ship, sizeof v.ship, "Bulker \"185\" & co");
-    v.nlegs = 4;
-    v.legs = calloc(4, sizeof *v.legs);
-    cr_assert(v.legs);
+    zm_voyage v = zt_voyage_new("minimum time", "Bulker \"185\" & co", 4);
     for (int i = 0; i < 4; i++) {
         zm_leg *l = &v.legs[i];
-        l->t_start_s = T0 + t_start[i];
-        l->t_end_s = T0 + t_end[i];
-        l->lat_start_deg = wp_lat[i];
-        l->lon_start_deg = wp_lon[i];
-        l->lat_end_deg = wp_lat[i + 1];
-        l->lon_end_deg = wp_lon[i + 1];
+        zt_leg_place(l, T0 + t_start[i], wp_lat[i], wp_lon[i], T0 + t_end[i], wp_lat[i + 1],
+                     wp_lon[i + 1]);
         l->distance_m = dist_m[i];
         l->heading_rad = heading[i];
         l->cog_rad = heading[i] + 0.02;
@@ -100,19 +91,11 @@ static zm_voyage make_voyage(void)
 /* A voyage of n legs through the given points, other fields plausible. */
 static zm_voyage make_track(int n, const double *lat, const double *lon)
 {
-    zm_voyage v;
-    memset(&v, 0, sizeof v);
-    v.nlegs = n;
-    v.legs = calloc((size_t)n, sizeof *v.legs);
-    cr_assert(v.legs);
+    zm_voyage v = zt_voyage_new(NULL, NULL, n);
     for (int i = 0; i < n; i++) {
         zm_leg *l = &v.legs[i];
-        l->t_start_s = T0 + 3600.0 * i;
-        l->t_end_s = T0 + 3600.0 * (i + 1);
-        l->lat_start_deg = lat[i];
-        l->lon_start_deg = lon[i];
-        l->lat_end_deg = lat[i + 1];
-        l->lon_end_deg = lon[i + 1];
+        zt_leg_place(l, T0 + 3600.0 * i, lat[i], lon[i], T0 + 3600.0 * (i + 1), lat[i + 1],
+                     lon[i + 1]);
         l->distance_m = 1e5;
         l->stw_mps = l->sog_mps = 6.5;
     }

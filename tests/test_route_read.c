@@ -14,6 +14,7 @@
 #include "zermelo/route_io.h"
 #include "zermelo/voyage.h"
 #include "helpers.h"
+#include "support/voyage_fixture.h"
 
 #define KNOT GSL_CONST_MKSA_KNOT
 /* 2026-01-14T00:00:00Z (Python calendar.timegm((2026, 1, 14, 0, 0, 0))). */
@@ -41,21 +42,10 @@ static zm_voyage make_voyage(void)
     static const double lon[5] = {170.0, 175.7654321, -175.0, -170.0, -165.0};
     static const double t0[4] = {5400, 36000, 79200, 115200},
                         t1[4] = {36000, 79200, 108000, 149400};
-    zm_voyage v;
-    memset(&v, 0, sizeof v);
-    snprintf(v.name, sizeof v.name, "minimum fuel");
-    snprintf(v.ship, sizeof v.ship, "Bulker 185");
-    v.nlegs = 4;
-    v.legs = calloc(4, sizeof *v.legs);
-    cr_assert(v.legs);
+    zm_voyage v = zt_voyage_new("minimum fuel", "Bulker 185", 4);
     for (int i = 0; i < 4; i++) {
         zm_leg *l = &v.legs[i];
-        l->t_start_s = T0 + t0[i];
-        l->t_end_s = T0 + t1[i];
-        l->lat_start_deg = lat[i];
-        l->lon_start_deg = lon[i];
-        l->lat_end_deg = lat[i + 1];
-        l->lon_end_deg = lon[i + 1];
+        zt_leg_place(l, T0 + t0[i], lat[i], lon[i], T0 + t1[i], lat[i + 1], lon[i + 1]);
         l->heading_rad = 1.2345 + 0.3 * i;
         l->cog_rad = l->heading_rad + 0.0234;
         l->stw_mps = 7.1234 - 0.4 * i;
