@@ -6,6 +6,7 @@
  * SPDX-License-Identifier: MIT */
 #include <criterion/criterion.h>
 #include "helpers.h"
+#include "support/field_fixture.h"
 #include <gsl/gsl_integration.h>
 #include <math.h>
 #include <stdio.h>
@@ -33,24 +34,7 @@ static zm_field make(zm_field_role r, int nt, double dt_s, int nlat, double lat0
                      int nlon, double lon0, double dlon,
                      double (*fn)(int k, int j, int i))
 {
-    zm_field f;
-    memset(&f, 0, sizeof f);
-    f.role = r;
-    snprintf(f.file, sizeof f.file, "mem");
-    snprintf(f.variable, sizeof f.variable, "%s", zm_field_role_name(r));
-    snprintf(f.units, sizeof f.units, "SI");
-    f.nt = nt;
-    f.nlat = nlat;
-    f.nlon = nlon;
-    f.lat0_deg = lat0;
-    f.dlat_deg = dlat;
-    f.lon0_deg = lon0;
-    f.dlon_deg = dlon;
-    f.time_s = malloc((size_t)nt * sizeof *f.time_s);
-    f.data = malloc((size_t)nt * (size_t)nlat * (size_t)nlon * sizeof *f.data);
-    cr_assert(f.time_s && f.data);
-    for (int k = 0; k < nt; k++)
-        f.time_s[k] = T0 + k * dt_s;
+    zm_field f = zt_field_grid(r, "mem", nt, T0, dt_s, nlat, lat0, dlat, nlon, lon0, dlon);
     for (int k = 0; k < nt; k++)
         for (int j = 0; j < nlat; j++)
             for (int i = 0; i < nlon; i++)

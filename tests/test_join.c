@@ -14,6 +14,7 @@
 #include <unistd.h>
 
 #include "helpers.h"
+#include "support/field_fixture.h"
 #include "zermelo/zermelo.h"
 
 #define T0 1768003200.0 /* 2026-01-10T00:00Z (date -u -d 2026-01-10T00:00:00Z +%s) */
@@ -26,25 +27,8 @@ static void add_field(zm_forecast *fc, zm_field_role role, double lat0, int nlat
                       double lon0, int nlon, double dlon, double t0, int nt, double dt,
                       double value)
 {
-    zm_field f;
-    memset(&f, 0, sizeof f);
-    f.role = role;
-    snprintf(f.file, sizeof f.file, "memory");
-    snprintf(f.variable, sizeof f.variable, "%s", zm_field_role_name(role));
-    snprintf(f.units, sizeof f.units, "SI");
-    f.nt = nt;
-    f.nlat = nlat;
-    f.nlon = nlon;
-    f.lat0_deg = lat0;
-    f.dlat_deg = dlat;
-    f.lon0_deg = lon0;
-    f.dlon_deg = dlon;
+    zm_field f = zt_field_grid(role, "memory", nt, t0, dt, nlat, lat0, dlat, nlon, lon0, dlon);
     size_t n = (size_t)nt * (size_t)nlat * (size_t)nlon;
-    f.time_s = malloc((size_t)nt * sizeof *f.time_s);
-    f.data = malloc(n * sizeof *f.data);
-    cr_assert(f.time_s && f.data);
-    for (int k = 0; k < nt; k++)
-        f.time_s[k] = t0 + k * dt;
     for (size_t k = 0; k < n; k++)
         f.data[k] = (float)value;
     zm_error err = {0};
