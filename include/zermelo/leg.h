@@ -183,6 +183,36 @@ typedef struct zm_leg_geometry {
 int zm_leg_geometry_init(const zm_leg_evaluator *ev, double lat1_deg, double lon1_deg,
                          double lat2_deg, double lon2_deg, zm_leg_geometry *g, zm_error *err);
 
+/* The shape of a leg: its geodesic apart from where it lies east-west (a
+ * geodesic on the ellipsoid of revolution moved east by any longitude is
+ * again a geodesic, of the same length and courses: the grid search's
+ * edges of one row and direction share one shape). The midpoints hold
+ * their longitude east of the leg's start. */
+typedef struct zm_leg_shape {
+    double lat1_deg, lat2_deg, dlon_deg; /* the ends: latitudes, lon2 - lon1 */
+    double distance_m, cog_rad;
+    int npieces;
+    double piece_m;
+    int nmid;     /* as zm_leg_geometry's nmid */
+    double *mid;  /* 3 x nmid: latitude [deg], longitude east of the start [deg], course [rad] */
+} zm_leg_shape;
+
+/* The shape of the leg from (lat1, 0) to (lat2, dlon) with ev's piece
+ * length; zm_leg_shape_free releases it. ZM_OK, a geodesic's error, or
+ * ZM_ENOMEM. */
+int zm_leg_shape_init(const zm_leg_evaluator *ev, double lat1_deg, double lat2_deg,
+                      double dlon_deg, zm_leg_shape *s, zm_error *err);
+void zm_leg_shape_free(zm_leg_shape *s);
+
+/* g for the leg from (s's lat1, lon1) to (s's lat2, lon2) (lon2 - lon1 =
+ * s's dlon up to rounding): s moved east by lon1 (midpoint longitudes
+ * wrapped into [-180, 180) as zm_geo_direct gives them), then ev's
+ * coastline and bathymetry checks at that place, as zm_leg_geometry_init
+ * does them. The result is zm_leg_geometry_init's to rounding (the
+ * geodesic computed at longitude 0 instead of lon1). */
+void zm_leg_geometry_from_shape(const zm_leg_evaluator *ev, const zm_leg_shape *s,
+                                double lon1_deg, double lon2_deg, zm_leg_geometry *g);
+
 /* What to sail: one leg along the geodesic between two points, leaving at a
  * time with one engine setting. Fill it with a designated initializer; the
  * fields left out are 0 / NULL, which is the plain leg. */

@@ -403,10 +403,50 @@ static int sail_piece(const zm_leg_evaluator *ev, int setting, const zm_sea_stat
     return ZM_OK;
 }
 
+/* ev's coastline and bathymetry verdicts on g's leg (its ends set): 1 and
+ * g's block when either blocks it (no pieces then), else 0. */
+static int geometry_blocked(const zm_leg_evaluator *ev, zm_leg_geometry *g)
+{
+    const zm_leg_config *cfg = &ev->cfg;
+    const double lat1 = g->lat1_deg, lon1 = g->lon1_deg, lat2 = g->lat2_deg, lon2 = g->lon2_deg;
+    g->block = ZM_BLOCK_NONE;
+    g->block_lat_deg = g->block_lon_deg = 0;
+    g->npieces = g->nmid = 0;
+    if (cfg->land) {
+        double bl, bo;
+        zm_geo_status s =
+            zm_landmask_segment(cfg->land, lat1, lon1, lat2, lon2, cfg->coast_distance_m, &bl, &bo);
+        if (s != ZM_GEO_WATER) {
+            g->block = ZM_BLOCK_LAND;
+            g->block_lat_deg = bl;
+            g->block_lon_deg = bo;
+            return 1;
+        }
+    }
+    if (cfg->bathymetry) {
+        double bl, bo;
+        zm_geo_status s = zm_bathymetry_segment(cfg->bathymetry, lat1, lon1, lat2, lon2,
+                                                ev->draught_m, cfg->ukc_m, &bl, &bo);
+        /* beyond the user's bathymetry grid the depth is unknown, not shallow */
+        if (s != ZM_GEO_WATER && s != ZM_GEO_OUTSIDE) {
+            g->block = ZM_BLOCK_DEPTH;
+            g->block_lat_deg = bl;
+            g->block_lon_deg = bo;
+            return 1;
+        }
+    }
+    return 0;
+}
+
+static int leg_pieces(const zm_leg_evaluator *ev, double dist)
+{
+    int n = (int)ceil(dist / ev->cfg.substep_m);
+    return n < 1 ? 1 : n;
+}
+
 int zm_leg_geometry_init(const zm_leg_evaluator *ev, double lat1, double lon1, double lat2,
                          double lon2, zm_leg_geometry *g, zm_error *err)
 {
-    const zm_leg_config *cfg = &ev->cfg;
     g->lat1_deg = lat1;
     g->lon1_deg = lon1;
     g->lat2_deg = lat2;
@@ -420,32 +460,9 @@ int zm_leg_geometry_init(const zm_leg_evaluator *ev, double lat1, double lon1, d
         return rc;
     g->distance_m = dist;
     g->cog_rad = azi1;
-    if (cfg->land) {
-        double bl, bo;
-        zm_geo_status s =
-            zm_landmask_segment(cfg->land, lat1, lon1, lat2, lon2, cfg->coast_distance_m, &bl, &bo);
-        if (s != ZM_GEO_WATER) {
-            g->block = ZM_BLOCK_LAND;
-            g->block_lat_deg = bl;
-            g->block_lon_deg = bo;
-            return ZM_OK;
-        }
-    }
-    if (cfg->bathymetry) {
-        double bl, bo;
-        zm_geo_status s = zm_bathymetry_segment(cfg->bathymetry, lat1, lon1, lat2, lon2,
-                                                ev->draught_m, cfg->ukc_m, &bl, &bo);
-        /* beyond the user's bathymetry grid the depth is unknown, not shallow */
-        if (s != ZM_GEO_WATER && s != ZM_GEO_OUTSIDE) {
-            g->block = ZM_BLOCK_DEPTH;
-            g->block_lat_deg = bl;
-            g->block_lon_deg = bo;
-            return ZM_OK;
-        }
-    }
-    int n = (int)ceil(dist / cfg->substep_m);
-    if (n < 1)
-        n = 1;
+    if (geometry_blocked(ev, g))
+        return ZM_OK;
+    int n = leg_pieces(ev, dist);
     g->npieces = n;
     g->piece_m = dist / n;
     if (n <= ZM_LEG_GEOMETRY_PIECES) {
@@ -456,6 +473,66 @@ int zm_leg_geometry_init(const zm_leg_evaluator *ev, double lat1, double lon1, d
         g->nmid = n;
     }
     return ZM_OK;
+}
+
+int zm_leg_shape_init(const zm_leg_evaluator *ev, double lat1, double lat2, double dlon,
+                      zm_leg_shape *s, zm_error *err)
+{
+    memset(s, 0, sizeof *s);
+    s->lat1_deg = lat1;
+    s->lat2_deg = lat2;
+    s->dlon_deg = dlon;
+    double azi2;
+    int rc = zm_geo_inverse(lat1, 0, lat2, dlon, &s->distance_m, &s->cog_rad, &azi2, err);
+    if (rc)
+        return rc;
+    int n = leg_pieces(ev, s->distance_m);
+    s->npieces = n;
+    s->piece_m = s->distance_m / n;
+    if (n > ZM_LEG_GEOMETRY_PIECES)
+        return ZM_OK;
+    if (!(s->mid = malloc(3 * (size_t)n * sizeof *s->mid)))
+        return zm_error_set(err, ZM_ENOMEM, "leg shape: out of memory");
+    for (int k = 0; k < n; k++)
+        if ((rc = zm_geo_direct(lat1, 0, s->cog_rad, (k + 0.5) * s->piece_m, &s->mid[3 * k],
+                                &s->mid[3 * k + 1], &s->mid[3 * k + 2], err))) {
+            zm_leg_shape_free(s);
+            return rc;
+        }
+    s->nmid = n;
+    return ZM_OK;
+}
+
+void zm_leg_shape_free(zm_leg_shape *s)
+{
+    if (!s)
+        return;
+    free(s->mid);
+    s->mid = NULL;
+    s->nmid = 0;
+}
+
+void zm_leg_geometry_from_shape(const zm_leg_evaluator *ev, const zm_leg_shape *s, double lon1,
+                                double lon2, zm_leg_geometry *g)
+{
+    g->lat1_deg = s->lat1_deg;
+    g->lon1_deg = lon1;
+    g->lat2_deg = s->lat2_deg;
+    g->lon2_deg = lon2;
+    g->distance_m = s->distance_m;
+    g->cog_rad = s->cog_rad;
+    if (geometry_blocked(ev, g))
+        return;
+    g->npieces = s->npieces;
+    g->piece_m = s->piece_m;
+    for (int k = 0; k < s->nmid; k++) {
+        g->mid_lat_deg[k] = s->mid[3 * k];
+        /* as zm_geo_direct wraps its longitudes */
+        double l = fmod(lon1 + s->mid[3 * k + 1] + 180.0, 360.0);
+        g->mid_lon_deg[k] = (l < 0.0 ? l + 360.0 : l) - 180.0;
+        g->mid_cog_rad[k] = s->mid[3 * k + 2];
+    }
+    g->nmid = s->nmid;
 }
 
 /* The engine setting as a user reads it: "setting 2 of 5 (power 6096 kW)";

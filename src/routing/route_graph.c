@@ -40,8 +40,73 @@ typedef struct edge_ctx {
     double max_sog_mps;    /* the search's speed bound (0: none) */
     double forecast_end_s; /* the end of the forecast's time range */
     zm_wait_policy wait;
+    /* the shapes of the grid's edges (edge_shapes): by the start's row and
+     * the direction, dir[dj + 3][di + 3] (-1: none); NULL: none */
+    zm_leg_shape *shapes;
+    int noff;
+    signed char dir[7][7];
     edge_tls tls[ZM_SEARCH_MAX_THREADS];
 } edge_ctx;
+
+/* The shapes of the edges of g (zermelo/leg.h): one per row and direction
+ * of the search's neighbourhood, computed before the search (a grid edge's
+ * geodesic then costs a copy, not an inverse and a direct problem per
+ * piece: a quarter of a search's work). A shape whose geodesic fails is
+ * left empty (distance NaN): its edges are computed one by one. */
+static int edge_shapes(edge_ctx *c, const zm_grid *g, int neighbourhood, zm_error *err)
+{
+    const int(*off)[2];
+    c->noff = zm_search_offsets(neighbourhood, &off);
+    memset(c->dir, -1, sizeof c->dir);
+    c->shapes = calloc((size_t)g->nlat * (size_t)c->noff, sizeof *c->shapes);
+    if (!c->shapes)
+        return zm_error_set(err, ZM_ENOMEM, "route search: out of memory for the edges' shapes");
+    for (int k = 0; k < c->noff; k++)
+        c->dir[off[k][0] + 3][off[k][1] + 3] = (signed char)k;
+    for (int j = 0; j < g->nlat; j++)
+        for (int k = 0; k < c->noff; k++) {
+            zm_leg_shape *sh = &c->shapes[(size_t)j * (size_t)c->noff + (size_t)k];
+            sh->distance_m = NAN;
+            int jv = j + off[k][0];
+            if (jv < 0 || jv >= g->nlat)
+                continue;
+            zm_error e2;
+            zm_error_clear(&e2);
+            int rc = zm_leg_shape_init(c->ev, zm_grid_lat(g, zm_grid_id(g, j, 0)),
+                                       zm_grid_lat(g, zm_grid_id(g, jv, 0)),
+                                       off[k][1] * g->dlon_deg, sh, &e2);
+            if (rc == ZM_ENOMEM) {
+                *err = e2;
+                return rc;
+            }
+            if (rc)
+                sh->distance_m = NAN;
+        }
+    return ZM_OK;
+}
+
+static void edge_shapes_free(edge_ctx *c, const zm_grid *g)
+{
+    for (size_t k = 0; c->shapes && k < (size_t)g->nlat * (size_t)c->noff; k++)
+        zm_leg_shape_free(&c->shapes[k]);
+    free(c->shapes);
+    c->shapes = NULL;
+}
+
+/* The geometry of the edge from -> to: from its shape where it has one. */
+static int edge_geometry(const edge_ctx *c, int from, int to, double la1, double lo1, double la2,
+                         double lo2, zm_leg_geometry *geo, zm_error *err)
+{
+    const zm_grid *g = c->grid;
+    int j1 = from / g->nlon, dj = to / g->nlon - j1, di = to % g->nlon - from % g->nlon;
+    int k = c->shapes && dj >= -3 && dj <= 3 && di >= -3 && di <= 3 ? c->dir[dj + 3][di + 3] : -1;
+    const zm_leg_shape *sh = k >= 0 ? &c->shapes[(size_t)j1 * (size_t)c->noff + (size_t)k] : NULL;
+    if (sh && sh->distance_m == sh->distance_m) {
+        zm_leg_geometry_from_shape(c->ev, sh, lo1, lo2, geo);
+        return ZM_OK;
+    }
+    return zm_leg_geometry_init(c->ev, la1, lo1, la2, lo2, geo, err);
+}
 
 static int grid_edge(void *ctx, int thread, int from, int to, double t_dep, int setting,
                      zm_edge *out)
@@ -69,7 +134,7 @@ static int grid_edge(void *ctx, int thread, int from, int to, double t_dep, int 
     if (!(tl->have_geo && geo->lat1_deg == la1 && geo->lon1_deg == lo1 && geo->lat2_deg == la2 &&
           geo->lon2_deg == lo2)) {
         tl->have_geo = 0;
-        int rc = zm_leg_geometry_init(c->ev, la1, lo1, la2, lo2, geo, err);
+        int rc = edge_geometry(c, from, to, la1, lo1, la2, lo2, geo, err);
         if (rc) {
             zm_error_prefix(err, "route search: ");
             return rc;
@@ -352,6 +417,11 @@ static int grid_segment(const zm_route_request *q, double lambda, const zm_voyag
         (rc = search_mask(&g, q, coarse, avoid, start, goal, &mask, &stats->corridor_nodes, err)))
         return rc;
     o.allowed = mask;
+    if ((rc = edge_shapes(&ec, &g, o.neighbourhood, err))) {
+        edge_shapes_free(&ec, &g);
+        free(mask);
+        return rc;
+    }
     zm_search_result sr;
     zm_block_stats bs;
     for (;;) {
@@ -379,6 +449,7 @@ static int grid_segment(const zm_route_request *q, double lambda, const zm_voyag
         o.max_sog_mps = ec.max_sog_mps = 0;
     }
     free(mask);
+    edge_shapes_free(&ec, &g);
     if (rc == ZM_ENOTATTAINABLE)
         return zm_block_stats_message(&bs, "",
                                       "no route reaches the destination within the search grid",
