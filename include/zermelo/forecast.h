@@ -273,6 +273,15 @@ int zm_forecast_time_range(const zm_forecast *fc, double *t_start_s, double *t_e
  * without them). For the router's A* bound. */
 double zm_forecast_max_current(const zm_forecast *fc);
 
+/* An upper bound of the current speed that zm_forecast_sample can give at
+ * any time at any point of the box lat_min..lat_max, lon_min..lon_max
+ * [deg; longitudes in any turn] [m/s]: sqrt(a^2 + b^2) with a, b the
+ * largest |u|, |v| held at the nodes around the box (by tiles of 8 x 8
+ * nodes, so a little larger than the box's own); at most
+ * zm_forecast_max_current. For the router's local A* bound. */
+double zm_forecast_max_current_in(const zm_forecast *fc, double lat_min_deg, double lat_max_deg,
+                                  double lon_min_deg, double lon_max_deg);
+
 /* ---- plausibility ------------------------------------------------------
  * A value outside what the sea, the wind or a current can physically be is
  * not weather but a wrong unit or variable (Hs declared in 'furlong' or

@@ -121,6 +121,13 @@ const zm_leg_config *zm_leg_evaluator_config(const zm_leg_evaluator *ev); /* as 
 const zm_ship *zm_leg_evaluator_ship(const zm_leg_evaluator *ev);
 double zm_leg_evaluator_max_sog(const zm_leg_evaluator *ev);
 
+/* The same bound for the legs whose every point lies in the box
+ * lat_min..lat_max, lon_min..lon_max [deg]: with the strongest current
+ * sampling can give there (zm_forecast_max_current_in) instead of the
+ * strongest anywhere; at most zm_leg_evaluator_max_sog. */
+double zm_leg_evaluator_max_sog_in(const zm_leg_evaluator *ev, double lat_min_deg,
+                                   double lat_max_deg, double lon_min_deg, double lon_max_deg);
+
 /* The land mask the evaluator checks legs against (NULL: none) and its
  * safety distance from the coast (m), when coast_distance_m is non-NULL. */
 const zm_landmask *zm_leg_evaluator_land(const zm_leg_evaluator *ev, double *coast_distance_m);

@@ -70,6 +70,11 @@ typedef struct zm_search_opts {
     int nsettings;          /* engine settings tried per edge (1 .. ZM_SEARCH_MAX_SETTINGS) */
     double lambda_kg_per_s; /* cost = fuel + lambda * time; < 0: cost = time only */
     double max_sog_mps;     /* upper bound of speed over ground for the A* heuristic (0: none) */
+    /* NULL: max_sog_mps bounds every edge. Else nlat*nlon bounds [m/s] by
+     * node, each at most max_sog_mps: an edge's speed over ground is at
+     * most the larger of its two ends' (a bound of the weather near them:
+     * the local current). Used only with max_sog_mps > 0. */
+    const double *node_max_sog_mps;
     long max_expansions;    /* safety limit (0: nlat*nlon*4) */
     int first_feasible;     /* 1: per edge, only the first setting that is not blocked (settings
                                ordered fastest first; right for minimum time) */
@@ -96,11 +101,17 @@ typedef struct zm_search_result {
     long expansions, edges_evaluated;
     long edges_pruned; /* edges not evaluated: their lower bound could not improve the
                           end node's label */
+    long bound_violations; /* edges found cheaper than their lower bound (the speed bound
+                              was wrong there: the caller searches again without it) */
 } zm_search_result;
 
 /* Searches from node start at t0_s to node goal. Labels are settled in
- * order of cost (Dijkstra; A* with an admissible distance/max_sog_mps bound
- * when max_sog_mps > 0). For minimum time the FIFO property of arrival times
+ * order of cost (Dijkstra; with max_sog_mps > 0, A* whose heuristic is the
+ * cost of the cheapest grid path to the goal through the allowed nodes
+ * when every edge is sailed at its bound: each edge's length over its
+ * speed bound, found by a Dijkstra search back from the goal before the
+ * search; admissible and consistent while no edge is faster than its
+ * bound, which out->bound_violations counts). For minimum time the FIFO property of arrival times
  * (leaving later never arrives earlier) makes the result exact; for fuel +
  * lambda time it is the best path under one label per node. Returns
  * ZM_ENOTATTAINABLE when the goal cannot be reached (every path blocked).

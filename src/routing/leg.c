@@ -233,6 +233,17 @@ double zm_leg_evaluator_max_sog(const zm_leg_evaluator *ev)
     return 1.15 * v + fmin(ev->max_current_mps, ZM_CURRENT_MAX_MPS);
 }
 
+double zm_leg_evaluator_max_sog_in(const zm_leg_evaluator *ev, double lat_min, double lat_max,
+                                   double lon_min, double lon_max)
+{
+    double v = 0;
+    for (int s = 0; s < ev->cfg.nsettings; s++)
+        v = fmax(v, setting_calm_speed(ev, s));
+    double c = zm_forecast_max_current_in(ev->cfg.forecast, lat_min, lat_max, lon_min, lon_max);
+    c = fmin(c, ev->max_current_mps); /* as zm_leg_evaluator_max_sog */
+    return 1.15 * v + fmin(c, ZM_CURRENT_MAX_MPS);
+}
+
 static int blocked(zm_leg_result *res, zm_block why, double lat, double lon, double t)
 {
     res->block = why;

@@ -93,6 +93,28 @@ static void edge_shapes_free(edge_ctx *c, const zm_grid *g)
     c->shapes = NULL;
 }
 
+/* The speed bound of the edges at each node of g (zm_search_opts'
+ * node_max_sog_mps): the evaluator's bound with the strongest current
+ * near the node, within the reach of its edges (3 cells, the longest
+ * moves) and one cell more (a long edge's geodesic bows away from the box
+ * of its ends; the forecast's cells around are taken by
+ * zm_forecast_max_current_in). NULL when out of memory (the search then
+ * takes the one bound everywhere). */
+static double *node_speed_bounds(const zm_leg_evaluator *ev, const zm_grid *g)
+{
+    double *b = malloc((size_t)g->nlat * (size_t)g->nlon * sizeof *b);
+    if (!b)
+        return NULL;
+    const double rl = 4 * g->dlat_deg, ro = 4 * g->dlon_deg;
+    for (int j = 0; j < g->nlat; j++)
+        for (int i = 0; i < g->nlon; i++) {
+            int id = zm_grid_id(g, j, i);
+            double la = zm_grid_lat(g, id), lo = zm_grid_lon(g, id);
+            b[id] = zm_leg_evaluator_max_sog_in(ev, la - rl, la + rl, lo - ro, lo + ro);
+        }
+    return b;
+}
+
 /* The geometry of the edge from -> to: from its shape where it has one. */
 static int edge_geometry(const edge_ctx *c, int from, int to, double la1, double lo1, double la2,
                          double lo2, zm_leg_geometry *geo, zm_error *err)
@@ -422,6 +444,12 @@ static int grid_segment(const zm_route_request *q, double lambda, const zm_voyag
         free(mask);
         return rc;
     }
+    /* at most max_sog_mps (a bound given by the request stands) */
+    double *nodeb = o.max_sog_mps > 0 ? node_speed_bounds(q->ev, &g) : NULL;
+    for (size_t k = 0; nodeb && k < (size_t)g.nlat * (size_t)g.nlon; k++)
+        if (!(nodeb[k] <= o.max_sog_mps))
+            nodeb[k] = o.max_sog_mps;
+    o.node_max_sog_mps = nodeb;
     zm_search_result sr;
     zm_block_stats bs;
     for (;;) {
@@ -439,7 +467,7 @@ static int grid_segment(const zm_route_request *q, double lambda, const zm_voyag
         stats->edges_pruned += sr.edges_pruned;
         /* A* is exact only if no edge is faster than its bound: should one
          * be (never seen: zm_leg_evaluator_max_sog), search again as Dijkstra. */
-        if (!(o.max_sog_mps > 0 && fastest > o.max_sog_mps))
+        if (!(o.max_sog_mps > 0 && (fastest > o.max_sog_mps || sr.bound_violations > 0)))
             break;
         stats->bound_reruns++;
         if (rc == ZM_OK)
@@ -447,7 +475,9 @@ static int grid_segment(const zm_route_request *q, double lambda, const zm_voyag
         zm_error_clear(err);
         memset(ec.tls, 0, sizeof ec.tls);
         o.max_sog_mps = ec.max_sog_mps = 0;
+        o.node_max_sog_mps = NULL;
     }
+    free(nodeb);
     free(mask);
     edge_shapes_free(&ec, &g);
     if (rc == ZM_ENOTATTAINABLE)

@@ -35,29 +35,11 @@ typedef struct label {
     unsigned char done;
 } label;
 
-/* Admissible lower bound of the remaining cost from node to goal: the
- * geodesic distance at the fastest speed over ground. Distances are cached
- * per node (hd, NaN until first needed): a node is reached from up to 32
- * neighbours, and a Karney inverse costs as much as an edge's sub-step. */
-static double heuristic(const zm_grid *g, int node, int goal, const zm_search_opts *o, double *hd)
-{
-    if (!(o->max_sog_mps > 0))
-        return 0;
-    if (isnan(hd[node])) {
-        double s, a1, a2;
-        if (zm_geo_inverse(zm_grid_lat(g, node), zm_grid_lon(g, node), zm_grid_lat(g, goal),
-                           zm_grid_lon(g, goal), &s, &a1, &a2, NULL))
-            s = 0;
-        hd[node] = s;
-    }
-    double t = hd[node] / o->max_sog_mps;
-    return o->lambda_kg_per_s >= 0 ? o->lambda_kg_per_s * t : t;
-}
-
 /* The edges of one expansion: each neighbour's settings evaluated in turn
  * (stopping at the first feasible one when asked), possibly in parallel. */
 typedef struct cand {
     int v;
+    int k; /* the direction from the expanded node */
     double budget;
     int rc;
     int nev; /* settings evaluated */
@@ -238,8 +220,12 @@ typedef struct search {
     const int (*off)[2];
     int noff;
     label *L;
-    double *hd; /* heuristic's distances (heuristic) */
-    double *lb; /* lower bound of each edge's cost by grid row and direction */
+    double *hd;  /* the heuristic: each node's lower bound of the cost to the goal
+                    (backward_bounds; 0 everywhere without a speed bound, INFINITY
+                    where no allowed path leads to the goal) */
+    double *len; /* each edge's geodesic length by grid row and direction [m] (0: none) */
+    double w;    /* the cost of a second [s or kg]: 1, or lambda */
+    int opp[32]; /* the direction opposite each */
     zm_heap h;
     cand cands[32];
     pool pl;
@@ -248,18 +234,22 @@ typedef struct search {
     void *ctx;
 } search;
 
-/* Lower bound of each edge's cost, by grid row and direction (the geodesic
- * between two nodes depends only on their latitudes and longitude
- * difference): its length at the fastest speed over ground, the bound A*
- * uses; the fuel counts as 0. An edge whose bound cannot improve its end
- * node's label is not evaluated (0: no bound). */
-static void edge_bounds(search *S)
+/* The length of each edge by grid row and direction (the geodesic between
+ * two nodes depends only on their latitudes and longitude difference), for
+ * the edges' lower bounds: length over the speed bound; the fuel counts as
+ * 0. An edge whose bound cannot improve its end node's label is not
+ * evaluated (0: no bound). */
+static void edge_lengths(search *S)
 {
     const zm_grid *g = S->g;
     const zm_search_opts *o = S->o;
+    S->w = o->lambda_kg_per_s >= 0 ? o->lambda_kg_per_s : 1;
+    for (int k = 0; k < S->noff; k++)
+        for (int q = 0; q < S->noff; q++)
+            if (S->off[q][0] == -S->off[k][0] && S->off[q][1] == -S->off[k][1])
+                S->opp[k] = q;
     if (!(o->max_sog_mps > 0))
         return;
-    double w = o->lambda_kg_per_s >= 0 ? o->lambda_kg_per_s : 1;
     for (int j = 0; j < g->nlat; j++)
         for (int k = 0; k < S->noff; k++) {
             int jv = j + S->off[k][0];
@@ -268,8 +258,70 @@ static void edge_bounds(search *S)
                 zm_geo_inverse(g->lat0_deg + j * g->dlat_deg, 0, g->lat0_deg + jv * g->dlat_deg,
                                S->off[k][1] * g->dlon_deg, &s, &a1, &a2, NULL))
                 continue;
-            S->lb[(size_t)j * S->noff + k] = w * s / o->max_sog_mps;
+            S->len[(size_t)j * S->noff + k] = s;
         }
+}
+
+/* The lower bound of the cost of the edge u -> v (direction k from row ju). */
+static inline double edge_lb(const search *S, int u, int v, int ju, int k)
+{
+    const zm_search_opts *o = S->o;
+    if (!(o->max_sog_mps > 0))
+        return 0;
+    double vmax = o->max_sog_mps;
+    if (o->node_max_sog_mps)
+        vmax = fmax(o->node_max_sog_mps[u], o->node_max_sog_mps[v]);
+    return vmax > 0 ? S->w * S->len[(size_t)ju * S->noff + k] / vmax : 0;
+}
+
+/* The heuristic: a Dijkstra search back from the goal through the allowed
+ * nodes with each edge at its lower bound, so that hd[x] is the cheapest
+ * such path from x (a lower bound of any path's cost: every edge of it
+ * costs at least its bound; and consistent, hd[u] <= lb(u, v) + hd[v]).
+ * Edges are not sailed here: no land check, no weather. */
+static int backward_bounds(search *S)
+{
+    const zm_grid *g = S->g;
+    const zm_search_opts *o = S->o;
+    long nn = (long)g->nlat * g->nlon;
+    if (!(o->max_sog_mps > 0)) {
+        for (long k = 0; k < nn; k++)
+            S->hd[k] = 0;
+        return 0;
+    }
+    for (long k = 0; k < nn; k++)
+        S->hd[k] = INFINITY;
+    unsigned char *done = calloc((size_t)nn, 1);
+    zm_heap h = {NULL, 0, 0};
+    int rc = done ? 0 : -1;
+    S->hd[S->goal] = 0;
+    if (!rc)
+        rc = zm_heap_push(&h, 0, S->goal);
+    while (!rc && h.n > 0) {
+        zm_heap_item it = zm_heap_pop(&h);
+        int x = it.node;
+        if (done[x])
+            continue;
+        done[x] = 1;
+        int jx = x / g->nlon, ix = x % g->nlon;
+        for (int k = 0; k < S->noff && !rc; k++) {
+            int jy = jx + S->off[k][0], iy = ix + S->off[k][1];
+            if (jy < 0 || jy >= g->nlat || iy < 0 || iy >= g->nlon)
+                continue;
+            int y = zm_grid_id(g, jy, iy);
+            if (done[y] || (o->allowed && !o->allowed[y]))
+                continue;
+            /* the edge y -> x: from row jy in the opposite direction */
+            double c = S->hd[x] + edge_lb(S, y, x, jy, S->opp[k]);
+            if (c < S->hd[y]) {
+                S->hd[y] = c;
+                rc = zm_heap_push(&h, c, y);
+            }
+        }
+    }
+    free(h.a);
+    free(done);
+    return rc;
 }
 
 /* The edges leaving the settled node u: the neighbours that may improve,
@@ -291,10 +343,11 @@ static int expand(search *S, int u, zm_search_result *out, zm_error *err)
         int v = zm_grid_id(g, jv, iv);
         if (L[v].done || (o->allowed && !o->allowed[v]))
             continue;
-        if (L[u].cost + S->lb[(size_t)ju * S->noff + k] >= L[v].cost) {
+        if (L[u].cost + edge_lb(S, u, v, ju, k) >= L[v].cost || !(S->hd[v] < (double)INFINITY)) {
             out->edges_pruned++;
             continue;
         }
+        cands[nc].k = k;
         cands[nc].budget = L[v].cost - L[u].cost; /* INFINITY when unlabelled */
         cands[nc++].v = v;
     }
@@ -316,6 +369,7 @@ static int expand(search *S, int u, zm_search_result *out, zm_error *err)
             return cd->rc;
         }
         int v = cd->v;
+        double lbe = edge_lb(S, u, v, ju, cd->k);
         for (int s = 0; s < cd->nev; s++) {
             const zm_edge *e = &cd->e[s];
             if (e->blocked)
@@ -325,15 +379,17 @@ static int expand(search *S, int u, zm_search_result *out, zm_error *err)
                 return zm_error_set(err, ZM_EINVAL,
                                     "edge %d -> %d: arrival before departure or fuel not finite", u,
                                     v);
-            double c =
-                L[u].cost + (o->lambda_kg_per_s >= 0 ? e->fuel_kg + o->lambda_kg_per_s * dt : dt);
+            double ce = o->lambda_kg_per_s >= 0 ? e->fuel_kg + o->lambda_kg_per_s * dt : dt;
+            if (ce < lbe * (1 - 1e-9))
+                out->bound_violations++;
+            double c = L[u].cost + ce;
             if (c < L[v].cost) {
                 L[v].cost = c;
                 L[v].time_s = e->t_arrive_s;
                 L[v].fuel_kg = L[u].fuel_kg + e->fuel_kg;
                 L[v].pred = u;
                 L[v].setting = s;
-                if (zm_heap_push(&S->h, c + heuristic(g, v, S->goal, o, S->hd), v))
+                if (zm_heap_push(&S->h, c + S->hd[v], v))
                     return zm_error_set(err, ZM_ENOMEM, "route search: out of memory");
             }
         }
@@ -388,21 +444,27 @@ int zm_search_run(const zm_grid *g, int start, int goal, double t0_s, const zm_s
     int nthreads = o->threads > 1 ? o->threads : 1;
     S.L = malloc((size_t)nn * sizeof *S.L);
     S.hd = malloc((size_t)nn * sizeof *S.hd);
-    S.lb = calloc((size_t)g->nlat * (size_t)S.noff, sizeof *S.lb);
+    S.len = calloc((size_t)g->nlat * (size_t)S.noff, sizeof *S.len);
     S.h = (zm_heap){NULL, 0, 0};
     label *L = S.L;
-    if (!L || !S.hd || !S.lb) {
+    if (L && S.hd && S.len) {
+        edge_lengths(&S);
+        if (backward_bounds(&S)) {
+            free(L);
+            L = NULL;
+        }
+    }
+    if (!L || !S.hd || !S.len) {
         free(L);
         free(S.hd);
-        free(S.lb);
+        free(S.len);
         return zm_error_set(err, ZM_ENOMEM, "route search: out of memory for %ld nodes", nn);
     }
-    edge_bounds(&S);
+    S.L = L;
     for (long k = 0; k < nn; k++) {
         L[k].cost = INFINITY;
         L[k].pred = -1;
         L[k].done = 0;
-        S.hd[k] = NAN;
     }
     L[start].cost = 0;
     L[start].time_s = t0_s;
@@ -411,7 +473,7 @@ int zm_search_run(const zm_grid *g, int start, int goal, double t0_s, const zm_s
     long max_exp = o->max_expansions > 0 ? o->max_expansions : 4 * nn;
     helper_arg hargs[ZM_SEARCH_MAX_THREADS];
     S.helpers = nthreads > 1 ? pool_start(&S.pl, nthreads, hargs) : 0;
-    if (zm_heap_push(&S.h, heuristic(g, start, goal, o, S.hd), start)) {
+    if (zm_heap_push(&S.h, S.hd[start], start)) {
         rc = zm_error_set(err, ZM_ENOMEM, "route search: out of memory");
         goto done;
     }
@@ -426,7 +488,7 @@ int zm_search_run(const zm_grid *g, int start, int goal, double t0_s, const zm_s
         if (o->progress && (out->expansions & 4095) == 4095) {
             double d0 = S.hd[start], du = S.hd[u];
             o->progress(o->progress_ctx, out->expansions,
-                        isnan(d0) || isnan(du) || !(d0 > 0) ? 0 : fmin(fmax(1 - du / d0, 0), 1));
+                        !(d0 > 0 && d0 < (double)INFINITY) ? 0 : fmin(fmax(1 - du / d0, 0), 1));
         }
         if (++out->expansions > max_exp) {
             rc = zm_error_set(err, ZM_ENOCONV, "route search: more than %ld expansions", max_exp);
@@ -446,7 +508,7 @@ done:
     free(S.h.a);
     free(L);
     free(S.hd);
-    free(S.lb);
+    free(S.len);
     return rc;
 }
 

@@ -49,6 +49,7 @@ typedef struct entry {
     zm_field f;
     int g;         /* index into zm_forecast.grid */
     float abs_max; /* largest |value| (for zm_forecast_max_current) */
+    zm_current_tiles tiles; /* currents: where (zm_forecast_max_current_in); amax NULL else */
 } entry;
 
 /* The sampled quantities; the wave direction enters as its components. */
@@ -115,6 +116,7 @@ void zm_forecast_destroy(zm_forecast *fc)
     for (int r = 0; r < ZM_ROLE_COUNT; r++) {
         fc->e[r].f.rows = NULL; /* the grid's */
         zm_field_free(&fc->e[r].f);
+        free(fc->e[r].tiles.amax);
     }
     for (int p = 0; p < fc->npack; p++)
         free(fc->pack[p].data);
@@ -514,12 +516,19 @@ int zm_forecast_add_field(zm_forecast *fc, zm_field *f, zm_error *err)
     }
     in.missing_share = n ? (double)nan / (double)n : 1.0;
     check_data(&in, in.data, n, &in.check);
+    zm_current_tiles tiles = {NULL, 0, 0};
+    if ((in.role == ZM_ROLE_CURRENT_U || in.role == ZM_ROLE_CURRENT_V) &&
+        zm_current_tiles_build(&in, &tiles) != ZM_OK) {
+        zm_field_free(&in);
+        return zm_error_set(err, ZM_ENOMEM, "forecast: out of memory for '%s'", in.variable);
+    }
     int g = grid_for(fc, &in);
     int packed = g < 0 ? -1 : pack_field(fc, &in, g, n);
     if (packed < 0) {
         if (g >= 0 && in.rows == fc->grid[g].rows)
             in.rows = NULL; /* the grid's */
         zm_field_free(&in);
+        free(tiles.amax);
         return zm_error_set(err, ZM_ENOMEM, "forecast: out of memory for '%s'", in.variable);
     }
     if (packed) { /* one copy: the pack's */
@@ -529,6 +538,7 @@ int zm_forecast_add_field(zm_forecast *fc, zm_field *f, zm_error *err)
     e->f = in;
     e->g = g;
     e->abs_max = amax;
+    e->tiles = tiles;
     e->present = 1;
     return ZM_OK;
 }
@@ -1406,6 +1416,26 @@ double zm_forecast_max_current(const zm_forecast *fc)
     for (int k = 0; k < 2; k++)
         if (fc->e[c[k]].present) /* the largest |value| held, found when added */
             m2 += (double)fc->e[c[k]].abs_max * (double)fc->e[c[k]].abs_max;
+    return sqrt(m2);
+}
+
+double zm_forecast_max_current_in(const zm_forecast *fc, double lat_min_deg, double lat_max_deg,
+                                  double lon_min_deg, double lon_max_deg)
+{
+    if (!fc)
+        return 0;
+    double m2 = 0;
+    static const zm_field_role c[2] = {ZM_ROLE_CURRENT_U, ZM_ROLE_CURRENT_V};
+    for (int k = 0; k < 2; k++) {
+        const entry *e = &fc->e[c[k]];
+        if (!e->present)
+            continue;
+        double a = e->tiles.amax ? (double)zm_current_tiles_max(&e->tiles, &e->f, lat_min_deg,
+                                                                lat_max_deg, lon_min_deg,
+                                                                lon_max_deg)
+                                 : (double)e->abs_max;
+        m2 += a * a;
+    }
     return sqrt(m2);
 }
 

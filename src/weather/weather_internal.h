@@ -89,4 +89,21 @@ void *zm_field_data_alloc(size_t bytes);
  * of 8 MB or more (field.c; a no-op where madvise has no MADV_HUGEPAGE). */
 void zm_field_advise_huge(void *p, size_t bytes);
 
+/* The largest |value| of a current component over all its times, by
+ * tiles of ZM_CURRENT_TILE x ZM_CURRENT_TILE nodes of its grid
+ * (current_bound.c): amax[tj * tnlon + ti], owned. */
+#define ZM_CURRENT_TILE 8
+typedef struct zm_current_tiles {
+    float *amax;
+    int tnlat, tnlon;
+} zm_current_tiles;
+
+/* t from f's values (f->data, dense or by rows). ZM_OK or ZM_ENOMEM. */
+int zm_current_tiles_build(const zm_field *f, zm_current_tiles *t);
+
+/* The largest |value| held at the nodes of f that sampling within the box
+ * can reach (the cells of the box's points), at any time; 0 where none. */
+float zm_current_tiles_max(const zm_current_tiles *t, const zm_field *f, double lat_min,
+                           double lat_max, double lon_min, double lon_max);
+
 #endif
