@@ -70,11 +70,6 @@ typedef struct zm_search_opts {
     int nsettings;          /* engine settings tried per edge (1 .. ZM_SEARCH_MAX_SETTINGS) */
     double lambda_kg_per_s; /* cost = fuel + lambda * time; < 0: cost = time only */
     double max_sog_mps;     /* upper bound of speed over ground for the A* heuristic (0: none) */
-    /* NULL: max_sog_mps bounds every edge. Else nlat*nlon bounds [m/s] by
-     * node, each at most max_sog_mps: an edge's speed over ground is at
-     * most the larger of its two ends' (a bound of the weather near them:
-     * the local current). Used only with max_sog_mps > 0. */
-    const double *node_max_sog_mps;
     long max_expansions;    /* safety limit (0: nlat*nlon*4) */
     int first_feasible;     /* 1: per edge, only the first setting that is not blocked (settings
                                ordered fastest first; right for minimum time) */
@@ -89,6 +84,11 @@ typedef struct zm_search_opts {
      * progress line; the search does not depend on it. */
     void (*progress)(void *progress_ctx, long expansions, double fraction);
     void *progress_ctx;
+    /* NULL: max_sog_mps bounds every edge. Else nlat*nlon bounds [m/s] by
+     * node, each at most max_sog_mps: an edge's speed over ground is at
+     * most the larger of its two ends' (a bound of the weather near them:
+     * the local current). Used only with max_sog_mps > 0. */
+    const double *node_max_sog_mps;
 } zm_search_opts;
 
 typedef struct zm_search_result {
