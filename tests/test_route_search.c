@@ -97,7 +97,7 @@ Test(route_search, agrees_with_brute_force_time_dependent)
         fill(&t, 12);
         t.time_dependent = trial % 2;
         int nb = trial % 4 < 2 ? 8 : 16;
-        zm_search_opts o = {nb, 1, -1, 0, 0, 0, 1 + trial % 3, NULL, NULL, NULL}; /* 1-3 threads: the same answer */
+        zm_search_opts o = {nb, 1, -1, 0, 0, 0, 1 + trial % 3, NULL, NULL, NULL, NULL}; /* 1-3 threads: the same answer */
         zm_search_result r;
         zm_error err = {0};
         cr_assert_eq(zm_search_run(&g, 0, 11, 1000, &o, toy_edge, &t, &r, &err), ZM_OK, "%s",
@@ -134,7 +134,7 @@ static int geodesic_edge(void *ctx, int thread, int from, int to, double t_dep, 
 Test(route_search, astar_matches_dijkstra)
 {
     zm_grid g = {40, -30, 0.25, 0.25, 30, 40};
-    zm_search_opts d = {16, 1, -1, 0, 0, 0, 1, NULL, NULL, NULL}, a = {16, 1, -1, 7.0, 0, 0, 2, NULL, NULL, NULL};
+    zm_search_opts d = {16, 1, -1, 0, 0, 0, 1, NULL, NULL, NULL, NULL}, a = {16, 1, -1, 7.0, 0, 0, 2, NULL, NULL, NULL, NULL};
     zm_search_result rd, ra;
     zm_error err = {0};
     int goal = zm_grid_id(&g, 25, 37);
@@ -153,7 +153,7 @@ Test(route_search, blocked_wall_with_gap_and_no_way)
     fill(&t, 25);
     for (int j = 0; j < 5; j++)
         t.blocked[j * 5 + 2] = j != 4; /* wall in column 2, gap at the top row */
-    zm_search_opts o = {8, 1, -1, 0, 0, 0, 1, NULL, NULL, NULL};
+    zm_search_opts o = {8, 1, -1, 0, 0, 0, 1, NULL, NULL, NULL, NULL};
     zm_search_result r;
     zm_error err = {0};
     cr_assert_eq(zm_search_run(&g, 0, 4, 0, &o, toy_edge, &t, &r, &err), ZM_OK, "%s", err.msg);
@@ -176,7 +176,7 @@ Test(route_search, settings_follow_lambda)
     zm_grid g = {0, 0, 1, 1, 3, 3};
     toy t = {0};
     fill(&t, 9);
-    zm_search_opts slow = {8, 2, 0.0, 0, 0, 0, 1, NULL, NULL, NULL}, fast = {8, 2, 100.0, 0, 0, 0, 2, NULL, NULL, NULL};
+    zm_search_opts slow = {8, 2, 0.0, 0, 0, 0, 1, NULL, NULL, NULL, NULL}, fast = {8, 2, 100.0, 0, 0, 0, 2, NULL, NULL, NULL, NULL};
     zm_search_result a, b;
     zm_error err = {0};
     cr_assert_eq(zm_search_run(&g, 0, 8, 0, &slow, toy_edge, &t, &a, &err), ZM_OK);
@@ -197,7 +197,7 @@ Test(route_search, bad_arguments)
     fill(&t, 9);
     zm_search_result r;
     zm_error err = {0};
-    zm_search_opts o = {12, 1, -1, 0, 0, 0, 1, NULL, NULL, NULL};
+    zm_search_opts o = {12, 1, -1, 0, 0, 0, 1, NULL, NULL, NULL, NULL};
     cr_assert_eq(zm_search_run(&g, 0, 8, 0, &o, toy_edge, &t, &r, &err), ZM_EINVAL);
     cr_assert(strstr(err.msg, "neighbourhood"));
     o.neighbourhood = 8;
