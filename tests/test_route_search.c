@@ -8,6 +8,7 @@
 #include <stdlib.h>
 #include <string.h>
 
+#include "zermelo/geography.h"
 #include "zermelo/route_search.h"
 
 /* Deterministic edge costs: a base time per (from, to) pair, made time
@@ -41,7 +42,7 @@ static int toy_edge(void *ctx, int thread, int from, int to, double t_dep, int s
 
 static int neighbours(const zm_grid *g, int nb, int u, int *out)
 {
-    const int (*off)[2];
+    const int(*off)[2];
     int n = zm_search_offsets(nb, &off), k = 0;
     for (int m = 0; m < n; m++) {
         int j = u / g->nlon + off[m][0], i = u % g->nlon + off[m][1];
@@ -97,7 +98,8 @@ Test(route_search, agrees_with_brute_force_time_dependent)
         fill(&t, 12);
         t.time_dependent = trial % 2;
         int nb = trial % 4 < 2 ? 8 : 16;
-        zm_search_opts o = {nb, 1, -1, 0, 0, 0, 1 + trial % 3, NULL, NULL, NULL, NULL}; /* 1-3 threads: the same answer */
+        zm_search_opts o = {nb,   1,    -1,   0,   0, 0, 1 + trial % 3,
+                            NULL, NULL, NULL, NULL}; /* 1-3 threads: the same answer */
         zm_search_result r;
         zm_error err = {0};
         cr_assert_eq(zm_search_run(&g, 0, 11, 1000, &o, toy_edge, &t, &r, &err), ZM_OK, "%s",
@@ -116,7 +118,8 @@ Test(route_search, agrees_with_brute_force_time_dependent)
 /* A* with an admissible bound gives the same optimum as Dijkstra and
  * expands no more nodes. Edge times are the geodesic distance at 7 m/s, so
  * 7 m/s bounds the speed. */
-static int geodesic_edge(void *ctx, int thread, int from, int to, double t_dep, int setting, zm_edge *e)
+static int geodesic_edge(void *ctx, int thread, int from, int to, double t_dep, int setting,
+                         zm_edge *e)
 {
     const zm_grid *g = ctx;
     (void)setting;
@@ -134,7 +137,8 @@ static int geodesic_edge(void *ctx, int thread, int from, int to, double t_dep, 
 Test(route_search, astar_matches_dijkstra)
 {
     zm_grid g = {40, -30, 0.25, 0.25, 30, 40};
-    zm_search_opts d = {16, 1, -1, 0, 0, 0, 1, NULL, NULL, NULL, NULL}, a = {16, 1, -1, 7.0, 0, 0, 2, NULL, NULL, NULL, NULL};
+    zm_search_opts d = {16, 1, -1, 0, 0, 0, 1, NULL, NULL, NULL, NULL},
+                   a = {16, 1, -1, 7.0, 0, 0, 2, NULL, NULL, NULL, NULL};
     zm_search_result rd, ra;
     zm_error err = {0};
     int goal = zm_grid_id(&g, 25, 37);
@@ -176,7 +180,8 @@ Test(route_search, settings_follow_lambda)
     zm_grid g = {0, 0, 1, 1, 3, 3};
     toy t = {0};
     fill(&t, 9);
-    zm_search_opts slow = {8, 2, 0.0, 0, 0, 0, 1, NULL, NULL, NULL, NULL}, fast = {8, 2, 100.0, 0, 0, 0, 2, NULL, NULL, NULL, NULL};
+    zm_search_opts slow = {8, 2, 0.0, 0, 0, 0, 1, NULL, NULL, NULL, NULL},
+                   fast = {8, 2, 100.0, 0, 0, 0, 2, NULL, NULL, NULL, NULL};
     zm_search_result a, b;
     zm_error err = {0};
     cr_assert_eq(zm_search_run(&g, 0, 8, 0, &slow, toy_edge, &t, &a, &err), ZM_OK);
@@ -253,4 +258,96 @@ Test(route_search, failing_edge_message_is_handed_on)
             else
                 cr_assert_str_eq(err.msg, first);
         }
+}
+
+/* Local speed bounds (zm_search_opts.node_max_sog_mps): edges at 5 m/s,
+ * except within a band of columns (a current) at 9 m/s. The bound of each
+ * node is 9 m/s within 3 columns of the band (the reach of a move: every
+ * edge touching the band has an end there), 5.05 m/s elsewhere. The
+ * optimum equals Dijkstra's (to the rounding of the summed edge times,
+ * 1e-9), no edge beats its bound, and the tighter heuristic settles no
+ * more nodes than the one bound everywhere, which settles no more than
+ * Dijkstra. */
+typedef struct band {
+    zm_grid g;
+    int i0, i1; /* the band's columns */
+    double slow, fast;
+} band;
+
+static double band_speed(const band *b, int from, int to)
+{
+    int a = from % b->g.nlon, c = to % b->g.nlon;
+    int in = (a >= b->i0 && a <= b->i1) || (c >= b->i0 && c <= b->i1);
+    return in ? b->fast : b->slow;
+}
+
+static int band_edge(void *ctx, int thread, int from, int to, double t_dep, int setting, zm_edge *e)
+{
+    const band *b = ctx;
+    const zm_grid *g = &b->g;
+    (void)thread;
+    (void)setting;
+    double s, a1, a2;
+    zm_geo_inverse(zm_grid_lat(g, from), zm_grid_lon(g, from), zm_grid_lat(g, to),
+                   zm_grid_lon(g, to), &s, &a1, &a2, NULL);
+    e->blocked = 0;
+    e->t_arrive_s = t_dep + s / band_speed(b, from, to);
+    e->fuel_kg = 0;
+    return ZM_OK;
+}
+
+static double *band_bounds(const band *b, double slow_bound)
+{
+    const zm_grid *g = &b->g;
+    double *nb = malloc((size_t)g->nlat * (size_t)g->nlon * sizeof *nb);
+    for (int j = 0; j < g->nlat; j++)
+        for (int i = 0; i < g->nlon; i++)
+            nb[zm_grid_id(g, j, i)] = i >= b->i0 - 3 && i <= b->i1 + 3 ? b->fast : slow_bound;
+    return nb;
+}
+
+Test(route_search, local_bounds_keep_the_optimum_and_settle_fewer)
+{
+    band b = {{40, -30, 0.25, 0.25, 30, 40}, 18, 20, 5.0, 9.0};
+    double *nb = band_bounds(&b, 5.05);
+    zm_search_opts d = {16, 1, -1, 0, 0, 0, 1, NULL, NULL, NULL, NULL};
+    zm_search_opts a = d, l = d;
+    a.max_sog_mps = l.max_sog_mps = 9.0;
+    l.node_max_sog_mps = nb;
+    l.threads = 2;
+    zm_search_result rd, ra, rl;
+    zm_error err = {0};
+    int goal = zm_grid_id(&b.g, 25, 37);
+    cr_assert_eq(zm_search_run(&b.g, 0, goal, 0, &d, band_edge, &b, &rd, &err), ZM_OK);
+    cr_assert_eq(zm_search_run(&b.g, 0, goal, 0, &a, band_edge, &b, &ra, &err), ZM_OK);
+    cr_assert_eq(zm_search_run(&b.g, 0, goal, 0, &l, band_edge, &b, &rl, &err), ZM_OK);
+    cr_assert_float_eq(ra.cost, rd.cost, 1e-9 * rd.cost);
+    cr_assert_float_eq(rl.cost, rd.cost, 1e-9 * rd.cost);
+    cr_assert_eq(ra.bound_violations, 0);
+    cr_assert_eq(rl.bound_violations, 0);
+    cr_assert(ra.expansions <= rd.expansions, "%ld vs %ld", ra.expansions, rd.expansions);
+    cr_assert(rl.expansions < ra.expansions, "%ld vs %ld", rl.expansions, ra.expansions);
+    cr_log_info("settled: Dijkstra %ld, one bound %ld, local bounds %ld", rd.expansions,
+                ra.expansions, rl.expansions);
+    zm_search_result_free(&rd);
+    zm_search_result_free(&ra);
+    zm_search_result_free(&rl);
+    free(nb);
+}
+
+/* A bound below the edges' speed (4 m/s where they sail at 5) is not a
+ * bound: the search counts the edges that beat it, so that its caller
+ * searches again without (route_graph.c). */
+Test(route_search, a_wrong_bound_is_counted)
+{
+    band b = {{40, -30, 0.25, 0.25, 12, 16}, 7, 8, 5.0, 9.0};
+    double *nb = band_bounds(&b, 4.0);
+    zm_search_opts l = {16, 1, -1, 9.0, 0, 0, 1, NULL, NULL, NULL, nb};
+    zm_search_result r;
+    zm_error err = {0};
+    cr_assert_eq(zm_search_run(&b.g, 0, zm_grid_id(&b.g, 10, 3), 0, &l, band_edge, &b, &r, &err),
+                 ZM_OK);
+    cr_assert_gt(r.bound_violations, 0);
+    zm_search_result_free(&r);
+    free(nb);
 }
