@@ -207,3 +207,62 @@ Test(leg, geometry_sails_like_the_leg, .timeout = 120)
     zm_forecast_destroy(fc);
     zm_ship_destroy(s);
 }
+
+/* A leg's shape (zm_leg_shape_init at longitude 0) moved east to a leg's
+ * start (zm_leg_geometry_from_shape) gives that leg's geometry: the grid
+ * search's edges take it so. The geodesic's length, course and midpoints
+ * agree with zm_leg_geometry_init's to rounding: the same geodesic solved
+ * at another longitude, its end lon1 + dlon rounded in double (at 360 deg
+ * 6e-14 deg, 7e-9 m): 1e-7 m, 1e-10 rad and 1e-11 deg are some ten times
+ * that, and a millionth of what a leg's sailing resolves; also across the
+ * antimeridian; pieces and blocking are the same. */
+Test(leg, shape_moved_east_is_the_leg_there, .timeout = 60)
+{
+    zm_ship *s = load_ship("bulker-185.ship");
+    zm_forecast *fc = storm();
+    zm_leg_config cfg = test_leg_config(s, fc);
+    zm_leg_evaluator *ev = test_leg_evaluator(&cfg);
+    zm_error err = {0};
+    /* not whole numbers of pieces, where the rounding could add one */
+    const double lengths_nm[] = {8.3, 45.7, 300.1, 900.3};
+    const double lats[] = {-60, 10, 48, 70};
+    const double lons[] = {-70, -12.5, 0, 179.9, 359.5};
+    for (int li = 0; li < 4; li++)
+        for (int la = 0; la < 4; la++)
+            for (int az = 5; az < 360; az += 40) {
+                double lat2, dlon;
+                cr_assert_eq(zm_geo_direct(lats[la], 0, az * DEG, lengths_nm[li] * NM, &lat2, &dlon,
+                                           NULL, NULL),
+                             ZM_OK);
+                zm_leg_shape sh;
+                cr_assert_eq(zm_leg_shape_init(ev, lats[la], lat2, dlon, &sh, &err), ZM_OK, "%s",
+                             err.msg);
+                for (int lo = 0; lo < 5; lo++) {
+                    double lon1 = lons[lo], lon2 = lon1 + dlon;
+                    zm_leg_geometry a, b;
+                    cr_assert_eq(zm_leg_geometry_init(ev, lats[la], lon1, lat2, lon2, &a, &err),
+                                 ZM_OK, "%s", err.msg);
+                    zm_leg_geometry_from_shape(ev, &sh, lon1, lon2, &b);
+                    cr_assert_float_eq(b.distance_m, a.distance_m, 1e-7,
+                                       "%.17g vs %.17g, %g nm at %g N %g E az %d", b.distance_m,
+                                       a.distance_m, lengths_nm[li], lats[la], lon1, az);
+                    cr_assert_float_eq(b.cog_rad, a.cog_rad, 1e-10);
+                    cr_assert_eq(b.npieces, a.npieces);
+                    cr_assert_eq(b.nmid, a.nmid);
+                    cr_assert_eq(b.block, a.block);
+                    cr_assert_eq(b.lon1_deg, lon1);
+                    cr_assert_eq(b.lon2_deg, lon2);
+                    for (int k = 0; k < a.nmid; k++) {
+                        cr_assert_float_eq(b.mid_lat_deg[k], a.mid_lat_deg[k], 1e-11);
+                        cr_assert_float_eq(remainder(b.mid_lon_deg[k] - a.mid_lon_deg[k], 360.0),
+                                           0.0, 1e-11);
+                        cr_assert(b.mid_lon_deg[k] >= -180 && b.mid_lon_deg[k] < 180);
+                        cr_assert_float_eq(b.mid_cog_rad[k], a.mid_cog_rad[k], 1e-10);
+                    }
+                }
+                zm_leg_shape_free(&sh);
+            }
+    zm_leg_evaluator_destroy(ev);
+    zm_forecast_destroy(fc);
+    zm_ship_destroy(s);
+}
