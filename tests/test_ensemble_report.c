@@ -89,7 +89,8 @@ Test(ensemble_report, series_marks_the_recommended)
     snprintf(path, sizeof path, "%s/series.png", dir);
     double t[4] = {T0, T0 + 6 * 3600.0, T0 + 12 * 3600.0, T0 + 18 * 3600.0};
     double y[4] = {60, 55, NAN, 58};
-    zm_series_plot p = {4, t, y, 1, 0x1f77b4, "passage [h]", NULL};
+    zm_series_plot p = {.n = 4, .t_s = t, .y = y, .marked = 1, .rgb = 0x1f77b4,
+                        .y_label = "passage [h]"};
     zm_dist_layout L;
     double y0, y1;
     zm_error err = {0};

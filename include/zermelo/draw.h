@@ -235,13 +235,24 @@ int zm_draw_distribution(const zm_dist_plot *p, const char *path, zm_error *err)
 /* A quantity against departure time (a departure window): points joined by
  * a line in rgb, NaN a gap; the marked point (the recommended departure,
  * -1: none) circled in red with a vertical line. The same fixed page as
- * the plots (1200 x 400 px); the layout's x in s since 1970 UTC. */
+ * the plots (1200 x 400 px); the layout's x in s since 1970 UTC.
+ * Where box is given, each point also has a distribution over an ensemble
+ * drawn upright at its time as zm_dist_row's are across (a P10-P90 box in
+ * the tint of rgb, P50 bar, mean circle, whisker to the worst member's
+ * cross; the marked one bold; box[i].label, rgb and highlight unused; a
+ * point whose P10, P50, P90 or mean is not finite has no box), each box
+ * 0.6 of the least spacing of the times wide (6 h for a single point); the
+ * layout's y range holds the boxes. has_limit: a dashed line at y_limit
+ * in the limit red (e.g. the largest exceedance probability allowed). */
 typedef struct zm_series_plot {
     int n; /* >= 1 */
     const double *t_s, *y;
     int marked;
     unsigned rgb;
     const char *y_label, *title;
+    const zm_dist_row *box; /* NULL: none; else n rows */
+    int has_limit;
+    double y_limit;
 } zm_series_plot;
 
 int zm_series_plot_layout(const zm_series_plot *p, zm_dist_layout *out, double *y_min,

@@ -46,6 +46,29 @@ typedef struct zm_report_fact {
     const char *json_key; /* its key in the JSON document (data-json-key in the page), or NULL */
 } zm_report_fact;
 
+/* A cell of a table of the report's own (zm_report_table): text, or
+ * (text NULL) a number printed with decimals digits as the --json
+ * document rounds it (NaN: an em dash); json_key its dotted path in the
+ * JSON document ("departures.planned.3.ensemble.measure_h": data-json-key
+ * in the page, compared with the document by tests/browser), or NULL. */
+typedef struct zm_report_cell {
+    const char *text;
+    double value;
+    int decimals;
+    const char *json_key;
+} zm_report_cell;
+
+/* A table of the summary beyond the routes' rows (a departure window's
+ * departures): ncols headers, nrows x ncols cells row by row, the row
+ * highlighted (the recommended one; -1: none) in bold. */
+typedef struct zm_report_table {
+    const char *title; /* its heading; NULL: none */
+    int ncols, nrows;
+    const char *const *headers;
+    const zm_report_cell *cells;
+    int highlight;
+} zm_report_table;
+
 typedef struct zm_report {
     const char *title;    /* e.g. "Ushant to New York" */
     const char *subtitle; /* ship, condition, departure; NULL: none */
@@ -60,6 +83,8 @@ typedef struct zm_report {
     const zm_report_blocked *blocked;
     int nfacts;
     const zm_report_fact *facts;
+    int ntables; /* after the facts */
+    const zm_report_table *tables;
     int nframes;
     const zm_report_frame *frames;
     int nplots;

@@ -283,6 +283,8 @@ struct cli_report {
     int (*extra)(const struct cli_report *in, const char *dir, zm_report_image *out,
                  char (*paths)[4352], int max, int *n);
     const void *extra_user;
+    int ntables; /* the summary's tables of the report's own (zm_report_table) */
+    const zm_report_table *tables;
 };
 /* Draws the frames and plots into a private temporary directory, writes
  * the report atomically, removes the directory (also on an error). Prints
@@ -403,5 +405,16 @@ int cli_ensemble_report(const char *cmd, const cli_report_opts *o, const zm_rout
  * plots, the JSON document embedded. */
 int cli_window_report(const char *cmd, const cli_report_opts *o, const zm_route_request *q,
                       const zm_ship *ship, const struct zm_window *w, const char *json);
+struct zm_ens_window;
+struct zm_ens_window_request;
+/* route --ensemble --depart-window --report: the chosen route's duration
+ * and fuel over the members (boxes) and the exceedance probability against
+ * its limit, each against the departure with the recommended one circled;
+ * the table of departures (each cell keyed to the JSON's
+ * departures.planned[i]); the recommended departure's chosen route on the
+ * maps with its plots; the JSON document embedded. */
+int cli_enswin_report(const char *cmd, const cli_report_opts *o, const zm_route_request *q,
+                      const zm_ship *ship, const struct zm_ens_window_request *wq,
+                      const struct zm_ens_window *w, const char *json);
 
 #endif

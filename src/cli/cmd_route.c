@@ -1343,23 +1343,14 @@ static const cli_report_opts *report_opts(route_opts *ro)
     return ro->report ? &o : NULL;
 }
 
-/* --ensemble (route_ensemble.c): minimum time by the grid search only. */
+/* --ensemble (route_ensemble.c; its options checked before any work by
+ * cli_ensemble_options). */
 static int ensemble_hook(route_opts *ro, const zm_ship *ship, const zm_surroundings *s)
 {
-    if (ro->compare || ro->pareto || ro->fuel_objective || ro->isochrone) {
-        fprintf(stderr, "zermelo %s: --ensemble plans minimum time by the grid search (route "
-                        "--objective time --method graph)\n", ro->cmd);
-        return EXIT_USAGE;
-    }
     const cli_ens_args a = {ro->cmd, &ro->q, s, ship, opt(ro, "risk")->value,
                             opt(ro, "max-exceedance-probability")->value, given(ro, "json"),
                             given(ro, "stats"), ro->out, given(ro, "refine"), report_opts(ro)};
     if (ro->win.on) { /* the ensemble at each departure (route_enswin.c): least risk by default */
-        if (a.report) {
-            fprintf(stderr, "zermelo %s: --report is not drawn for --ensemble with "
-                            "--depart-window yet (each alone has its report)\n", ro->cmd);
-            return EXIT_USAGE;
-        }
         cli_window w = ro->win;
         if (!given(ro, "window-objective"))
             w.objective = ZM_WINDOW_RISK;
@@ -1380,7 +1371,7 @@ static int route_main(int argc, char **argv, int compare)
     if ((code = cli_ensemble_options(ro.cmd, given(&ro, "ensemble"),
                                      compare || ro.pareto || ro.fuel_objective || ro.isochrone,
                                      opt(&ro, "risk")->value,
-                                     opt(&ro, "max-exceedance-probability")->value)))
+                                     opt(&ro, "max-exceedance-probability")->value, &ro.win)))
         return code;
     zm_ship *ship = NULL;
     zm_leg_config cfg;

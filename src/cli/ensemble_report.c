@@ -2,7 +2,9 @@
  * map frames, the distributions of duration and fuel over the members, the
  * facts of the robust choice) and of route --depart-window (duration, fuel
  * and warnings against the departure, the recommended route's maps and
- * plots), through cli_report_write (report_cli.c).
+ * plots) and of the two together (the ensemble at each departure: its
+ * distributions, exceedance and table against the departure), through
+ * cli_report_write (report_cli.c).
  * SPDX-License-Identifier: MIT */
 #include <math.h>
 #include <stdlib.h>
@@ -298,8 +300,8 @@ static int win_extra(const cli_report *in, const char *dir, zm_report_image *out
     for (int k = 0; k < 3 && *n < max && !code; k++) {
         snprintf(paths[*n], sizeof paths[*n], "%s/window-%s.png", dir, what[k]);
         cli_tmpdir_note(paths[*n]);
-        zm_series_plot p = {w->n, t, y[k], w->best, col[k], ylab[k], cap[k]};
-        p.title = NULL;
+        zm_series_plot p = {
+            .n = w->n, .t_s = t, .y = y[k], .marked = w->best, .rgb = col[k], .y_label = ylab[k]};
         zm_error err = {0};
         int rc = zm_draw_series(&p, paths[*n], &err);
         if (rc == ZM_EINVAL && !strstr(err.msg, "no finite"))
@@ -342,5 +344,246 @@ int cli_window_report(const char *cmd, const cli_report_opts *o, const zm_route_
     rp.extra_user = w;
     int code = cli_report_write(&rp);
     free(b);
+    return code;
+}
+
+/* ---- the ensemble at each departure -------------------------------------- */
+
+typedef struct enswin_pictures {
+    const zm_ens_window_request *q;
+    const zm_ens_window *w;
+    char cap[3][400]; /* the captions (enswin_captions), alive as long as the report */
+} enswin_pictures;
+
+static void enswin_captions(enswin_pictures *e)
+{
+    char risk[32];
+    zm_risk_name(&e->q->ens.risk, risk, sizeof risk);
+    snprintf(e->cap[0], sizeof e->cap[0],
+             "Duration of each departure's chosen route over the members (P10 to P90 box, P50 "
+             "bar, mean circle, worst cross); the line joins the %s durations; the recommended "
+             "departure circled",
+             risk);
+    snprintf(e->cap[1], sizeof e->cap[1],
+             "Fuel of each departure's chosen route over the members (P10 to P90 box, P50 bar, "
+             "mean circle, worst cross); the line joins the means; the recommended departure "
+             "circled");
+    snprintf(e->cap[2], sizeof e->cap[2],
+             "Share of the members with a seakeeping exceedance on each departure's chosen route "
+             "(a warning, danger averted only by slowing or waiting, or no way through); the "
+             "dashed line the limit (%.3f); the recommended departure circled",
+             e->q->ens.max_exceedance_probability);
+}
+
+/* Departure i's chosen candidate, NULL where it was not planned. */
+static const zm_ens_candidate *enswin_chosen(const zm_ens_window *w, int i)
+{
+    const zm_ens_departure *e = &w->ens[i];
+    if (w->window.dep[i].rc != ZM_OK || e->chosen < 0 || e->chosen >= e->result.ncandidates)
+        return NULL;
+    return &e->result.cand[e->chosen];
+}
+
+static double finite_or_nan(double v)
+{
+    return isfinite(v) ? v : (double)NAN;
+}
+
+/* The duration's and the fuel's boxes against the departure (the line: the
+ * risk measure of the duration, the mean fuel) and the exceedance
+ * probability against its limit, the recommended departure circled. */
+static int enswin_extra(const cli_report *in, const char *dir, zm_report_image *out,
+                        char (*paths)[4352], int max, int *n)
+{
+    const enswin_pictures *e = in->extra_user;
+    const zm_window *win = &e->w->window;
+    int nd = win->n;
+    double *t = malloc((size_t)nd * 4 * sizeof *t);
+    zm_dist_row *box = calloc((size_t)nd * 2, sizeof *box);
+    if (!t || !box) {
+        free(t);
+        free(box);
+        fprintf(stderr, "zermelo %s: out of memory\n", in->cmd);
+        return EXIT_INTERNAL;
+    }
+    double *y[3] = {t + nd, t + 2 * nd, t + 3 * nd};
+    for (int i = 0; i < nd; i++) {
+        const zm_ens_candidate *c = enswin_chosen(e->w, i);
+        t[i] = win->dep[i].t_depart_s;
+        y[0][i] = c ? finite_or_nan(e->w->ens[i].measure_s / 3600) : (double)NAN;
+        y[1][i] = c ? finite_or_nan(c->fuel_kg.mean / 1000) : (double)NAN;
+        y[2][i] = c ? e->w->ens[i].p_exceedance : (double)NAN;
+        const zm_ens_dist *d[2] = {c ? &c->duration_s : NULL, c ? &c->fuel_kg : NULL};
+        for (int k = 0; k < 2; k++) {
+            double s = k ? 1000 : 3600;
+            box[k * nd + i] = d[k] ? (zm_dist_row){NULL,
+                                                   0,
+                                                   d[k]->p10 / s,
+                                                   d[k]->p50 / s,
+                                                   d[k]->p90 / s,
+                                                   d[k]->mean / s,
+                                                   d[k]->worst / s,
+                                                   0}
+                                   : (zm_dist_row){NULL, 0, NAN, NAN, NAN, NAN, NAN, 0};
+        }
+    }
+    static const char *const what[3] = {"duration", "fuel", "exceedance"};
+    static const char *const ylab[3] = {"passage [h]", "fuel [t]", "P(exceedance)"};
+    static const unsigned col[3] = {0x1f77b4, 0x2ca02c, 0xff7f0e};
+    int code = EXIT_OK;
+    *n = 0;
+    for (int k = 0; k < 3 && *n < max && !code; k++) {
+        snprintf(paths[*n], sizeof paths[*n], "%s/enswin-%s.png", dir, what[k]);
+        cli_tmpdir_note(paths[*n]);
+        zm_series_plot p = {
+            .n = nd, .t_s = t, .y = y[k], .marked = win->best, .rgb = col[k], .y_label = ylab[k]};
+        p.box = k < 2 ? box + k * nd : NULL;
+        p.has_limit = k == 2;
+        p.y_limit = e->q->ens.max_exceedance_probability;
+        zm_error err = {0};
+        int rc = zm_draw_series(&p, paths[*n], &err);
+        if (rc && !(rc == ZM_EINVAL && strstr(err.msg, "no finite")))
+            code = cli_fail(in->cmd, rc, &err);
+        else if (!rc) {
+            out[*n] = (zm_report_image){paths[*n], e->cap[k]};
+            (*n)++;
+        }
+    }
+    free(t);
+    free(box);
+    return code;
+}
+
+#define ENSWIN_COLS 11
+
+/* The table of departures: each cell's text and JSON key (the --json
+ * document's departures.planned[i], its rounding). */
+typedef struct enswin_table {
+    zm_report_cell cell[ZM_WINDOW_MAX_DEPARTURES][ENSWIN_COLS];
+    char key[ZM_WINDOW_MAX_DEPARTURES][ENSWIN_COLS][96];
+    char text[ZM_WINDOW_MAX_DEPARTURES][4][ZM_ERROR_MSG_LEN + 16];
+} enswin_table;
+
+static void enswin_row(enswin_table *tb, const zm_ens_window *w, int i)
+{
+    const zm_ens_candidate *c = enswin_chosen(w, i);
+    const zm_ens_departure *e = &w->ens[i];
+    static const char *const keys[ENSWIN_COLS] = {"departure",
+                                                  "ensemble.chosen",
+                                                  "ensemble.duration_h.p10",
+                                                  "ensemble.duration_h.p50",
+                                                  "ensemble.duration_h.p90",
+                                                  "ensemble.measure_h",
+                                                  "ensemble.p50_arrival",
+                                                  "ensemble.fuel_t.p50",
+                                                  "ensemble.fuel_t.p90",
+                                                  "ensemble.p_exceedance",
+                                                  "ensemble.within_limit"};
+    for (int k = 0; k < ENSWIN_COLS; k++)
+        snprintf(tb->key[i][k], sizeof tb->key[i][k], "departures.planned.%d.%s", i, keys[k]);
+    zm_iso_time_format(w->window.dep[i].t_depart_s, tb->text[i][0], sizeof tb->text[i][0]);
+    tb->cell[i][0] = (zm_report_cell){tb->text[i][0], 0, 0, tb->key[i][0]};
+    if (!c) {
+        snprintf(tb->text[i][1], sizeof tb->text[i][1], "no route: %s", w->window.dep[i].why);
+        tb->cell[i][1] = (zm_report_cell){tb->text[i][1], 0, 0, NULL};
+        for (int k = 2; k < ENSWIN_COLS; k++)
+            tb->cell[i][k] = (zm_report_cell){NULL, NAN, 0, NULL};
+        return;
+    }
+    snprintf(tb->text[i][1], sizeof tb->text[i][1], "%s", c->name);
+    zm_iso_time_format(e->p50_arrival_s, tb->text[i][2], sizeof tb->text[i][2]);
+    snprintf(tb->text[i][3], sizeof tb->text[i][3], "%s", e->feasible ? "true" : "false");
+    const double v[ENSWIN_COLS] = {0,
+                                   0,
+                                   c->duration_s.p10 / 3600,
+                                   c->duration_s.p50 / 3600,
+                                   c->duration_s.p90 / 3600,
+                                   e->measure_s / 3600,
+                                   0,
+                                   c->fuel_kg.p50 / 1000,
+                                   c->fuel_kg.p90 / 1000,
+                                   e->p_exceedance,
+                                   0};
+    for (int k = 1; k < ENSWIN_COLS; k++) {
+        const char *txt = k == 1    ? tb->text[i][1]
+                          : k == 6  ? tb->text[i][2]
+                          : k == 10 ? tb->text[i][3]
+                                    : NULL;
+        /* the JSON's null (a value that is not finite) is not compared */
+        int finite = txt || isfinite(v[k]);
+        tb->cell[i][k] = (zm_report_cell){txt, v[k], k == 9 ? 4 : 3, finite ? tb->key[i][k] : NULL};
+    }
+}
+
+int cli_enswin_report(const char *cmd, const cli_report_opts *o, const zm_route_request *q,
+                      const zm_ship *ship, const zm_ens_window_request *wq, const zm_ens_window *w,
+                      const char *json)
+{
+    const zm_window *win = &w->window;
+    if (win->best < 0) {
+        fprintf(stderr, "zermelo %s: --report: no report: no departure was planned (%s)\n", cmd,
+                win->why);
+        return EXIT_UNATTAINABLE;
+    }
+    report_frame_text *b = malloc(sizeof *b);
+    enswin_table *tb = malloc(sizeof *tb);
+    if (!b || !tb) {
+        free(b);
+        free(tb);
+        fprintf(stderr, "zermelo %s: out of memory\n", cmd);
+        return EXIT_INTERNAL;
+    }
+    char what[700], a[40], z[40], risk[32];
+    zm_iso_time_format(win->n ? win->dep[0].t_depart_s : 0, a, sizeof a);
+    zm_iso_time_format(win->n ? win->dep[win->n - 1].t_depart_s : 0, z, sizeof z);
+    zm_risk_name(&wq->ens.risk, risk, sizeof risk);
+    snprintf(what, sizeof what, "%d departures %s to %s, the ensemble of %d members at each; %s",
+             win->n, a, z, wq->ens.nmembers, win->why);
+    cli_report rp;
+    report_common(&rp, b, cmd, o, q, ship, what);
+    for (int i = 0; i < win->n; i++)
+        enswin_row(tb, w, i);
+    static const char *const heads[ENSWIN_COLS] = {
+        "Departure (UTC)", "Chosen route",  "P10 [h]",           "P50 [h]",
+        "P90 [h]",         "Measure [h]",   "P50 arrival (UTC)", "Fuel P50 [t]",
+        "Fuel P90 [t]",    "P(exceedance)", "Within limit"};
+    char title[160];
+    snprintf(title, sizeof title,
+             "Departures: the chosen route's duration over the members, the measure the %s", risk);
+    zm_report_table t = {title, ENSWIN_COLS, win->n, heads, &tb->cell[0][0], win->best};
+    /* the recommended departure's figures, as its row of the JSON has them */
+    char lab[3][160], key[3][96];
+    static const char *const fk[3] = {"measure_h", "duration_h.p50", "p_exceedance"};
+    const zm_ens_candidate *c = enswin_chosen(w, win->best);
+    double fv[3] = {w->ens[win->best].measure_s / 3600, c ? c->duration_s.p50 / 3600 : (double)NAN,
+                    w->ens[win->best].p_exceedance};
+    zm_report_fact f[3];
+    for (int k = 0; k < 3; k++) {
+        snprintf(lab[k], sizeof lab[k], "recommended departure %s (%s): %s", tb->text[win->best][0],
+                 c ? c->name : "-",
+                 k == 0   ? risk
+                 : k == 1 ? "P50 duration"
+                          : "probability of an exceedance");
+        snprintf(key[k], sizeof key[k], "departures.planned.%d.ensemble.%s", win->best, fk[k]);
+        f[k] = (zm_report_fact){lab[k], cli_nz(fv[k], k == 2 ? 4 : 3), k == 2 ? "" : "h",
+                                k == 2 ? 4 : 3, key[k]};
+    }
+    const zm_voyage *v[1] = {&win->dep[win->best].voyage};
+    static const unsigned rgb[1] = {REC_RGB};
+    enswin_pictures e = {.q = wq, .w = w};
+    enswin_captions(&e);
+    rp.nvoyages = 1;
+    rp.voyages = v;
+    rp.rgb = rgb;
+    rp.nfacts = 3;
+    rp.facts = f;
+    rp.ntables = 1;
+    rp.tables = &t;
+    rp.json = json;
+    rp.extra = enswin_extra;
+    rp.extra_user = &e;
+    int code = cli_report_write(&rp);
+    free(b);
+    free(tb);
     return code;
 }

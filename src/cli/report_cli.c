@@ -322,6 +322,8 @@ int cli_report_write(const cli_report *in)
     r.blocked = in->blocked;
     r.nfacts = in->nfacts;
     r.facts = in->facts;
+    r.ntables = in->ntables;
+    r.tables = in->tables;
     r.nframes = nframes;
     r.frames = frames;
     r.nplots = nplots;

@@ -125,7 +125,7 @@ static void print_text(const cli_ens_args *a, const zm_ens_request *q, const zm_
 
 /* ---- JSON ---------------------------------------------------------------- */
 
-static void json_dist(json_w *j, const char *key, const zm_ens_dist *d, double scale)
+void cli_ens_json_dist(json_w *j, const char *key, const zm_ens_dist *d, double scale)
 {
     json_obj(j, key);
     json_num(j, "p10", d->p10 / scale, 3);
@@ -164,10 +164,10 @@ static void json_candidate(json_w *j, const zm_ens_result *r, const zm_ens_candi
     json_bool(j, "by_control", c->by_control);
     json_num(j, "planned_distance_nm",
              c->planned.nlegs ? c->planned.distance_m / ZM_NMILE_M : (double)NAN, 2);
-    json_dist(j, "duration_h", &c->duration_s, 3600);
-    json_dist(j, "fuel_t", &c->fuel_kg, 1000);
-    json_dist(j, "max_hs_m", &c->max_hs_m, 1);
-    json_dist(j, "max_wind_mps", &c->max_wind_mps, 1);
+    cli_ens_json_dist(j, "duration_h", &c->duration_s, 3600);
+    cli_ens_json_dist(j, "fuel_t", &c->fuel_kg, 1000);
+    cli_ens_json_dist(j, "max_hs_m", &c->max_hs_m, 1);
+    cli_ens_json_dist(j, "max_wind_mps", &c->max_wind_mps, 1);
     json_num(j, "p_warning", c->p_warning, 4);
     json_num(j, "p_averted", c->p_averted, 4);
     json_num(j, "p_blocked", c->p_blocked, 4);
@@ -285,7 +285,7 @@ int cli_ens_parse_choice(const cli_ens_args *a, zm_ens_request *q)
 }
 
 int cli_ensemble_options(const char *cmd, int ensemble, int other_mode, const char *risk,
-                         const char *max_exceedance)
+                         const char *max_exceedance, const cli_window *w)
 {
     if (!ensemble && (risk || max_exceedance)) {
         fprintf(stderr, "zermelo %s: --%s goes with --ensemble\n", cmd,
@@ -296,6 +296,13 @@ int cli_ensemble_options(const char *cmd, int ensemble, int other_mode, const ch
         fprintf(stderr,
                 "zermelo %s: --ensemble plans minimum time by the grid search (route "
                 "--objective time --method graph)\n",
+                cmd);
+        return EXIT_USAGE;
+    }
+    if (ensemble && w && w->on && w->objective == ZM_WINDOW_FUEL) {
+        fprintf(stderr,
+                "zermelo %s: --ensemble --depart-window: the window objective is arrival, "
+                "duration or risk (the ensemble plans minimum time)\n",
                 cmd);
         return EXIT_USAGE;
     }

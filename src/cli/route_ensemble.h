@@ -39,16 +39,23 @@ typedef struct cli_ens_args {
     const cli_report_opts *report; /* --report (ensemble_report.c), NULL: none */
 } cli_ens_args;
 
-/* Before any work: --risk and --max-exceedance-probability only with
- * --ensemble, and well formed; --ensemble not with compare, the Pareto
- * front, minimum fuel or the isochrones (other_mode). The exit code. */
+/* Before any work (nothing read yet): --risk and
+ * --max-exceedance-probability only with --ensemble, and well formed;
+ * --ensemble not with compare, the Pareto front, minimum fuel or the
+ * isochrones (other_mode), nor with the window objective fuel (w, as
+ * cli_window_parse made it; NULL: no window). The exit code. */
 int cli_ensemble_options(const char *cmd, int ensemble, int other_mode, const char *risk,
-                         const char *max_exceedance);
+                         const char *max_exceedance, const cli_window *w);
 /* --risk and --max-exceedance-probability into q; the members' values
  * checked (a warning when deterministic files' fields go unused). Shared
  * with route_enswin.c. Exit codes. */
 int cli_ens_parse_choice(const cli_ens_args *a, zm_ens_request *q);
 int cli_ens_check_members(const cli_ens_args *a, const zm_ensemble *ens);
+
+/* JSON object key: a distribution over the members (p10, p50, p90, mean,
+ * worst) divided by scale (3600: h; 1000: t), 3 decimals. Shared with
+ * route_enswin.c. */
+void cli_ens_json_dist(json_w *j, const char *key, const zm_ens_dist *d, double scale);
 
 /* Plans, replays, chooses and prints; the exit code. */
 int cli_route_ensemble(const cli_ens_args *a);

@@ -64,17 +64,6 @@ static void print_text(const zm_ens_window_request *q, const zm_ens_window *w,
     }
 }
 
-static void json_dist(json_w *j, const char *key, const zm_ens_dist *d, double scale)
-{
-    json_obj(j, key);
-    json_num(j, "p10", d->p10 / scale, 3);
-    json_num(j, "p50", d->p50 / scale, 3);
-    json_num(j, "p90", d->p90 / scale, 3);
-    json_num(j, "mean", d->mean / scale, 3);
-    json_num(j, "worst", d->worst / scale, 3);
-    json_obj_end(j);
-}
-
 static void json_departure(json_w *j, const zm_ens_window *w, int i)
 {
     const zm_departure *d = &w->window.dep[i];
@@ -96,9 +85,9 @@ static void json_departure(json_w *j, const zm_ens_window *w, int i)
     json_int(j, "candidates", r->ncandidates);
     json_str(j, "chosen", c->name);
     json_str(j, "why", r->why);
-    json_dist(j, "duration_h", &c->duration_s, 3600);
-    json_dist(j, "fuel_t", &c->fuel_kg, 1000);
-    json_dist(j, "max_hs_m", &c->max_hs_m, 1);
+    cli_ens_json_dist(j, "duration_h", &c->duration_s, 3600);
+    cli_ens_json_dist(j, "fuel_t", &c->fuel_kg, 1000);
+    cli_ens_json_dist(j, "max_hs_m", &c->max_hs_m, 1);
     json_num(j, "measure_h", e->measure_s / 3600, 3);
     zm_iso_time_format(e->measure_arrival_s, t, sizeof t);
     json_str(j, "measure_arrival", t);
@@ -117,13 +106,13 @@ static void json_departure(json_w *j, const zm_ens_window *w, int i)
     json_obj_end(j);
 }
 
-static void print_json(const zm_ens_window_request *q, const zm_ens_window *w)
+static void print_json(FILE *f, const zm_ens_window_request *q, const zm_ens_window *w)
 {
     char a[40], risk[32];
     zm_risk_name(&q->ens.risk, risk, sizeof risk);
     const zm_window *win = &w->window;
     json_w j;
-    json_begin(&j, stdout);
+    json_begin(&j, f);
     json_obj(&j, NULL);
     json_obj(&j, "departures");
     zm_iso_time_format(q->t_first_s, a, sizeof a);
@@ -173,10 +162,22 @@ static int run(const cli_ens_args *a, zm_ens_window_request *q, const zm_ensembl
         code = cli_fail(a->cmd, rc, &err);
     if (!code) {
         if (a->json)
-            print_json(q, &w);
+            print_json(stdout, q, &w);
         else
             print_text(q, &w, ens, a->stats);
         code = best >= 0 ? EXIT_OK : EXIT_UNATTAINABLE;
+    }
+    if (!code && a->report) { /* --report (ensemble_report.c): the JSON document embedded */
+        char *doc = NULL;
+        size_t ndoc = 0;
+        FILE *m = open_memstream(&doc, &ndoc);
+        if (m) {
+            print_json(m, q, &w);
+            fclose(m);
+            fflush(stdout);
+        }
+        code = m ? cli_enswin_report(a->cmd, a->report, a->q, a->ship, q, &w, doc) : EXIT_INTERNAL;
+        free(doc);
     }
     zm_ens_window_free(&w);
     return code;
@@ -184,13 +185,6 @@ static int run(const cli_ens_args *a, zm_ens_window_request *q, const zm_ensembl
 
 int cli_route_ensemble_window(const cli_ens_args *a, const cli_window *cw)
 {
-    if (cw->objective == ZM_WINDOW_FUEL) {
-        fprintf(stderr,
-                "zermelo %s: --ensemble --depart-window: the window objective is arrival, "
-                "duration or risk (the ensemble plans minimum time)\n",
-                a->cmd);
-        return EXIT_USAGE;
-    }
     zm_ens_window_request q;
     memset(&q, 0, sizeof q);
     q.ens.route = *a->q;

@@ -7,9 +7,11 @@
 #include "route_ensemble.h"
 
 /* The ensemble (a's members, risk, limit) at each departure of w
- * (objective: arrival, duration or risk; fuel is refused); prints the
- * table (or JSON keys "departures" and "route"), writes the recommended
- * departure's chosen route to --out. Returns the exit code. */
+ * (objective: arrival, duration or risk; fuel is refused before any work
+ * by cli_ensemble_options); prints the table (or JSON keys "departures"
+ * and "route"), writes the recommended departure's chosen route to --out
+ * and, with a->report, the report (cli_enswin_report). Returns the exit
+ * code. */
 int cli_route_ensemble_window(const cli_ens_args *a, const cli_window *w);
 
 #endif

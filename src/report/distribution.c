@@ -170,6 +170,24 @@ int zm_draw_distribution(const zm_dist_plot *p, const char *path, zm_error *err)
 
 /* ---- a quantity against departure time ---------------------------------- */
 
+/* Point i's box is drawn (zm_series_plot.box): its P10, P50, P90 and mean
+ * finite. */
+static int box_drawn(const zm_series_plot *p, int i)
+{
+    const zm_dist_row *b = p->box ? &p->box[i] : NULL;
+    return b && isfinite(b->p10) && isfinite(b->p50) && isfinite(b->p90) && isfinite(b->mean);
+}
+
+/* Half a box's width [s]: 0.3 of the least spacing of the times, 3 h for
+ * one point. */
+static double box_half_s(const zm_series_plot *p)
+{
+    double g = INFINITY;
+    for (int i = 1; i < p->n; i++)
+        g = fmin(g, p->t_s[i] - p->t_s[i - 1]);
+    return isfinite(g) ? 0.3 * g : 3 * 3600.0;
+}
+
 int zm_series_plot_layout(const zm_series_plot *p, zm_dist_layout *out, double *y_min,
                           double *y_max, zm_error *err)
 {
@@ -184,11 +202,26 @@ int zm_series_plot_layout(const zm_series_plot *p, zm_dist_layout *out, double *
             lo = fmin(lo, p->y[i]);
             hi = fmax(hi, p->y[i]);
         }
+        if (!box_drawn(p, i))
+            continue;
+        const zm_dist_row *b = &p->box[i];
+        if (!(b->p10 <= b->p50 && b->p50 <= b->p90))
+            return zm_error_set(err, ZM_EINVAL, "series: point %d: P10 <= P50 <= P90", i + 1);
+        lo = fmin(lo, fmin(b->p10, b->mean));
+        hi = fmax(hi, fmax(b->p90, b->mean));
+        if (isfinite(b->worst))
+            hi = fmax(hi, b->worst);
     }
     if (!(hi >= lo))
         return zm_error_set(err, ZM_EINVAL, "series: no finite values to plot");
+    if (p->has_limit && isfinite(p->y_limit)) {
+        lo = fmin(lo, p->y_limit);
+        hi = fmax(hi, p->y_limit);
+    }
     double pad = hi > lo ? 0.08 * (hi - lo) : fmax(1, 0.05 * fabs(lo));
     double tpad = t1 > t0 ? 0.03 * (t1 - t0) : 3 * 3600.0;
+    if (p->box) /* room for the first and last boxes */
+        tpad = fmax(tpad, 1.5 * box_half_s(p));
     out->width_px = D_WIDTH_PX;
     out->height_px = S_HEIGHT_PX;
     out->frame_left_px = S_LEFT_CM / ZM_PLOT_CM_PER_PX;
@@ -200,6 +233,47 @@ int zm_series_plot_layout(const zm_series_plot *p, zm_dist_layout *out, double *
     *y_min = lo - pad;
     *y_max = hi + pad;
     return ZM_OK;
+}
+
+/* Point i's box upright at its time (x in s, -f0t), as dist_row draws a
+ * row's across: whisker, tinted box edged in the colour, worst cross, mean
+ * circle, P50 bar last. */
+static int series_box(void *api, const zm_series_plot *p, int i, double hw, zm_error *err)
+{
+    const zm_dist_row *b = &p->box[i];
+    int bold = i == p->marked;
+    double t = p->t_s[i], worst = isfinite(b->worst) ? b->worst : b->p90;
+    char col[32], tint[32];
+    rgb_text(col, sizeof col, p->rgb);
+    unsigned tn = 0; /* the colour mixed 3:1 with white, as dist_row's */
+    for (int sh = 0; sh <= 16; sh += 8)
+        tn |= ((((p->rgb >> sh) & 255u) + 3u * 255u) / 4u) << sh;
+    rgb_text(tint, sizeof tint, tn);
+    double box[10] = {t - hw, b->p10, t + hw, b->p10, t + hw,
+                      b->p90, t - hw, b->p90, t - hw, b->p10};
+    double wh[4] = {t, b->p90, t, worst}, med[4] = {t - hw, b->p50, t + hw, b->p50};
+    double mean[2] = {t, b->mean}, wp[2] = {t, worst};
+    int rc = zm_gmt_table("whisker.txt", wh, 2, 2, err);
+    if (!rc)
+        rc = zm_gmt_call(api, err, "plot", "whisker.txt -f0t -W1.2p,%s " ZM_PLOT_PARS, col);
+    if (!rc)
+        rc = zm_gmt_table("box.txt", box, 5, 2, err);
+    if (!rc)
+        rc = zm_gmt_call(api, err, "plot", "box.txt -f0t -G%s -W%.1fp,%s " ZM_PLOT_PARS, tint,
+                         bold ? 2.5 : 1.2, col);
+    if (!rc && isfinite(b->worst) && !(rc = zm_gmt_table("worst.txt", wp, 1, 2, err)))
+        rc = zm_gmt_call(api, err, "plot", "worst.txt -f0t -Sx0.3c -W1.5p,%s " ZM_PLOT_PARS, col);
+    if (!rc)
+        rc = zm_gmt_table("mean.txt", mean, 1, 2, err);
+    if (!rc)
+        rc = zm_gmt_call(api, err, "plot",
+                         "mean.txt -f0t -Sc0.22c -Gwhite -W1p,black " ZM_PLOT_PARS);
+    if (!rc)
+        rc = zm_gmt_table("median.txt", med, 2, 2, err);
+    if (!rc)
+        rc = zm_gmt_call(api, err, "plot", "median.txt -f0t -W%.1fp,%s " ZM_PLOT_PARS,
+                         bold ? 5.0 : 4.0, col);
+    return rc;
 }
 
 static int series_fn(void *api, void *user, zm_error *err)
@@ -249,9 +323,21 @@ static int series_fn(void *api, void *user, zm_error *err)
                              (ZM_PLOT_LIMIT_RGB >> 16), (ZM_PLOT_LIMIT_RGB >> 8) & 255u,
                              ZM_PLOT_LIMIT_RGB & 255u);
     }
+    if (!rc && p->has_limit && isfinite(p->y_limit)) {
+        double v[4] = {L.x_min, p->y_limit, L.x_max, p->y_limit};
+        if (!(rc = zm_gmt_table("limit.txt", v, 2, 2, err)))
+            rc = zm_gmt_call(api, err, "plot", "limit.txt -f0t -W1.2p,%u/%u/%u,- " ZM_PLOT_PARS,
+                             (ZM_PLOT_LIMIT_RGB >> 16), (ZM_PLOT_LIMIT_RGB >> 8) & 255u,
+                             ZM_PLOT_LIMIT_RGB & 255u);
+    }
+    double hw = p->box ? box_half_s(p) : 0;
+    for (int i = 0; !rc && p->box && i < p->n; i++)
+        if (box_drawn(p, i))
+            rc = series_box(api, p, i, hw, err);
     if (!rc && !(rc = zm_gmt_table("series.txt", xy, p->n, 2, err)))
-        rc = zm_gmt_call(api, err, "plot", "series.txt -f0t -W1.5p,%s " ZM_PLOT_PARS, col);
-    if (!rc)
+        rc = zm_gmt_call(api, err, "plot", "series.txt -f0t -W%s,%s " ZM_PLOT_PARS,
+                         p->box ? "0.8p" : "1.5p", col);
+    if (!rc && !p->box) /* with boxes, the line alone: the mean circles stay white */
         rc = zm_gmt_call(api, err, "plot", "series.txt -f0t -Sc0.2c -G%s " ZM_PLOT_PARS, col);
     if (!rc && p->marked >= 0 && isfinite(p->y[p->marked])) {
         double v[2] = {p->t_s[p->marked], p->y[p->marked]};

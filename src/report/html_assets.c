@@ -23,6 +23,7 @@ const char zm_html_css[] =
     "th{background:var(--band);font-weight:600;white-space:nowrap}\n"
     "td.num,th.num{text-align:right;white-space:nowrap}time{white-space:nowrap}\n"
     ".zm-legs th,.zm-legs td{padding:.15rem .45rem;font-size:.9rem}\n"
+    ".zm-table td{font-size:.9rem}tr.zm-highlight{font-weight:700}\n"
     "tbody tr:nth-child(even){background:#fafbfc}\n"
     ".zm-scroll{overflow-x:auto}\n"
     ".zm-blocked li,.zm-warnings li{margin:.15rem 0}\n"

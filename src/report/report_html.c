@@ -121,6 +121,47 @@ static void write_summary(FILE *f, const zm_report *r)
     put(f, "</tbody>\n</table></div>\n");
 }
 
+/* A table of the report's own (zm_report_table): its cells as text or as
+ * numbers with the --json document's rounding, data-json-key where given. */
+static void write_table(FILE *f, const zm_report_table *t, int index)
+{
+    if (t->title) {
+        put(f, "<h3>");
+        zm_html_put(f, t->title);
+        put(f, "</h3>\n");
+    }
+    fprintf(f,
+            "<div class=\"zm-scroll\"><table class=\"zm-table\" id=\"zm-table-%d\">\n<thead><tr>",
+            index);
+    for (int c = 0; c < t->ncols; c++) {
+        put(f, "<th>");
+        zm_html_put(f, t->headers[c]);
+        put(f, "</th>");
+    }
+    put(f, "</tr></thead>\n<tbody>\n");
+    for (int r = 0; r < t->nrows; r++) {
+        put(f, r == t->highlight ? "<tr class=\"zm-highlight\">" : "<tr>");
+        for (int c = 0; c < t->ncols; c++) {
+            const zm_report_cell *x = &t->cells[(size_t)r * (size_t)t->ncols + (size_t)c];
+            if (!x->text) {
+                num_cell(f, NULL, x->json_key, x->value, x->decimals);
+                continue;
+            }
+            put(f, "<td");
+            if (x->json_key) {
+                put(f, " data-json-key=\"");
+                zm_html_put(f, x->json_key);
+                put(f, "\"");
+            }
+            put(f, ">");
+            zm_html_put(f, x->text);
+            put(f, "</td>");
+        }
+        put(f, "</tr>\n");
+    }
+    put(f, "</tbody>\n</table></div>\n");
+}
+
 /* The facts (savings, an audit's statistics), the blocked routes with
  * their reasons and each route's warnings; closes the summary section. */
 static void write_facts_blocked_warnings(FILE *f, const zm_report *r)
@@ -139,6 +180,8 @@ static void write_facts_blocked_warnings(FILE *f, const zm_report *r)
         }
         put(f, "</tbody>\n</table>\n");
     }
+    for (int i = 0; i < r->ntables; i++)
+        write_table(f, &r->tables[i], i);
     if (r->nblocked > 0) {
         put(f, "<div class=\"zm-blocked\" id=\"zm-blocked\">\n<h3>Not sailed</h3>\n<ul>\n");
         for (int i = 0; i < r->nblocked; i++) {
@@ -337,8 +380,16 @@ static int check_report(const zm_report *r, zm_error *err)
 {
     if (!r)
         return zm_error_set(err, ZM_EINVAL, "no report to write");
-    if (r->nvoyages < 0 || r->nblocked < 0 || r->nfacts < 0 || r->nframes < 0 || r->nplots < 0)
+    if (r->nvoyages < 0 || r->nblocked < 0 || r->nfacts < 0 || r->nframes < 0 || r->nplots < 0 ||
+        r->ntables < 0)
         return zm_error_set(err, ZM_EINVAL, "report: a negative count");
+    if (r->ntables && !r->tables)
+        return zm_error_set(err, ZM_EINVAL, "report: a count without its array");
+    for (int i = 0; i < r->ntables; i++) {
+        const zm_report_table *t = &r->tables[i];
+        if (t->ncols < 1 || t->nrows < 0 || !t->headers || (t->nrows && !t->cells))
+            return zm_error_set(err, ZM_EINVAL, "report: table %d: no columns or cells", i + 1);
+    }
     if ((r->nvoyages && !r->voyages) || (r->nblocked && !r->blocked) || (r->nfacts && !r->facts) ||
         (r->nframes && !r->frames) || (r->nplots && !r->plots))
         return zm_error_set(err, ZM_EINVAL, "report: a count without its array");
