@@ -303,6 +303,55 @@ Test(draw_map, routes_ship_and_field_where_the_projection_puts_them)
 /* The antimeridian: a route along the equator from 170 E to 170 W, then
  * north along 170 W; the region runs past 180 (to 192 E). No forecast, but
  * a time: the sea in one colour, the ship half way along the first leg. */
+/* Many routes of one legend text (an ensemble's 51 member optima): one
+ * entry, drawn thinner beneath a route of its own text (draw.h). The red
+ * route and the first grouped one share the meridian 40 W from 30 to 50 N;
+ * the grouped one comes later in the list, so that without the rule it
+ * would be drawn over the red: at 40 N the red is on top: 7 of the 9
+ * pixels within 1 px of the track red (its 4.2 px line covers them all, to
+ * GMT's half-pixel placement; the 2.5 px slate line over it would leave at
+ * most the 3 of one edge column). The grouped routes fan out
+ * east to 30 W, each in the light slate; at 45 N on the last (30 W) the
+ * slate is there (its 1.2 pt line is 2.5 px wide: 1 pixel within 2 px). */
+Test(draw_map, grouped_routes_one_legend_entry_beneath)
+{
+    char dir[256], path[300];
+    temp_dir_make(dir, sizeof dir, "map");
+    snprintf(path, sizeof path, "%s/many.png", dir);
+    enum { NM = 51 };
+    const unsigned slate = 0x8e9fb3u;
+    zm_voyage v[NM + 1];
+    zm_draw_route routes[NM + 1];
+    zm_leg g = leg(30, -40, 50, -40, T0, T0 + 48 * HOUR);
+    v[0] = voyage("recommended", 1, &g);
+    routes[0] = (zm_draw_route){&v[0], NULL, RED};
+    for (int k = 0; k < NM; k++) {
+        char name[32];
+        snprintf(name, sizeof name, "member %d", k + 1);
+        double lon = -40 + 10.0 * k / (NM - 1);
+        g = leg(30, lon, 50, lon, T0, T0 + 48 * HOUR);
+        v[k + 1] = voyage(name, 1, &g);
+        routes[k + 1] = (zm_draw_route){&v[k + 1], "member optima (51)", slate};
+    }
+    zm_map_request rq = {0};
+    rq.nroutes = NM + 1;
+    rq.routes = routes;
+    rq.t_s = NAN;
+    zm_map_layout L;
+    zm_error err = {0};
+    cr_assert_eq(zm_draw_map(&rq, path, &L, &err), ZM_OK, "%s", err.msg);
+    zt_png png;
+    read_png(path, &png);
+    cr_assert_geq(count_at(&png, &L, 40, -40, 1, RED, TOL), 7,
+                  "the red route is not on top of the grouped one at 40 N 40 W");
+    cr_assert_geq(count_at(&png, &L, 45, -30, LINE_R, slate, TOL), 1,
+                  "the last grouped route is not drawn at 45 N 30 W");
+    zt_png_free(&png);
+    for (int k = 0; k <= NM; k++)
+        zm_voyage_free(&v[k]);
+    cr_assert_eq(temp_dir_remove(dir), 0);
+}
+
 Test(draw_map, across_the_antimeridian)
 {
     char dir[256], path[300];

@@ -89,8 +89,8 @@ Test(ensemble_report, series_marks_the_recommended)
     snprintf(path, sizeof path, "%s/series.png", dir);
     double t[4] = {T0, T0 + 6 * 3600.0, T0 + 12 * 3600.0, T0 + 18 * 3600.0};
     double y[4] = {60, 55, NAN, 58};
-    zm_series_plot p = {.n = 4, .t_s = t, .y = y, .marked = 1, .rgb = 0x1f77b4,
-                        .y_label = "passage [h]"};
+    zm_series_plot p = {
+        .n = 4, .t_s = t, .y = y, .marked = 1, .rgb = 0x1f77b4, .y_label = "passage [h]"};
     zm_dist_layout L;
     double y0, y1;
     zm_error err = {0};
@@ -295,5 +295,216 @@ Test(ensemble_report, bad_report_path_before_any_work)
         cr_assert_neq(stat(path, &st), 0);
         free(r);
     }
+    cr_assert_eq(temp_dir_remove(dir), 0);
+}
+
+/* The series plot with a box per point (a departure's distribution over
+ * the members) and a limit line: each box's colour at its P50 (the bar is 4
+ * pt = 8 px high at 150 dpi: a 2 px radius and 40 per channel for the
+ * antialiasing stay inside it), the tint, not the colour, inside the box
+ * away from the bar, the limit red (0xcc0000, the dashed line 1.2 pt =
+ * 2.5 px) at the limit's pixel row between points, and the y range
+ * holding the worst member (the layout's y_max above it). */
+Test(ensemble_report, series_boxes_and_limit)
+{
+    char dir[256], path[300];
+    temp_dir_make(dir, sizeof dir, "ensrep");
+    snprintf(path, sizeof path, "%s/boxes.png", dir);
+    double t[3] = {T0, T0 + 6 * 3600.0, T0 + 12 * 3600.0};
+    double y[3] = {50, 49, 51};
+    const zm_dist_row box[3] = {{NULL, 0, 47, 50, 52, 50, 55, 0},
+                                {NULL, 0, 46, 48.5, 50, 49, 51, 0},
+                                {NULL, 0, 48, 51, 53, 51, 60, 0}};
+    zm_series_plot p = {.n = 3,
+                        .t_s = t,
+                        .y = y,
+                        .marked = 1,
+                        .rgb = 0x1f77b4,
+                        .y_label = "passage [h]",
+                        .box = box,
+                        .has_limit = 1,
+                        .y_limit = 45};
+    zm_dist_layout L;
+    double y0, y1;
+    zm_error err = {0};
+    cr_assert_eq(zm_series_plot_layout(&p, &L, &y0, &y1, &err), ZM_OK, "%s", err.msg);
+    cr_assert_gt(y1, 60, "the worst member (60 h) outside the range: %g", y1);
+    cr_assert_lt(y0, 45, "the limit (45) outside the range: %g", y0);
+    cr_assert_eq(zm_draw_series(&p, path, &err), ZM_OK, "%s", err.msg);
+    zt_png png;
+    char why[256];
+    cr_assert_eq(zt_png_read(path, &png, why, sizeof why), 0, "%s", why);
+    cr_assert_eq(png.width, L.width_px);
+    cr_assert_eq(png.height, L.height_px);
+    for (int i = 0; i < 3; i++) {
+        int x = (int)(L.frame_left_px + (t[i] - L.x_min) / (L.x_max - L.x_min) * L.frame_width_px);
+        int yp = (int)(L.frame_top_px + (y1 - box[i].p50) / (y1 - y0) * L.frame_height_px);
+        /* the bar's colour beside the box's centre line (4 px off: not the
+         * vertical recommended mark) */
+        cr_assert_gt(zt_png_count_near(&png, x + 6, yp, 2, p.rgb, 40), 0,
+                     "box %d: %06x not at its P50 (%d, %d): %06x", i, p.rgb, x + 6, yp,
+                     zt_png_pixel(&png, x + 6, yp));
+        int yq = (int)(L.frame_top_px + (y1 - (box[i].p10 + 0.25 * (box[i].p50 - box[i].p10))) /
+                                            (y1 - y0) * L.frame_height_px);
+        cr_assert_eq(zt_png_count_near(&png, x + 12, yq, 1, p.rgb, 40), 0,
+                     "box %d: the box is the full colour: %06x", i, zt_png_pixel(&png, x + 12, yq));
+    }
+    /* the limit line between the first two points, in the limit red; a
+     * dashed line: some of 40 px along it */
+    int xm = (int)(L.frame_left_px +
+                   (t[0] + 3 * 3600.0 - L.x_min) / (L.x_max - L.x_min) * L.frame_width_px);
+    int yl = (int)(L.frame_top_px + (y1 - 45) / (y1 - y0) * L.frame_height_px);
+    cr_assert_gt(zt_png_count_near(&png, xm, yl, 20, 0xcc0000, 50), 0, "no limit line at %d", yl);
+    zt_png_free(&png);
+    /* a malformed box: P10 above P50 */
+    zm_dist_row bad[3] = {box[0], box[1], {NULL, 0, 52, 50, 53, 51, 60, 0}};
+    p.box = bad;
+    cr_assert_eq(zm_draw_series(&p, path, &err), ZM_EINVAL);
+    cr_assert_eq(temp_dir_remove(dir), 0);
+}
+
+/* The number of the JSON at a dotted path's last key after the n-th
+ * "departure": "..." of the departures (the table's row n). */
+static void departure_value(const char *json, int n, const char *key, char *out, size_t len)
+{
+    const char *p = strstr(json, "\"planned\": [");
+    cr_assert(p);
+    for (int i = 0; i <= n; i++) {
+        p = strstr(p + 1, "\"departure\": \"");
+        cr_assert(p, "no departure %d", n);
+    }
+    json_text_after(p, key, out, len);
+}
+
+/* route --ensemble --depart-window --report (5 members of the shifted
+ * storm, ens_files.h, 1 deg; two departures 6 h apart): the table's cells
+ * of each departure equal the JSON's departures.planned[i] (the same text:
+ * the page prints the JSON's rounding), the recommended row is marked, the
+ * summary's route equals the JSON's "route", the facts equal the
+ * recommended departure's row, the three pictures against the departure are
+ * there; the page passes the browser check. */
+Test(ensemble_report, enswin_report_holds_the_json, .timeout = 300)
+{
+    char dir[256], fc[300], rep[300], args[2048];
+    temp_dir_make(dir, sizeof dir, "ensrep");
+    snprintf(fc, sizeof fc, "%s/ens.nc", dir);
+    snprintf(rep, sizeof rep, "%s/enswin.html", dir);
+    const zt_ens_grid g = {46.0, -46.0, 1.0, 13, 23};
+    const int numbers[5] = {0, 1, 2, 3, 4};
+    cr_assert_eq(zt_ens_write_netcdf(fc, &g, "number", numbers, 5, 1, T0, 6, 13), 0, "%s",
+                 zt_ens_error);
+    snprintf(args, sizeof args,
+             "route --ship ships/bulker-185.ship --from 40,-42 --to 40,-28 --resolution 1 "
+             "--no-land --threads 2 --ensemble --risk p90 --forecast %s --quiet --json "
+             "--depart-window 2026-01-01T00:00Z/2026-01-01T06:00Z --depart-step 6h "
+             "--report %s --report-step 24",
+             fc, rep);
+    run *r = zm(args);
+    cr_assert_eq(r->code, 0, "%s", r->err);
+    char *page = read_text(rep);
+    cr_assert(page, "no report at %s", rep);
+    const char *keys[] = {"duration_h.p10", "duration_h.p50", "duration_h.p90", "measure_h",
+                          "p50_arrival",    "fuel_t.p50",     "p_exceedance"};
+    for (int i = 0; i < 2; i++)
+        for (size_t k = 0; k < sizeof keys / sizeof keys[0]; k++) {
+            char want[64], got[64], key[128], last[32];
+            const char *dot = strrchr(keys[k], '.');
+            snprintf(last, sizeof last, "%s", strchr(keys[k], '.') && dot ? dot + 1 : keys[k]);
+            if (strncmp(keys[k], "duration_h.", 11) == 0 || strncmp(keys[k], "fuel_t.", 7) == 0) {
+                /* the distribution's object first, then its member */
+                const char *p = strstr(r->out, "\"planned\": [");
+                for (int n = 0; n <= i; n++)
+                    p = strstr(p + 1, "\"departure\": \"");
+                char obj[32];
+                snprintf(obj, sizeof obj, "%.*s", (int)(dot - keys[k]), keys[k]);
+                char pat[48];
+                snprintf(pat, sizeof pat, "\"%s\"", obj);
+                json_text_after(strstr(p, pat), last, want, sizeof want);
+            } else {
+                departure_value(r->out, i, last, want, sizeof want);
+            }
+            if (want[0] == '"') /* a string: the cell has it unquoted */
+                memmove(want, want + 1, strlen(want));
+            if (want[0] && want[strlen(want) - 1] == '"')
+                want[strlen(want) - 1] = '\0';
+            snprintf(key, sizeof key, "departures.planned.%d.ensemble.%s", i, keys[k]);
+            cell_text(page, NULL, key, got, sizeof got);
+            cr_assert_str_eq(got, want, "%s", key);
+        }
+    cr_assert(strstr(page, "<tr class=\"zm-highlight\">"), "no recommended row");
+    /* the summary's route: the JSON's "route" */
+    const char *rt = strstr(r->out, "\"route\": {");
+    cr_assert(rt, "%s", r->out);
+    char name[96], want[64], got[64];
+    sscanf(strstr(rt, "\"name\": \"") + 9, "%95[^\"]", name);
+    json_text_after(rt, "duration_h", want, sizeof want);
+    cell_text(page, name, "duration_h", got, sizeof got);
+    cr_assert_str_eq(got, want);
+    cr_assert(strstr(page, "Duration of each departure") &&
+              strstr(page, "Fuel of each departure") &&
+              strstr(page, "Share of the members with a seakeeping exceedance"));
+    cr_assert(strstr(page, "id=\"zermelo-json\""));
+    browser_check(dir, rep);
+    free(page);
+    free(r);
+    cr_assert_eq(temp_dir_remove(dir), 0);
+}
+
+/* The --ensemble option checks come before anything is read: with a
+ * forecast file that does not exist, each bad combination is refused as a
+ * usage error (exit 2, cli.h's EXIT_USAGE) or a bad report path (exit 3)
+ * without naming the file; --report with --ensemble --depart-window is no
+ * longer refused (the forecast is then what fails: exit 3 naming it). */
+Test(ensemble_report, ensemble_options_before_any_reading)
+{
+    char dir[256], args[1400];
+    temp_dir_make(dir, sizeof dir, "ensrep");
+    const char *win = "--depart-window 2026-01-10T00:00Z/2026-01-10T12:00Z";
+    struct {
+        const char *opts;
+        int code;
+    } bad[] = {
+        {"--depart 2026-01-10T00:00Z --risk p90", 2},
+        {"--depart 2026-01-10T00:00Z --ensemble --risk p150", 2},
+        {"--depart 2026-01-10T00:00Z --ensemble --max-exceedance-probability 1.5", 2},
+        {"--depart 2026-01-10T00:00Z --ensemble --method isochrone", 2},
+        {"--depart 2026-01-10T00:00Z --ensemble --objective fuel --eta 2026-01-12T00:00Z", 2},
+        {"--ensemble --risk cvar:2 DEPART-WINDOW --report DIR/r.html", 2},
+        {"--ensemble DEPART-WINDOW --report DIR/missing/r.html", 3},
+    };
+    for (size_t i = 0; i < sizeof bad / sizeof bad[0]; i++) {
+        char opts[600] = "";
+        const char *s = bad[i].opts;
+        while (*s) { /* DEPART-WINDOW and DIR substituted */
+            if (strncmp(s, "DEPART-WINDOW", 13) == 0) {
+                strncat(opts, win, sizeof opts - strlen(opts) - 1);
+                s += 13;
+            } else if (strncmp(s, "DIR", 3) == 0) {
+                strncat(opts, dir, sizeof opts - strlen(opts) - 1);
+                s += 3;
+            } else {
+                strncat(opts, s, 1);
+                s++;
+            }
+        }
+        snprintf(args, sizeof args,
+                 "route --ship ships/bulker-185.ship --forecast %s/none.nc --from 42,-28 --to "
+                 "42,-22 --quiet %s",
+                 dir, opts);
+        run *r = zm(args);
+        cr_assert_eq(r->code, bad[i].code, "%s: %d: %s", opts, r->code, r->err);
+        cr_assert_null(strstr(r->err, "none.nc"), "%s: the forecast was opened first: %s", opts,
+                       r->err);
+        free(r);
+    }
+    snprintf(args, sizeof args,
+             "route --ship ships/bulker-185.ship --forecast %s/none.nc --from 42,-28 --to 42,-22 "
+             "--quiet --ensemble %s --report %s/r.html",
+             dir, win, dir);
+    run *r = zm(args);
+    cr_assert_eq(r->code, 3, "%d: %s", r->code, r->err);
+    cr_assert(strstr(r->err, "none.nc"), "not the forecast's error: %s", r->err);
+    cr_assert_null(strstr(r->err, "not drawn"), "%s", r->err);
+    free(r);
     cr_assert_eq(temp_dir_remove(dir), 0);
 }

@@ -49,7 +49,10 @@ typedef void (*zm_draw_progress)(void *user, const char *what, double fraction);
 /* A route on a map or a plot. */
 typedef struct zm_draw_route {
     const zm_voyage *voyage;
-    const char *label; /* the legend's text; NULL: voyage->name */
+    /* the legend's text; NULL: voyage->name. Routes of one text share one
+     * entry (the first's colour) and are drawn thinner, beneath the routes
+     * of a text of their own (an ensemble's many member optima). */
+    const char *label;
     unsigned rgb;      /* 0xRRGGBB; 0: zm_draw_route_colour(voyage->name, index) */
 } zm_draw_route;
 
@@ -96,6 +99,11 @@ typedef struct zm_map_request {
     int npoints;
     const zm_map_point *points;
     const char *title; /* NULL: none; the frame's time is added when t_s is given */
+    /* 1: the first route drawn over all the others (an ensemble's
+     * recommended one); 0: each route over those before it. Routes that
+     * share a legend text (zm_draw_route.label) are drawn beneath either
+     * way. */
+    int first_on_top;
 } zm_map_request;
 
 /* Where the map lies in a PNG: for the report's overlays and for tests

@@ -279,6 +279,8 @@ struct cli_report {
      * its own drawn into the report's directory before those plots (up to
      * max into out[] with their paths in paths[]; *n of them; exit code). */
     const unsigned *rgb;
+    const char *const *labels; /* each route's legend text on the maps (NULL: by name) */
+    int first_on_top;          /* the first route drawn over the others (zm_map_request) */
     int nplotted;
     int (*extra)(const struct cli_report *in, const char *dir, zm_report_image *out,
                  char (*paths)[4352], int max, int *n);

@@ -557,7 +557,7 @@ static void print_help(int compare)
            "With --ensemble, the ensemble plan at each departure: the departure whose chosen\n"
            "route has the least --risk measure of the arrival (risk, the default), of the\n"
            "duration (duration) or the earliest P50 arrival (arrival), among those within\n"
-           "--max-exceedance-probability.\n"
+           "--max-exceedance-probability; --report draws the ensemble at each departure.\n"
            "Minimum-time route at the engine setting (default: the ship's service rating)\n"
            "through the forecast, avoiding land (GSHHG) with a safety distance (default\n"
            "2 nm), on a grid of RESOLUTION degrees (default 0.25) with 32 directions, and the\n"

@@ -15,7 +15,8 @@
 #include "zermelo/depart_window.h"
 #include "zermelo/ensemble_route.h"
 
-#define REC_RGB 0xd62728u /* the recommended route: the minimum-time red */
+#define REC_RGB 0xd62728u    /* the recommended route: the minimum-time red */
+#define MEMBER_RGB 0x8e9fb3u /* the member optima other than the recommended: a light slate */
 
 /* The voyage's marks, title and subtitle, as route's own report has them. */
 typedef struct report_frame_text {
@@ -219,18 +220,30 @@ int cli_ensemble_report(const char *cmd, const cli_report_opts *o, const zm_rout
     unsigned *rgb = malloc((size_t)nc * sizeof *rgb);
     zm_voyage *vs = malloc((size_t)nc * sizeof *vs);
     const zm_voyage **vp = malloc((size_t)nc * sizeof *vp);
+    const char **labels = malloc((size_t)nc * sizeof *labels);
     report_frame_text *b = malloc(sizeof *b);
     int code = EXIT_OK;
-    if (!order || !rgb || !vs || !vp || !b) {
+    if (!order || !rgb || !vs || !vp || !labels || !b) {
         fprintf(stderr, "zermelo %s: out of memory\n", cmd);
         code = EXIT_INTERNAL;
         goto done;
     }
-    int n = route_order(r, order);
+    int n = route_order(r, order), nmember = 0;
+    for (int i = 0; i < n; i++)
+        nmember += order[i] != r->chosen && r->cand[order[i]].kind == ZM_ENS_CAND_MEMBER;
+    /* the legend fits however many members found their own optimum: the
+     * recommended, the control's, the great circle and the refined routes
+     * named, the other member optima one entry in a lighter colour */
+    char group[48];
+    snprintf(group, sizeof group, "member optima (%d)", nmember);
     for (int i = 0; i < n; i++) {
         vs[i] = named(&r->cand[order[i]]);
         vp[i] = &vs[i];
-        rgb[i] = order[i] == r->chosen ? REC_RGB : zm_draw_route_colour(vs[i].name, i);
+        int member = order[i] != r->chosen && r->cand[order[i]].kind == ZM_ENS_CAND_MEMBER;
+        labels[i] = member && nmember > 1 ? group : NULL;
+        rgb[i] = order[i] == r->chosen ? REC_RGB
+                 : labels[i]           ? MEMBER_RGB
+                                       : zm_draw_route_colour(vs[i].name, i);
         if (i > 0 && rgb[i] == REC_RGB) /* the red is the recommended one's alone */
             rgb[i] = zm_draw_route_colour("", i + 1);
     }
@@ -248,7 +261,9 @@ int cli_ensemble_report(const char *cmd, const cli_report_opts *o, const zm_rout
     rp.nvoyages = n;
     rp.voyages = vp;
     rp.rgb = rgb;
-    rp.nplotted = 1; /* the recommended route's plots */
+    rp.labels = labels;
+    rp.first_on_top = 1; /* the recommended route over the candidates near it */
+    rp.nplotted = 1;     /* the recommended route's plots */
     rp.nblocked = r->cand[r->chosen].planned.nlegs ? 0 : 1;
     rp.blocked = bl;
     rp.nfacts = ens_facts(r, fuel, f, lab, key);
@@ -262,6 +277,7 @@ done:
     free(rgb);
     free(vs);
     free(vp);
+    free(labels);
     free(b);
     return code;
 }

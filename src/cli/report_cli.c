@@ -17,7 +17,7 @@
 #include "zermelo/report.h"
 
 #define MAX_FRAMES 40
-#define MAX_EXTRA 8 /* cli_report.extra's pictures */
+#define MAX_EXTRA 8              /* cli_report.extra's pictures */
 #define REPORT_MAP_WIDTH_PX 1000 /* frames in the report: 40 of them stay a few MB */
 
 int cli_report_check(const char *cmd, const char *opt, const char *path)
@@ -154,6 +154,7 @@ static int draw_frames(const cli_report *in, const zm_draw_route *routes, const 
     rq.npoints = in->npoints;
     rq.points = in->points;
     rq.title = in->title;
+    rq.first_on_top = in->first_on_top;
     /* the field over the whole map (not the router's corridor), read for
      * the frames' window only */
     zm_forecast *own = NULL;
@@ -304,11 +305,12 @@ int cli_report_write(const cli_report *in)
         goto done;
     }
     for (int k = 0; k < in->nvoyages; k++)
-        routes[k] = (zm_draw_route){in->voyages[k], NULL, in->rgb ? in->rgb[k] : 0};
+        routes[k] = (zm_draw_route){in->voyages[k], in->labels ? in->labels[k] : NULL,
+                                    in->rgb ? in->rgb[k] : 0};
     if ((code = draw_frames(in, routes, dir, frames, paths, &nframes)) ||
         (in->extra && (code = in->extra(in, dir, plots, paths + MAX_FRAMES, MAX_EXTRA, &nextra))) ||
-        (code = draw_plots(in, routes, dir, plots + nextra, paths + MAX_FRAMES + MAX_EXTRA,
-                           &nplots)))
+        (code =
+             draw_plots(in, routes, dir, plots + nextra, paths + MAX_FRAMES + MAX_EXTRA, &nplots)))
         goto done;
     nplots += nextra;
     zm_report r;

@@ -316,7 +316,10 @@ static void plan_xy(const zm_map_plan *p, double lat, double lon, double *x, dou
 static void plan_legend_corner(zm_map_plan *p)
 {
     const zm_map_layout *L = &p->lay;
-    double bw = 290 * p->scale, bh = (p->nlines + 1) * 30 * p->scale + 20 * p->scale;
+    int entries = 0; /* the legend's: lines of one label have one */
+    for (int r = 0; r < p->nlines; r++)
+        entries += !p->lines[r].grouped || p->lines[r].first_of_group;
+    double bw = 290 * p->scale, bh = (entries + 1) * 30 * p->scale + 20 * p->scale;
     int count[4] = {0, 0, 0, 0};
     for (int r = 0; r < p->nlines; r++)
         for (int i = 0; i < p->lines[r].n; i++) {
@@ -374,6 +377,15 @@ static int plan_make(const zm_map_request *rq, double t_s, zm_map_plan *p, zm_er
         }
         ln->rgb = dr->rgb ? dr->rgb : zm_draw_route_colour(dr->voyage->name, r);
         snprintf(ln->label, sizeof ln->label, "%s", dr->label ? dr->label : dr->voyage->name);
+    }
+    for (int r = 0; r < p->nlines; r++) { /* lines of one label: one legend entry */
+        int earlier = 0;
+        for (int o = 0; o < p->nlines; o++)
+            if (o != r && strcmp(p->lines[o].label, p->lines[r].label) == 0) {
+                p->lines[r].grouped = 1;
+                earlier |= o < r;
+            }
+        p->lines[r].first_of_group = p->lines[r].grouped && !earlier;
     }
     plan_region(p);
     plan_layout(p);

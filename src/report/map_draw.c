@@ -174,11 +174,25 @@ static int draw_arrows(void *api, const zm_map_plan *p, const char *rj, int *nwi
     return rc;
 }
 
+/* The layer line r is drawn in (routes and ships alike): 0 the grouped
+ * lines (a label of many: an ensemble's member optima), 1 the others in
+ * order, 2 the first with the request's first_on_top. */
+static int line_layer(const zm_map_plan *p, int r)
+{
+    if (p->lines[r].grouped)
+        return 0;
+    return r == 0 && p->rq->first_on_top ? 2 : 1;
+}
+
 static int draw_routes(void *api, const zm_map_plan *p, const char *rj, zm_error *err)
 {
     double s = p->scale;
     char name[32], c[32];
-    for (int r = 0; r < p->nlines; r++) {
+    /* by layer: the grouped lines thinner, beneath the others */
+    for (int k = 0; k < 3 * p->nlines; k++) {
+        int r = k % p->nlines, minor = p->lines[r].grouped;
+        if (line_layer(p, r) != k / p->nlines)
+            continue;
         const zm_map_line *ln = &p->lines[r];
         snprintf(name, sizeof name, "route%d.txt", r);
         double *xy = malloc((size_t)ln->n * 2 * sizeof *xy);
@@ -193,9 +207,11 @@ static int draw_routes(void *api, const zm_map_plan *p, const char *rj, zm_error
         rgb_text(ln->rgb, c, sizeof c);
         /* a white casing under the line keeps it apart from the field */
         if (rc == ZM_OK)
-            rc = zm_gmt_call(api, err, "plot", "%s %s -W%.2fp,white", name, rj, 4.0 * s);
+            rc = zm_gmt_call(api, err, "plot", "%s %s -W%.2fp,white", name, rj,
+                             (minor ? 2.6 : 4.0) * s);
         if (rc == ZM_OK)
-            rc = zm_gmt_call(api, err, "plot", "%s %s -W%.2fp,%s", name, rj, 2.0 * s, c);
+            rc = zm_gmt_call(api, err, "plot", "%s %s -W%.2fp,%s", name, rj,
+                             (minor ? 1.2 : 2.0) * s, c);
         if (rc != ZM_OK)
             return rc;
     }
@@ -261,16 +277,18 @@ static int draw_points(void *api, const zm_map_plan *p, const char *rj, zm_error
 static int draw_ships(void *api, const zm_map_plan *p, const char *rj, zm_error *err)
 {
     char c[32];
-    for (int r = 0; r < p->nlines; r++) {
+    for (int k = 0; k < 3 * p->nlines; k++) { /* by layer, as the routes; grouped smaller */
+        int r = k % p->nlines;
         const zm_map_line *ln = &p->lines[r];
-        if (!ln->has_ship)
+        if (!ln->has_ship || line_layer(p, r) != k / p->nlines)
             continue;
         double xy[2] = {ln->ship_lon_deg, ln->ship_lat_deg};
         int rc = zm_gmt_table("ship.txt", xy, 1, 2, err);
         rgb_text(ln->rgb, c, sizeof c);
         if (rc == ZM_OK)
             rc = zm_gmt_call(api, err, "plot", "ship.txt %s -Sc%.4fi -G%s -W%.2fp,black", rj,
-                             0.14 * p->scale, c, 0.8 * p->scale);
+                             (ln->grouped ? 0.09 : 0.14) * p->scale, c,
+                             (ln->grouped ? 0.5 : 0.8) * p->scale);
         if (rc != ZM_OK)
             return rc;
     }
@@ -288,8 +306,11 @@ static int draw_legend(void *api, const zm_map_plan *p, const char *rj, zm_error
         return zm_error_set(err, ZM_EIO, "map: cannot write legend.txt");
     char c[32];
     for (int r = 0; r < p->nlines; r++) {
+        if (p->lines[r].grouped && !p->lines[r].first_of_group)
+            continue; /* the group's entry is its first line's */
         rgb_text(p->lines[r].rgb, c, sizeof c);
-        fprintf(f, "S %.4fi - %.4fi - %.2fp,%s %.4fi ", 0.2 * s, 0.3 * s, 2.5 * s, c, 0.45 * s);
+        fprintf(f, "S %.4fi - %.4fi - %.2fp,%s %.4fi ", 0.2 * s, 0.3 * s,
+                (p->lines[r].grouped ? 1.5 : 2.5) * s, c, 0.45 * s);
         put_text(f, p->lines[r].label);
         fputc('\n', f);
     }

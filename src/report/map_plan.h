@@ -25,6 +25,10 @@ typedef struct zm_map_line {
     char label[128];
     int has_ship;
     double ship_lat_deg, ship_lon_deg;
+    /* its label shared with another line (zm_draw_route.label): one legend
+     * entry for them all (the first's colour), drawn thinner and beneath
+     * the lines of their own label; first_of_group: this line has it */
+    int grouped, first_of_group;
 } zm_map_line;
 
 typedef struct zm_map_plan {
