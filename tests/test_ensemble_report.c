@@ -29,6 +29,16 @@ static void dist_pixel(const zm_dist_layout *L, int nrows, int k, double x, int 
     *py = (int)floor(L->frame_top_px + (k + 0.5) * L->frame_height_px / nrows);
 }
 
+/* The PNG at path, of the layout's size (draw.h: the fixed page, no
+ * cropping). */
+static void read_sized(const char *path, const zm_dist_layout *L, zt_png *png)
+{
+    char why[256];
+    cr_assert_eq(zt_png_read(path, png, why, sizeof why), 0, "%s", why);
+    cr_assert_eq(png->width, L->width_px);
+    cr_assert_eq(png->height, L->height_px);
+}
+
 /* Three rows of known values: the PNG has the layout's size, each row's
  * colour lies at its P50 (the bar is 4 pt = 8 px wide at 150 dpi: a 2 px
  * radius and a tolerance of 40 per channel for antialiasing stay inside
@@ -51,10 +61,7 @@ Test(ensemble_report, distribution_colour_at_p50)
     cr_assert_eq(zm_dist_plot_layout(&p, &L, &err), ZM_OK, "%s", err.msg);
     cr_assert_eq(zm_draw_distribution(&p, path, &err), ZM_OK, "%s", err.msg);
     zt_png png;
-    char why[256];
-    cr_assert_eq(zt_png_read(path, &png, why, sizeof why), 0, "%s", why);
-    cr_assert_eq(png.width, L.width_px);
-    cr_assert_eq(png.height, L.height_px);
+    read_sized(path, &L, &png);
     for (int k = 0; k < 3; k++) {
         int x, y;
         dist_pixel(&L, 3, k, rows[k].p50, &x, &y);
@@ -97,10 +104,7 @@ Test(ensemble_report, series_marks_the_recommended)
     cr_assert_eq(zm_series_plot_layout(&p, &L, &y0, &y1, &err), ZM_OK, "%s", err.msg);
     cr_assert_eq(zm_draw_series(&p, path, &err), ZM_OK, "%s", err.msg);
     zt_png png;
-    char why[256];
-    cr_assert_eq(zt_png_read(path, &png, why, sizeof why), 0, "%s", why);
-    cr_assert_eq(png.width, L.width_px);
-    cr_assert_eq(png.height, L.height_px);
+    read_sized(path, &L, &png);
     int x = (int)(L.frame_left_px + (t[1] - L.x_min) / (L.x_max - L.x_min) * L.frame_width_px);
     int yy = (int)(L.frame_top_px + (y1 - y[1]) / (y1 - y0) * L.frame_height_px);
     cr_assert_gt(zt_png_count_near(&png, x, yy, 16, 0xcc0000, 50), 0, "no red mark near (%d, %d)",
@@ -140,6 +144,23 @@ static void cell_text(const char *page, const char *route, const char *key, char
     snprintf(out, len, "%.*s", (int)n, p);
 }
 
+/* The summary's row of the JSON's "route" (a departure window's
+ * recommended route): its duration, fuel and distance as the JSON has
+ * them. */
+static void route_row_matches(const char *page, const char *json)
+{
+    const char *rt = strstr(json, "\"route\": {");
+    cr_assert(rt, "%s", json);
+    char name[96], want[64], got[64];
+    sscanf(strstr(rt, "\"name\": \"") + 9, "%95[^\"]", name);
+    const char *keys[] = {"duration_h", "fuel_t", "distance_nm"};
+    for (int i = 0; i < 3; i++) {
+        json_text_after(rt, keys[i], want, sizeof want);
+        cell_text(page, name, keys[i], got, sizeof got);
+        cr_assert_str_eq(got, want, "%s", keys[i]);
+    }
+}
+
 /* The page in headless Chromium (tests/browser/check-report.mjs): every
  * data-json-key cell equal to the embedded JSON, no console error, the time
  * control. Where Chromium or Node is absent, said and passed over (the
@@ -164,6 +185,41 @@ static void browser_check(const char *dir, const char *report)
     free(why);
 }
 
+/* The end of a report test: the JSON embedded, the browser check, the
+ * page, the run and the test's directory freed. */
+static void page_done(const char *dir, const char *rep, char *page, run *r)
+{
+    cr_assert(strstr(page, "id=\"zermelo-json\""));
+    browser_check(dir, rep);
+    free(page);
+    free(r);
+    cr_assert_eq(temp_dir_remove(dir), 0);
+}
+
+/* route --ensemble with the report into dir/REPORT on 5 members (a storm
+ * shifted per member, ens_files.h, written to dir/ens.nc) on a 1 deg grid
+ * from 40 N 42 W to 40 N 28 W, maps every 24 h, the JSON on stdout, mode
+ * the departure options (and any others); the report's path into rep. */
+static run *ensemble_run(const char *dir, const char *mode, const char *report, char *rep,
+                         size_t len)
+{
+    char fc[300], args[2048];
+    snprintf(fc, sizeof fc, "%s/ens.nc", dir);
+    snprintf(rep, len, "%s/%s", dir, report);
+    const zt_ens_grid g = {46.0, -46.0, 1.0, 13, 23};
+    const int numbers[5] = {0, 1, 2, 3, 4};
+    cr_assert_eq(zt_ens_write_netcdf(fc, &g, "number", numbers, 5, 1, T0, 6, 13), 0, "%s",
+                 zt_ens_error);
+    snprintf(args, sizeof args,
+             "route --ship ships/bulker-185.ship --from 40,-42 --to 40,-28 %s --resolution 1 "
+             "--no-land --threads 2 --ensemble --forecast %s --quiet --json --report %s "
+             "--report-step 24",
+             mode, fc, rep);
+    run *r = zm(args);
+    cr_assert_eq(r->code, 0, "%s", r->err);
+    return r;
+}
+
 /* route --ensemble --report on 5 members (a storm shifted per member,
  * ens_files.h) on a 1 deg grid: the page names every candidate of the
  * JSON, its facts equal the JSON's against_control numbers (the same
@@ -172,21 +228,9 @@ static void browser_check(const char *dir, const char *report)
  * "routes" entry, and it holds the two distribution plots' captions. */
 Test(ensemble_report, ensemble_report_holds_the_json, .timeout = 240)
 {
-    char dir[256], fc[300], rep[300], args[2048];
+    char dir[256], rep[300];
     temp_dir_make(dir, sizeof dir, "ensrep");
-    snprintf(fc, sizeof fc, "%s/ens.nc", dir);
-    snprintf(rep, sizeof rep, "%s/ens.html", dir);
-    const zt_ens_grid g = {46.0, -46.0, 1.0, 13, 23};
-    const int numbers[5] = {0, 1, 2, 3, 4};
-    cr_assert_eq(zt_ens_write_netcdf(fc, &g, "number", numbers, 5, 1, T0, 6, 13), 0, "%s",
-                 zt_ens_error);
-    snprintf(args, sizeof args,
-             "route --ship ships/bulker-185.ship --from 40,-42 --to 40,-28 "
-             "--depart 2026-01-01T00:00Z --resolution 1 --no-land --threads 2 --ensemble "
-             "--forecast %s --quiet --json --report %s --report-step 24",
-             fc, rep);
-    run *r = zm(args);
-    cr_assert_eq(r->code, 0, "%s", r->err);
+    run *r = ensemble_run(dir, "--depart 2026-01-01T00:00Z", "ens.html", rep, sizeof rep);
     char *page = read_text(rep);
     cr_assert(page, "no report at %s", rep);
     /* every candidate's name */
@@ -226,11 +270,7 @@ Test(ensemble_report, ensemble_report_holds_the_json, .timeout = 240)
     cr_assert_str_eq(got, want);
     cr_assert(strstr(page, "Duration of each candidate route") &&
               strstr(page, "Fuel of each candidate route"));
-    cr_assert(strstr(page, "id=\"zermelo-json\""));
-    browser_check(dir, rep);
-    free(page);
-    free(r);
-    cr_assert_eq(temp_dir_remove(dir), 0);
+    page_done(dir, rep, page, r);
 }
 
 /* route --depart-window --report (two departures 12 h apart on the
@@ -256,22 +296,10 @@ Test(ensemble_report, window_report_holds_the_json, .timeout = 240)
     cr_assert_eq(w->code, 0, "%s", w->err);
     char *page = read_text(rep);
     cr_assert(page, "no report at %s", rep);
-    const char *rt = strstr(w->out, "\"route\"");
-    cr_assert(rt, "%s", w->out);
-    char name[96], want[64], got[64];
-    sscanf(strstr(rt, "\"name\": \"") + 9, "%95[^\"]", name);
-    const char *keys[] = {"duration_h", "fuel_t", "distance_nm"};
-    for (int i = 0; i < 3; i++) {
-        json_text_after(rt, keys[i], want, sizeof want);
-        cell_text(page, name, keys[i], got, sizeof got);
-        cr_assert_str_eq(got, want, "%s", keys[i]);
-    }
+    route_row_matches(page, w->out);
     cr_assert(strstr(page, "Passage time (departure to arrival") &&
               strstr(page, "Fuel against the departure") && strstr(page, "Legs at a seakeeping"));
-    browser_check(dir, rep);
-    free(page);
-    free(w);
-    cr_assert_eq(temp_dir_remove(dir), 0);
+    page_done(dir, rep, page, w);
 }
 
 /* A report into a missing directory: refused before the forecast is
@@ -332,15 +360,12 @@ Test(ensemble_report, series_boxes_and_limit)
     cr_assert_lt(y0, 45, "the limit (45) outside the range: %g", y0);
     cr_assert_eq(zm_draw_series(&p, path, &err), ZM_OK, "%s", err.msg);
     zt_png png;
-    char why[256];
-    cr_assert_eq(zt_png_read(path, &png, why, sizeof why), 0, "%s", why);
-    cr_assert_eq(png.width, L.width_px);
-    cr_assert_eq(png.height, L.height_px);
+    read_sized(path, &L, &png);
     for (int i = 0; i < 3; i++) {
         int x = (int)(L.frame_left_px + (t[i] - L.x_min) / (L.x_max - L.x_min) * L.frame_width_px);
         int yp = (int)(L.frame_top_px + (y1 - box[i].p50) / (y1 - y0) * L.frame_height_px);
-        /* the bar's colour beside the box's centre line (4 px off: not the
-         * vertical recommended mark) */
+        /* the bar's colour 6 px beside the box's centre line (off the
+         * recommended departure's vertical mark) */
         cr_assert_gt(zt_png_count_near(&png, x + 6, yp, 2, p.rgb, 40), 0,
                      "box %d: %06x not at its P50 (%d, %d): %06x", i, p.rgb, x + 6, yp,
                      zt_png_pixel(&png, x + 6, yp));
@@ -385,22 +410,12 @@ static void departure_value(const char *json, int n, const char *key, char *out,
  * there; the page passes the browser check. */
 Test(ensemble_report, enswin_report_holds_the_json, .timeout = 300)
 {
-    char dir[256], fc[300], rep[300], args[2048];
+    char dir[256], rep[300];
     temp_dir_make(dir, sizeof dir, "ensrep");
-    snprintf(fc, sizeof fc, "%s/ens.nc", dir);
-    snprintf(rep, sizeof rep, "%s/enswin.html", dir);
-    const zt_ens_grid g = {46.0, -46.0, 1.0, 13, 23};
-    const int numbers[5] = {0, 1, 2, 3, 4};
-    cr_assert_eq(zt_ens_write_netcdf(fc, &g, "number", numbers, 5, 1, T0, 6, 13), 0, "%s",
-                 zt_ens_error);
-    snprintf(args, sizeof args,
-             "route --ship ships/bulker-185.ship --from 40,-42 --to 40,-28 --resolution 1 "
-             "--no-land --threads 2 --ensemble --risk p90 --forecast %s --quiet --json "
-             "--depart-window 2026-01-01T00:00Z/2026-01-01T06:00Z --depart-step 6h "
-             "--report %s --report-step 24",
-             fc, rep);
-    run *r = zm(args);
-    cr_assert_eq(r->code, 0, "%s", r->err);
+    run *r = ensemble_run(dir,
+                          "--risk p90 --depart-window 2026-01-01T00:00Z/2026-01-01T06:00Z "
+                          "--depart-step 6h",
+                          "enswin.html", rep, sizeof rep);
     char *page = read_text(rep);
     cr_assert(page, "no report at %s", rep);
     const char *keys[] = {"duration_h.p10", "duration_h.p50", "duration_h.p90", "measure_h",
@@ -433,21 +448,11 @@ Test(ensemble_report, enswin_report_holds_the_json, .timeout = 300)
         }
     cr_assert(strstr(page, "<tr class=\"zm-highlight\">"), "no recommended row");
     /* the summary's route: the JSON's "route" */
-    const char *rt = strstr(r->out, "\"route\": {");
-    cr_assert(rt, "%s", r->out);
-    char name[96], want[64], got[64];
-    sscanf(strstr(rt, "\"name\": \"") + 9, "%95[^\"]", name);
-    json_text_after(rt, "duration_h", want, sizeof want);
-    cell_text(page, name, "duration_h", got, sizeof got);
-    cr_assert_str_eq(got, want);
+    route_row_matches(page, r->out);
     cr_assert(strstr(page, "Duration of each departure") &&
               strstr(page, "Fuel of each departure") &&
               strstr(page, "Share of the members with a seakeeping exceedance"));
-    cr_assert(strstr(page, "id=\"zermelo-json\""));
-    browser_check(dir, rep);
-    free(page);
-    free(r);
-    cr_assert_eq(temp_dir_remove(dir), 0);
+    page_done(dir, rep, page, r);
 }
 
 /* The --ensemble option checks come before anything is read: with a

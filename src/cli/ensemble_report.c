@@ -284,6 +284,34 @@ done:
 
 /* ---- the departure window ------------------------------------------------ */
 
+/* The colours of the three series against the departure (duration, fuel,
+ * warnings or exceedance). */
+static const unsigned SERIES_RGB[3] = {0x1f77b4, 0x2ca02c, 0xff7f0e};
+
+/* The three series plots p[] against the departure into
+ * DIR/PREFIX-what[k].png with their captions; a plot with no finite value
+ * is left out. */
+static int draw_series_set(const cli_report *in, const char *dir, const char *prefix,
+                           const zm_series_plot *p, const char *const *what, const char *const *cap,
+                           zm_report_image *out, char (*paths)[4352], int max, int *n)
+{
+    int code = EXIT_OK;
+    *n = 0;
+    for (int k = 0; k < 3 && *n < max && !code; k++) {
+        snprintf(paths[*n], sizeof paths[*n], "%s/%s-%s.png", dir, prefix, what[k]);
+        cli_tmpdir_note(paths[*n]);
+        zm_error err = {0};
+        int rc = zm_draw_series(&p[k], paths[*n], &err);
+        if (rc && !(rc == ZM_EINVAL && strstr(err.msg, "no finite")))
+            code = cli_fail(in->cmd, rc, &err);
+        else if (!rc) {
+            out[*n] = (zm_report_image){paths[*n], cap[k]};
+            (*n)++;
+        }
+    }
+    return code;
+}
+
 static int win_extra(const cli_report *in, const char *dir, zm_report_image *out,
                      char (*paths)[4352], int max, int *n)
 {
@@ -310,25 +338,15 @@ static int win_extra(const cli_report *in, const char *dir, zm_report_image *out
         "Fuel against the departure; the recommended departure circled",
         "Legs at a seakeeping warning against the departure; the recommended departure "
         "circled"};
-    static const unsigned col[3] = {0x1f77b4, 0x2ca02c, 0xff7f0e};
-    int code = EXIT_OK;
-    *n = 0;
-    for (int k = 0; k < 3 && *n < max && !code; k++) {
-        snprintf(paths[*n], sizeof paths[*n], "%s/window-%s.png", dir, what[k]);
-        cli_tmpdir_note(paths[*n]);
-        zm_series_plot p = {
-            .n = w->n, .t_s = t, .y = y[k], .marked = w->best, .rgb = col[k], .y_label = ylab[k]};
-        zm_error err = {0};
-        int rc = zm_draw_series(&p, paths[*n], &err);
-        if (rc == ZM_EINVAL && !strstr(err.msg, "no finite"))
-            code = cli_fail(in->cmd, rc, &err);
-        else if (rc && rc != ZM_EINVAL)
-            code = cli_fail(in->cmd, rc, &err);
-        else if (!rc) {
-            out[*n] = (zm_report_image){paths[*n], cap[k]};
-            (*n)++;
-        }
-    }
+    zm_series_plot p[3];
+    for (int k = 0; k < 3; k++)
+        p[k] = (zm_series_plot){.n = w->n,
+                                .t_s = t,
+                                .y = y[k],
+                                .marked = w->best,
+                                .rgb = SERIES_RGB[k],
+                                .y_label = ylab[k]};
+    int code = draw_series_set(in, dir, "window", p, what, cap, out, paths, max, n);
     free(t);
     return code;
 }
@@ -445,26 +463,20 @@ static int enswin_extra(const cli_report *in, const char *dir, zm_report_image *
     }
     static const char *const what[3] = {"duration", "fuel", "exceedance"};
     static const char *const ylab[3] = {"passage [h]", "fuel [t]", "P(exceedance)"};
-    static const unsigned col[3] = {0x1f77b4, 0x2ca02c, 0xff7f0e};
-    int code = EXIT_OK;
-    *n = 0;
-    for (int k = 0; k < 3 && *n < max && !code; k++) {
-        snprintf(paths[*n], sizeof paths[*n], "%s/enswin-%s.png", dir, what[k]);
-        cli_tmpdir_note(paths[*n]);
-        zm_series_plot p = {
-            .n = nd, .t_s = t, .y = y[k], .marked = win->best, .rgb = col[k], .y_label = ylab[k]};
-        p.box = k < 2 ? box + k * nd : NULL;
-        p.has_limit = k == 2;
-        p.y_limit = e->q->ens.max_exceedance_probability;
-        zm_error err = {0};
-        int rc = zm_draw_series(&p, paths[*n], &err);
-        if (rc && !(rc == ZM_EINVAL && strstr(err.msg, "no finite")))
-            code = cli_fail(in->cmd, rc, &err);
-        else if (!rc) {
-            out[*n] = (zm_report_image){paths[*n], e->cap[k]};
-            (*n)++;
-        }
+    const char *const cap[3] = {e->cap[0], e->cap[1], e->cap[2]};
+    zm_series_plot p[3];
+    for (int k = 0; k < 3; k++) {
+        p[k] = (zm_series_plot){.n = nd,
+                                .t_s = t,
+                                .y = y[k],
+                                .marked = win->best,
+                                .rgb = SERIES_RGB[k],
+                                .y_label = ylab[k],
+                                .box = k < 2 ? box + k * nd : NULL,
+                                .has_limit = k == 2,
+                                .y_limit = e->q->ens.max_exceedance_probability};
     }
+    int code = draw_series_set(in, dir, "enswin", p, what, cap, out, paths, max, n);
     free(t);
     free(box);
     return code;

@@ -35,19 +35,21 @@ static void put(FILE *f, const char *s)
 
 /* <tag class="num" data-route="NAME" data-json-key="KEY">value</tag>: a
  * number of the summary the tests compare with the --json document. */
+/* ` name="value"` (value escaped); nothing where value is NULL. */
+static void attr(FILE *f, const char *name, const char *value)
+{
+    if (!value)
+        return;
+    fprintf(f, " %s=\"", name);
+    zm_html_put(f, value);
+    put(f, "\"");
+}
+
 static void num_cell(FILE *f, const char *route, const char *key, double v, int decimals)
 {
     put(f, "<td class=\"num\"");
-    if (route) {
-        put(f, " data-route=\"");
-        zm_html_put(f, route);
-        put(f, "\"");
-    }
-    if (key) {
-        put(f, " data-json-key=\"");
-        zm_html_put(f, key);
-        put(f, "\"");
-    }
+    attr(f, "data-route", route);
+    attr(f, "data-json-key", key);
     put(f, ">");
     zm_html_put_num(f, v, decimals);
     put(f, "</td>");
@@ -125,11 +127,10 @@ static void write_summary(FILE *f, const zm_report *r)
  * numbers with the --json document's rounding, data-json-key where given. */
 static void write_table(FILE *f, const zm_report_table *t, int index)
 {
-    if (t->title) {
-        put(f, "<h3>");
-        zm_html_put(f, t->title);
-        put(f, "</h3>\n");
-    }
+    if (t->title)
+        fprintf(f, "<h3 id=\"zm-table-%d-title\">", index);
+    zm_html_put(f, t->title);
+    put(f, t->title ? "</h3>\n" : "");
     fprintf(f,
             "<div class=\"zm-scroll\"><table class=\"zm-table\" id=\"zm-table-%d\">\n<thead><tr>",
             index);
@@ -148,11 +149,7 @@ static void write_table(FILE *f, const zm_report_table *t, int index)
                 continue;
             }
             put(f, "<td");
-            if (x->json_key) {
-                put(f, " data-json-key=\"");
-                zm_html_put(f, x->json_key);
-                put(f, "\"");
-            }
+            attr(f, "data-json-key", x->json_key);
             put(f, ">");
             zm_html_put(f, x->text);
             put(f, "</td>");
