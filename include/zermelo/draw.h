@@ -53,7 +53,7 @@ typedef struct zm_draw_route {
      * entry (the first's colour) and are drawn thinner, beneath the routes
      * of a text of their own (an ensemble's many member optima). */
     const char *label;
-    unsigned rgb;      /* 0xRRGGBB; 0: zm_draw_route_colour(voyage->name, index) */
+    unsigned rgb; /* 0xRRGGBB; 0: zm_draw_route_colour(voyage->name, index) */
 } zm_draw_route;
 
 /* The colour of a route by its name, the same on every picture: "minimum
