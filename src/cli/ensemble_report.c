@@ -262,8 +262,10 @@ int cli_ensemble_report(const char *cmd, const cli_report_opts *o, const zm_rout
     rp.voyages = vp;
     rp.rgb = rgb;
     rp.labels = labels;
-    rp.first_on_top = 1; /* the recommended route over the candidates near it */
-    rp.nplotted = 1;     /* the recommended route's plots */
+    /* the recommended route (the first, where it has a route on the control)
+     * over the candidates near it */
+    rp.first_on_top = r->cand[r->chosen].planned.nlegs > 0;
+    rp.nplotted = 1; /* the recommended route's plots */
     rp.nblocked = r->cand[r->chosen].planned.nlegs ? 0 : 1;
     rp.blocked = bl;
     rp.nfacts = ens_facts(r, fuel, f, lab, key);
@@ -571,27 +573,30 @@ int cli_enswin_report(const char *cmd, const cli_report_opts *o, const zm_route_
     report_common(&rp, b, cmd, o, q, ship, what);
     for (int i = 0; i < win->n; i++)
         enswin_row(tb, w, i);
-    static const char *const heads[ENSWIN_COLS] = {
-        "Departure (UTC)", "Chosen route",  "P10 [h]",           "P50 [h]",
-        "P90 [h]",         "Measure [h]",   "P50 arrival (UTC)", "Fuel P50 [t]",
-        "Fuel P90 [t]",    "P(exceedance)", "Within limit"};
+    char measure[48];
+    snprintf(measure, sizeof measure, "%s [h]", risk);
+    const char *const heads[ENSWIN_COLS] = {"Departure (UTC)",   "Chosen route", "P10 [h]",
+                                            "P50 [h]",           "P90 [h]",      measure,
+                                            "P50 arrival (UTC)", "Fuel P50 [t]", "Fuel P90 [t]",
+                                            "P(exceedance)",     "Within limit"};
     char title[160];
     snprintf(title, sizeof title,
              "Departures: the chosen route's duration over the members, the measure the %s", risk);
     zm_report_table t = {title, ENSWIN_COLS, win->n, heads, &tb->cell[0][0], win->best};
     /* the recommended departure's figures, as its row of the JSON has them */
-    char lab[3][160], key[3][96];
+    char lab[3][256], key[3][96];
     static const char *const fk[3] = {"measure_h", "duration_h.p50", "p_exceedance"};
     const zm_ens_candidate *c = enswin_chosen(w, win->best);
     double fv[3] = {w->ens[win->best].measure_s / 3600, c ? c->duration_s.p50 / 3600 : (double)NAN,
                     w->ens[win->best].p_exceedance};
     zm_report_fact f[3];
     for (int k = 0; k < 3; k++) {
-        snprintf(lab[k], sizeof lab[k], "recommended departure %s (%s): %s", tb->text[win->best][0],
-                 c ? c->name : "-",
+        snprintf(lab[k], sizeof lab[k], "recommended departure %s (%s): %s%s",
+                 tb->text[win->best][0], c ? c->name : "-",
                  k == 0   ? risk
-                 : k == 1 ? "P50 duration"
-                          : "probability of an exceedance");
+                 : k == 1 ? "P50"
+                          : "probability of an exceedance",
+                 k < 2 ? " duration" : "");
         snprintf(key[k], sizeof key[k], "departures.planned.%d.ensemble.%s", win->best, fk[k]);
         f[k] = (zm_report_fact){lab[k], cli_nz(fv[k], k == 2 ? 4 : 3), k == 2 ? "" : "h",
                                 k == 2 ? 4 : 3, key[k]};
