@@ -49,8 +49,11 @@ typedef void (*zm_draw_progress)(void *user, const char *what, double fraction);
 /* A route on a map or a plot. */
 typedef struct zm_draw_route {
     const zm_voyage *voyage;
-    const char *label; /* the legend's text; NULL: voyage->name */
-    unsigned rgb;      /* 0xRRGGBB; 0: zm_draw_route_colour(voyage->name, index) */
+    /* the legend's text; NULL: voyage->name. Routes of one text share one
+     * entry (the first's colour) and are drawn thinner, beneath the routes
+     * of a text of their own (an ensemble's many member optima). */
+    const char *label;
+    unsigned rgb; /* 0xRRGGBB; 0: zm_draw_route_colour(voyage->name, index) */
 } zm_draw_route;
 
 /* The colour of a route by its name, the same on every picture: "minimum
@@ -96,6 +99,11 @@ typedef struct zm_map_request {
     int npoints;
     const zm_map_point *points;
     const char *title; /* NULL: none; the frame's time is added when t_s is given */
+    /* 1: the first route drawn over all the others (an ensemble's
+     * recommended one); 0: each route over those before it. Routes that
+     * share a legend text (zm_draw_route.label) are drawn beneath either
+     * way. */
+    int first_on_top;
 } zm_map_request;
 
 /* Where the map lies in a PNG: for the report's overlays and for tests
@@ -235,13 +243,24 @@ int zm_draw_distribution(const zm_dist_plot *p, const char *path, zm_error *err)
 /* A quantity against departure time (a departure window): points joined by
  * a line in rgb, NaN a gap; the marked point (the recommended departure,
  * -1: none) circled in red with a vertical line. The same fixed page as
- * the plots (1200 x 400 px); the layout's x in s since 1970 UTC. */
+ * the plots (1200 x 400 px); the layout's x in s since 1970 UTC.
+ * Where box is given, each point also has a distribution over an ensemble
+ * drawn upright at its time as zm_dist_row's are across (a P10-P90 box in
+ * the tint of rgb, P50 bar, mean circle, whisker to the worst member's
+ * cross; the marked one bold; box[i].label, rgb and highlight unused; a
+ * point whose P10, P50, P90 or mean is not finite has no box), each box
+ * 0.6 of the least spacing of the times wide (6 h for a single point); the
+ * layout's y range holds the boxes. has_limit: a dashed line at y_limit
+ * in the limit red (e.g. the largest exceedance probability allowed). */
 typedef struct zm_series_plot {
     int n; /* >= 1 */
     const double *t_s, *y;
     int marked;
     unsigned rgb;
     const char *y_label, *title;
+    const zm_dist_row *box; /* NULL: none; else n rows */
+    int has_limit;
+    double y_limit;
 } zm_series_plot;
 
 int zm_series_plot_layout(const zm_series_plot *p, zm_dist_layout *out, double *y_min,
