@@ -81,9 +81,18 @@ void zm_ens_dist_of(const double *x, int n, zm_ens_dist *out);
 /* What the robust choice minimises. */
 typedef enum zm_ens_objective {
     ZM_ENS_ARRIVAL = 0, /* the voyage's duration (departure to arrival, waits included) */
-    ZM_ENS_FUEL = 1     /* the fuel burnt, of the same minimum-time candidates sailed at
+    ZM_ENS_FUEL = 1,    /* the fuel burnt, of the same minimum-time candidates sailed at
                            the engine setting (not minimum-fuel routes to a deadline) */
+    ZM_ENS_MIN_FUEL = 2 /* least fuel by a deadline (eta_s): each member's and the control's
+                           zm_route_min_fuel route, each candidate replayed at its planned
+                           settings leg by leg; the fuel's measure is minimised subject to
+                           the exceedance limit and max_late_probability */
 } zm_ens_objective;
+
+/* A candidate's leg planned at a value between two of the evaluator's
+ * settings (zm_ens_candidate.setting): the minimum-fuel route's setting
+ * fitted to the deadline, or the great circle's constant setting by it. */
+#define ZM_ENS_FITTED (-1)
 
 typedef struct zm_ens_request {
     /* The voyage and the search, as for zm_route_min_time. route.ev is the
@@ -117,6 +126,13 @@ typedef struct zm_ens_request {
     int refine;
     int refine_max_evals; /* the refinement's evaluations (each: every member's replay);
                              0: 160 */
+    /* ZM_ENS_MIN_FUEL: the deadline [Unix time, s] (after route.t_depart_s)
+     * and the largest share of members in which the chosen candidate may
+     * arrive after it (in [0, 1]; a blocked replay counts as late). refine
+     * must be 0 (the refinement sails at setting 0). Other objectives:
+     * eta_s 0 (no deadline: p_late 0) and the limit not read. */
+    double eta_s;
+    double max_late_probability;
 } zm_ens_request;
 
 /* ---- the result ---------------------------------------------------------- */
@@ -126,7 +142,9 @@ typedef struct zm_ens_request {
  * great circle: its clear-of-land track in legs of about 10 nm) at the
  * engine's setting 0, the lower settings where a leg is blocked there
  * (voluntary speed reduction), waiting up to route.max_wait_s where
- * weather blocks every setting, as the router does. */
+ * weather blocks every setting, as the router does. ZM_ENS_MIN_FUEL: each
+ * leg from its planned setting (zm_ens_candidate.setting) instead of
+ * setting 0, with the same reductions and waits. */
 typedef struct zm_ens_replay {
     int blocked;       /* 1: a leg blocked at every setting even after waiting (the
                           values below are then +INFINITY, except wait_s 0) */
@@ -169,7 +187,28 @@ typedef struct zm_ens_candidate {
     /* the objective's measures: mean, P(level), CVaR(level) with the levels
      * of zm_ens_result, and the request's measure */
     double m_mean, m_pct, m_cvar, measure;
-    int feasible; /* p_exceedance <= the limit */
+    int feasible; /* p_exceedance <= the limit (and, with a deadline, p_late <= its limit) */
+    /* with a deadline (zm_ens_request.eta_s > 0): the share of members in
+     * which it arrives after the deadline (or is blocked); 0 without. */
+    double p_late;
+    double p_late_or_exceedance; /* late or an exceedance, or both */
+    /* ZM_ENS_MIN_FUEL: the planned engine settings, one per segment of the
+     * track (n - 1; each segment one leg): an index into route.ev's
+     * settings (the one the plan sailed it at; a leg the plan sailed
+     * below a blocked setting: the setting just above the one sailed, the
+     * least that explains the reduction, so that a member whose weather
+     * allows it sails it there), or ZM_ENS_FITTED: the value `fitted`
+     * (an evaluator built for it; blocked there: fitted_fallback and the
+     * lower settings). NULL: every leg from setting 0 (the other
+     * objectives). unmatched: legs of the plan that no setting (nor the
+     * fitted value) reproduced on the member that planned it (sailed at the
+     * fitted value, else the previous leg's setting); 0 expected. */
+    int *setting;
+    int has_fitted;
+    zm_engine_setting fitted;
+    int fitted_fallback;
+    int unmatched;
+    zm_leg_evaluator *fitted_ev; /* internal: the evaluator at `fitted` (NULL: none) */
 } zm_ens_candidate;
 
 typedef struct zm_ens_result {
@@ -185,6 +224,7 @@ typedef struct zm_ens_result {
     int chosen;       /* the recommended candidate */
     int any_feasible; /* 0: none met the limit; chosen has the least exceedance probability */
     double pct_level, cvar_level; /* the levels of m_pct and m_cvar */
+    double eta_s;                 /* the deadline (ZM_ENS_MIN_FUEL), 0: none */
     char why[512];                /* why chosen won, one sentence */
     double plan_wall_s, replay_wall_s, refine_wall_s;
     int threads;

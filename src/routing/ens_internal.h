@@ -23,6 +23,27 @@ void zm_ens_replay_blocked(zm_ens_replay *r);
 int zm_ens_sail(const zm_leg_evaluator *ev, const zm_ens_track *t, double t_depart_s,
                 double max_wait_s, zm_ens_replay *r, zm_voyage *keep, zm_error *err);
 
+/* ZM_ENS_MIN_FUEL (ens_fuel.c). The evaluator at setting `at` alone
+ * (base's configuration, built, not cached) into k->fitted_ev, with
+ * has_fitted, fitted and fitted_fallback (the first of base's settings
+ * below it). */
+int zm_ens_fitted_build(const zm_leg_evaluator *base, const zm_engine_setting *at,
+                        zm_ens_candidate *k, zm_error *err);
+/* k->setting from the planned voyage v (planned by evp, which shares
+ * base's configuration): each leg's setting (zm_route_leg_setting), the
+ * legs none reproduces at the value they show (zm_ens_fitted_build),
+ * k->unmatched those neither reproduces; a leg reduced in the plan one rung
+ * up (ensemble_route.h). */
+int zm_ens_schedule_of(const zm_leg_evaluator *base, const zm_leg_evaluator *evp,
+                       const zm_voyage *v, zm_ens_candidate *k, zm_error *err);
+/* Sails k's track (one leg per segment) through ev at k->setting, fev
+ * (k->fitted_ev shared on ev's forecast; NULL without) for the fitted
+ * legs, with reductions and waits (max_wait_s, in steps of wait_step_s, 0:
+ * 3 h) as zm_ens_sail; blocked is not an error. */
+int zm_ens_sail_schedule(const zm_leg_evaluator *ev, const zm_leg_evaluator *fev,
+                         const zm_ens_candidate *k, double t_depart_s, double max_wait_s,
+                         double wait_step_s, zm_ens_replay *r, zm_voyage *keep, zm_error *err);
+
 /* Fills c's distributions, shares, measures and feasibility from its
  * replays (q's objective, risk and limit; r's levels). */
 void zm_ens_summarise(const zm_ens_request *q, const zm_ens_result *r, zm_ens_candidate *c);

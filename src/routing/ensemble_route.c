@@ -1,5 +1,6 @@
 /* Ensemble routing (include/zermelo/ensemble_route.h): each member's (and
- * the control's) minimum-time route planned in parallel over the members,
+ * the control's) minimum-time route (or least fuel by a deadline) planned
+ * in parallel over the members,
  * the candidates merged, every candidate replayed through every member,
  * their distributions, and the robust choice.
  * SPDX-License-Identifier: MIT */
@@ -43,7 +44,10 @@ static int track_of(const zm_voyage *v, zm_ens_candidate *k, zm_error *err)
     return ZM_OK;
 }
 
-static int same_track(const zm_voyage *a, const zm_voyage *b)
+/* The same track (minimum fuel, `voyage`: the same legs' times and fuel
+ * too, so the same settings: a track planned at other settings on another
+ * member stays a candidate of its own). */
+static int same_track(const zm_voyage *a, const zm_voyage *b, int voyage)
 {
     if (a->nlegs != b->nlegs)
         return 0;
@@ -51,6 +55,8 @@ static int same_track(const zm_voyage *a, const zm_voyage *b)
         const zm_leg *p = &a->legs[i], *q = &b->legs[i];
         if (p->lat_start_deg != q->lat_start_deg || p->lon_start_deg != q->lon_start_deg ||
             p->lat_end_deg != q->lat_end_deg || p->lon_end_deg != q->lon_end_deg)
+            return 0;
+        if (voyage && (p->t_end_s != q->t_end_s || p->fuel_kg != q->fuel_kg))
             return 0;
     }
     return 1;
@@ -79,15 +85,15 @@ static zm_ens_candidate *new_candidate(zm_ens_result *r, int nmembers, zm_error 
 }
 
 /* Candidate of the planned route of job j (the control's: j == nmembers
- * or the control member): a new one, or the identical one found before.
- * plan[j] is moved into a new candidate. */
-static int add_planned(zm_ens_result *r, const zm_ens_request *q, zm_voyage *plan, int j,
-                       int is_control, zm_error *err)
+ * or the control member; planned by evp): a new one, or the identical one
+ * found before. plan[j] is moved into a new candidate. */
+static int add_planned(zm_ens_result *r, const zm_ens_request *q, const zm_leg_evaluator *evp,
+                       zm_voyage *plan, int j, int is_control, zm_error *err)
 {
-    int n = q->nmembers;
+    int n = q->nmembers, fuel = q->objective == ZM_ENS_MIN_FUEL;
     for (int c = 0; c < r->ncandidates; c++) {
         zm_ens_candidate *k = &r->cand[c];
-        if (k->kind == ZM_ENS_CAND_GREAT_CIRCLE || !same_track(&k->planned, plan))
+        if (k->kind == ZM_ENS_CAND_GREAT_CIRCLE || !same_track(&k->planned, plan, fuel))
             continue;
         if (j < n) {
             k->found_by[k->nfound++] = j;
@@ -114,13 +120,66 @@ static int add_planned(zm_ens_result *r, const zm_ens_request *q, zm_voyage *pla
         r->control = r->ncandidates - 1;
     k->planned = *plan;
     memset(plan, 0, sizeof *plan);
-    return track_of(&k->planned, k, err);
+    int rc = track_of(&k->planned, k, err);
+    if (!rc && fuel)
+        rc = zm_ens_schedule_of(q->route.ev, evp, &k->planned, k, err);
+    return rc;
+}
+
+/* ZM_ENS_MIN_FUEL: the great circle at the constant setting that makes the
+ * deadline on the control (zm_route_baseline_by: the lowest of the
+ * evaluator's settings on time, or the value between two that arrives
+ * within 0.25 % of the duration before it), its track the legs of that
+ * voyage. 0 with *done 0 when no constant setting makes it (then the
+ * great circle at setting 0, as for minimum time). */
+static int great_circle_by(zm_ens_result *r, const zm_ens_request *q, int *done, zm_error *err)
+{
+    zm_voyage v;
+    zm_engine_setting used;
+    int fitted = 0;
+    zm_error e = {0};
+    *done = 0;
+    if (zm_route_baseline_by(&q->route, ZM_BASELINE_GREAT_CIRCLE, q->eta_s, 10 * ZM_NMILE_M, &v,
+                             &used, &fitted, &e) != ZM_OK)
+        return ZM_OK;
+    zm_ens_candidate *k = new_candidate(r, q->nmembers, err);
+    if (!k) {
+        zm_voyage_free(&v);
+        return ZM_ENOMEM;
+    }
+    *done = 1;
+    k->kind = ZM_ENS_CAND_GREAT_CIRCLE;
+    snprintf(k->name, sizeof k->name, "great circle");
+    r->great_circle = r->ncandidates - 1;
+    k->planned = v;
+    int rc = track_of(&k->planned, k, err);
+    if (!rc && !(k->setting = malloc((size_t)k->n * sizeof *k->setting)))
+        rc = zm_error_set(err, ZM_ENOMEM, "ensemble route: out of memory");
+    if (rc)
+        return rc;
+    int s = ZM_ENS_FITTED;
+    const zm_leg_config *cfg = zm_leg_evaluator_config(q->route.ev);
+    for (int i = 0; i < cfg->nsettings && !fitted; i++)
+        if (cfg->settings[i].mode == used.mode && cfg->settings[i].value == used.value) {
+            s = i;
+            break;
+        }
+    if (s == ZM_ENS_FITTED && (rc = zm_ens_fitted_build(q->route.ev, &used, k, err)))
+        return rc;
+    for (int i = 0; i + 1 < k->n; i++)
+        k->setting[i] = s;
+    return ZM_OK;
 }
 
 /* The great circle's track (clear of land) as the router's baseline makes
  * it, in legs of 10 nm, planned on the control. */
 static int add_great_circle(zm_ens_result *r, const zm_ens_request *q, zm_error *err)
 {
+    if (q->objective == ZM_ENS_MIN_FUEL) {
+        int done, rc = great_circle_by(r, q, &done, err);
+        if (rc || done)
+            return rc;
+    }
     zm_baseline_path p;
     zm_error e = {0};
     if (zm_route_baseline_path(&q->route, ZM_BASELINE_GREAT_CIRCLE, 10 * ZM_NMILE_M, &p, &e) !=
@@ -169,6 +228,21 @@ static int check_request(const zm_ens_request *q, zm_error *err)
     if ((k->kind == ZM_RISK_PERCENTILE && !(k->level > 0 && k->level < 1)) ||
         (k->kind == ZM_RISK_CVAR && !(k->level >= 0 && k->level < 1)))
         return zm_error_set(err, ZM_EINVAL, "ensemble route: risk level %g out of range", k->level);
+    if (q->objective == ZM_ENS_MIN_FUEL) {
+        if (!(q->eta_s > q->route.t_depart_s))
+            return zm_error_set(
+                err, ZM_EINVAL,
+                "ensemble route: the arrival deadline must lie after the departure");
+        if (!(q->max_late_probability >= 0 && q->max_late_probability <= 1))
+            return zm_error_set(err, ZM_EINVAL,
+                                "ensemble route: the late probability limit must lie in [0, 1], "
+                                "got %g",
+                                q->max_late_probability);
+        if (q->refine)
+            return zm_error_set(err, ZM_EINVAL,
+                                "ensemble route: the scenario refinement is for minimum time "
+                                "(it sails the bent track at the engine setting)");
+    }
     return ZM_OK;
 }
 
@@ -185,7 +259,9 @@ static void plan_all(const zm_ens_request *q, const zm_leg_evaluator *const *ev,
         rq.progress = NULL;
         zm_route_stats st;
         memset(&errs[j], 0, sizeof errs[j]);
-        rcs[j] = zm_route_min_time(&rq, &plan[j], &st, &errs[j]);
+        rcs[j] = q->objective == ZM_ENS_MIN_FUEL
+                     ? zm_route_min_fuel(&rq, q->eta_s, &plan[j], &st, &errs[j])
+                     : zm_route_min_time(&rq, &plan[j], &st, &errs[j]);
     }
 }
 
@@ -205,6 +281,18 @@ static int replay_all(const zm_ens_request *q, const zm_leg_evaluator *const *ev
     for (int k = 0; k < n; k++)
         for (int c = 0; c < nc && !rcs[k]; c++) {
             const zm_ens_candidate *cd = &r->cand[c];
+            if (cd->setting) { /* at its planned settings */
+                zm_leg_evaluator *fev = NULL;
+                if (cd->fitted_ev)
+                    rcs[k] = zm_leg_evaluator_share(
+                        cd->fitted_ev, zm_leg_evaluator_config(ev[k])->forecast, &fev, &errs[k]);
+                if (!rcs[k])
+                    rcs[k] = zm_ens_sail_schedule(ev[k], fev, cd, q->route.t_depart_s,
+                                                  q->route.max_wait_s, q->route.wait_step_s,
+                                                  &r->cand[c].replay[k], NULL, &errs[k]);
+                zm_leg_evaluator_destroy(fev);
+                continue;
+            }
             const zm_ens_track t = {cd->n, cd->lat_deg, cd->lon_deg, cd->leg_m};
             rcs[k] = zm_ens_sail(ev[k], &t, q->route.t_depart_s, q->route.max_wait_s,
                                  &r->cand[c].replay[k], NULL, &errs[k]);
@@ -227,9 +315,14 @@ void zm_ens_summarise(const zm_ens_request *q, const zm_ens_result *r, zm_ens_ca
     if (!x)
         return;
     double *d = x, *f = x + n, *h = x + 2 * n, *w = x + 3 * n;
-    int warn = 0, avert = 0, blocked = 0, exceed = 0;
+    int warn = 0, avert = 0, blocked = 0, exceed = 0, late = 0, fail = 0;
+    int deadline = q->objective == ZM_ENS_MIN_FUEL;
     for (int k = 0; k < n; k++) {
         const zm_ens_replay *p = &c->replay[k];
+        /* late: arriving after the deadline, or never */
+        int lt = deadline && (p->blocked || q->route.t_depart_s + p->duration_s > q->eta_s);
+        late += lt;
+        fail += lt || zm_ens_replay_exceeds(p);
         d[k] = p->duration_s;
         f[k] = p->fuel_kg;
         h[k] = p->max_hs_m;
@@ -247,20 +340,24 @@ void zm_ens_summarise(const zm_ens_request *q, const zm_ens_result *r, zm_ens_ca
     c->p_averted = (double)avert / n;
     c->p_blocked = (double)blocked / n;
     c->p_exceedance = (double)exceed / n;
-    const double *obj = q->objective == ZM_ENS_FUEL ? f : d;
+    c->p_late = (double)late / n;
+    c->p_late_or_exceedance = (double)fail / n;
+    const double *obj = q->objective == ZM_ENS_ARRIVAL ? d : f;
     const zm_risk mean = {ZM_RISK_MEAN, 0};
     c->m_mean = zm_risk_value(&mean, obj, n);
     c->m_pct = zm_risk_quantile(obj, n, r->pct_level);
     c->m_cvar = zm_risk_cvar(obj, n, r->cvar_level);
     c->measure = zm_risk_value(&q->risk, obj, n);
     /* a feasibility judged on the count, not on a rounded share */
-    c->feasible = exceed <= q->max_exceedance_probability * n + 1e-9;
+    c->feasible = exceed <= q->max_exceedance_probability * n + 1e-9 &&
+                  (!deadline || late <= q->max_late_probability * n + 1e-9);
     free(x);
 }
 
 /* The recommended candidate: the least measure among the feasible ones (ties:
  * the earlier candidate: control, members in order, great circle); none
- * feasible: the least exceedance probability, then the least measure. */
+ * feasible: the least probability of an exceedance or of arriving late
+ * (without a deadline: of an exceedance), then the least measure. */
 int zm_ens_choose(const zm_ens_result *r, int *any_feasible)
 {
     int best = -1;
@@ -275,8 +372,8 @@ int zm_ens_choose(const zm_ens_result *r, int *any_feasible)
         return best;
     for (int c = 0; c < r->ncandidates; c++) {
         const zm_ens_candidate *a = &r->cand[c], *b = best >= 0 ? &r->cand[best] : NULL;
-        if (!b || a->p_exceedance < b->p_exceedance ||
-            (a->p_exceedance == b->p_exceedance && a->measure < b->measure))
+        if (!b || a->p_late_or_exceedance < b->p_late_or_exceedance ||
+            (a->p_late_or_exceedance == b->p_late_or_exceedance && a->measure < b->measure))
             best = c;
     }
     return best;
@@ -287,18 +384,35 @@ static void explain(const zm_ens_request *q, zm_ens_result *r)
     char m[32];
     zm_risk_name(&q->risk, m, sizeof m);
     const zm_ens_candidate *c = &r->cand[r->chosen];
-    int fuel = q->objective == ZM_ENS_FUEL;
+    int fuel = q->objective != ZM_ENS_ARRIVAL, deadline = q->objective == ZM_ENS_MIN_FUEL;
     double scale = fuel ? 1000 : 3600;
     const char *unit = fuel ? "t" : "h", *what = fuel ? "fuel" : "duration";
     int nfeas = 0;
     for (int k = 0; k < r->ncandidates; k++)
         nfeas += r->cand[k].feasible;
+    char late[160] = "";
+    if (deadline)
+        snprintf(late, sizeof late, " and of arriving after the deadline at most %.3f",
+                 q->max_late_probability);
+    char own[96];
+    if (deadline)
+        snprintf(own, sizeof own, "%.3f and %.3f", c->p_exceedance, c->p_late);
+    else
+        snprintf(own, sizeof own, "%.3f", c->p_exceedance);
     if (r->any_feasible)
         snprintf(r->why, sizeof r->why,
                  "%s has the least %s %s (%.2f %s) of the %d candidates whose probability of a "
-                 "seakeeping exceedance is at most %.3f (its own: %.3f)",
+                 "seakeeping exceedance is at most %.3f%s (its own: %s)",
                  c->name, m, what, c->measure / scale, unit, nfeas, q->max_exceedance_probability,
-                 c->p_exceedance);
+                 late, own);
+    else if (deadline)
+        snprintf(r->why, sizeof r->why,
+                 "no candidate keeps the probability of a seakeeping exceedance at or below %.3f "
+                 "and that of arriving late at or below %.3f: %s has the least probability of "
+                 "either (%.3f; exceedance %.3f, late %.3f), its %s %s %.2f %s",
+                 q->max_exceedance_probability, q->max_late_probability, c->name,
+                 c->p_late_or_exceedance, c->p_exceedance, c->p_late, m, what, c->measure / scale,
+                 unit);
     else
         snprintf(r->why, sizeof r->why,
                  "no candidate keeps the probability of a seakeeping exceedance at or below "
@@ -334,7 +448,8 @@ static int make_evaluators(const zm_ens_request *q, zm_leg_evaluator **ev, zm_er
     return ZM_OK;
 }
 
-static int collect_plans(const zm_ens_request *q, zm_ens_result *r, zm_voyage *plan, const int *rcs,
+static int collect_plans(const zm_ens_request *q, zm_ens_result *r,
+                         const zm_leg_evaluator *const *use, zm_voyage *plan, const int *rcs,
                          const zm_error *errs, int njobs, zm_error *err)
 {
     int n = q->nmembers, rc = ZM_OK;
@@ -345,7 +460,7 @@ static int collect_plans(const zm_ens_request *q, zm_ens_result *r, zm_voyage *p
                                 j < n ? r->numbers[j] : 0, errs[j].msg);
     /* the control first, then the members in order, then the great circle */
     int cj = q->control_member >= 0 ? q->control_member : n;
-    if (!rcs[cj] && (rc = add_planned(r, q, &plan[cj], cj, 1, err)))
+    if (!rcs[cj] && (rc = add_planned(r, q, use[cj], &plan[cj], cj, 1, err)))
         return rc;
     for (int j = 0; j < n && !rc; j++) {
         if (rcs[j]) {
@@ -353,12 +468,13 @@ static int collect_plans(const zm_ens_request *q, zm_ens_result *r, zm_voyage *p
             continue;
         }
         if (j != cj)
-            rc = add_planned(r, q, &plan[j], j, 0, err);
+            rc = add_planned(r, q, use[j], &plan[j], j, 0, err);
     }
     if (rc)
         return rc;
     if (r->ncandidates == 0)
-        return zm_error_set(err, ZM_ENOTATTAINABLE, "no member has a route: %s %d: %s",
+        return zm_error_set(err, ZM_ENOTATTAINABLE, "no member has a route%s: %s %d: %s",
+                            q->objective == ZM_ENS_MIN_FUEL ? " arriving by the deadline" : "",
                             cj < n ? "member" : "control", cj < n ? r->numbers[cj] : 0,
                             errs[cj].msg);
     return add_great_circle(r, q, err);
@@ -382,6 +498,7 @@ static int init_result(const zm_ens_request *q, zm_ens_result *r, zm_error *err)
     r->pct_level = q->risk.kind == ZM_RISK_PERCENTILE ? q->risk.level : 0.9;
     r->cvar_level = q->risk.kind == ZM_RISK_CVAR ? q->risk.level : 0.9;
     r->threads = zm_route_threads(q->threads);
+    r->eta_s = q->objective == ZM_ENS_MIN_FUEL ? q->eta_s : 0;
     return ZM_OK;
 }
 
@@ -410,7 +527,7 @@ int zm_ensemble_route(const zm_ens_request *q, zm_ens_result *r, zm_error *err)
         double t0 = wall_now();
         plan_all(q, use, njobs, plan, rcs, errs, r->threads);
         r->plan_wall_s = wall_now() - t0;
-        rc = collect_plans(q, r, plan, rcs, errs, njobs, err);
+        rc = collect_plans(q, r, use, plan, rcs, errs, njobs, err);
     }
     if (!rc) {
         double t0 = wall_now();
@@ -449,6 +566,8 @@ void zm_ens_result_free(zm_ens_result *r)
         free(k->lat_deg);
         free(k->lon_deg);
         free(k->replay);
+        free(k->setting);
+        zm_leg_evaluator_destroy(k->fitted_ev);
         zm_voyage_free(&k->planned);
     }
     free(r->cand);
