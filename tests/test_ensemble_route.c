@@ -413,6 +413,206 @@ Test(ensemble_route, refinement_is_one_more_candidate, .timeout = 240)
     fixture_close(&fx);
 }
 
+/* ---- least fuel by a deadline ------------------------------------------- */
+
+/* The fuel voyage: the storm's voyage (about 46 h at the service rating)
+ * on the 1 deg grid (minimum fuel's weight search on one level), the
+ * deadline 52 h after the departure (about 12 % of slack: the reduced
+ * settings pay), the first nmem members (each minimum-fuel plan builds up
+ * to two response models for its fitted setting, about a second each: the
+ * test keeps to a few members). */
+#define FUEL_ETA (T0 + 52 * 3600.0)
+
+static zm_ens_request fuel_request(const fixture *fx, int nmem)
+{
+    zm_ens_request q = request(fx, 2);
+    q.nmembers = nmem;
+    q.route.resolution_deg = 1.0;
+    q.objective = ZM_ENS_MIN_FUEL;
+    q.eta_s = FUEL_ETA;
+    q.max_late_probability = 1;
+    return q;
+}
+
+/* The choice recomputed from the replay table alone for the fuel by the
+ * deadline: each candidate's fuel per member, the measure by its
+ * definition (as independent_choice), the shares of members exceeding and
+ * of members late (arriving after the deadline, or blocked) counted here;
+ * the least measure among those within both limits; none: the least share
+ * late or exceeding, then the least measure. */
+static int independent_fuel_choice(const zm_ens_result *r, const zm_risk *risk, double lim_exc,
+                                   double lim_late, double *p_late)
+{
+    int n = r->nmembers, nc = r->ncandidates;
+    double m[64], pe[64], pl[64], pf[64];
+    cr_assert(nc <= 64);
+    for (int c = 0; c < nc; c++) {
+        double x[NMEM], s[NMEM], sum = 0;
+        int exceed = 0, late = 0, fail = 0;
+        for (int k = 0; k < n; k++) {
+            const zm_ens_replay *e = &r->cand[c].replay[k];
+            x[k] = s[k] = e->fuel_kg;
+            sum += x[k];
+            int ex = e->blocked || e->warning || e->averted;
+            int lt = e->blocked || T0 + e->duration_s > FUEL_ETA;
+            exceed += ex;
+            late += lt;
+            fail += ex || lt;
+        }
+        for (int i = 1; i < n; i++)
+            for (int j = i; j > 0 && s[j - 1] > s[j]; j--) {
+                double t = s[j];
+                s[j] = s[j - 1];
+                s[j - 1] = t;
+            }
+        m[c] = sum / n;
+        if (risk->kind == ZM_RISK_PERCENTILE) {
+            double h = (n - 1) * risk->level;
+            int lo = (int)floor(h);
+            m[c] = lo + 1 < n ? s[lo] + (h - lo) * (s[lo + 1] - s[lo]) : s[n - 1];
+        } else if (risk->kind == ZM_RISK_CVAR) {
+            m[c] = ru_min(x, n, risk->level);
+        }
+        pe[c] = (double)exceed / n;
+        pl[c] = p_late[c] = (double)late / n;
+        pf[c] = (double)fail / n;
+    }
+    int best = -1;
+    for (int c = 0; c < nc; c++)
+        if (pe[c] <= lim_exc + 1e-12 && pl[c] <= lim_late + 1e-12 &&
+            (best < 0 || m[c] < m[best] - 1e-9))
+            best = c;
+    if (best >= 0)
+        return best;
+    for (int c = 0; c < nc; c++)
+        if (best < 0 || pf[c] < pf[best] || (pf[c] == pf[best] && m[c] < m[best] - 1e-9))
+            best = c;
+    return best;
+}
+
+/* Least fuel by a deadline on the storm's members: each member's optimum,
+ * replayed at its planned settings on its own member, is its plan (to 1e-9
+ * of the duration and the fuel: the same legs at the same settings, the
+ * fitted value recovered from the legs' time-weighted mean power to its
+ * rounding, about 1e-15, and its response model built again: measured
+ * 2e-11 off; every leg's setting recovered, unmatched 0) and so arrives by
+ * the deadline; no candidate
+ * arriving by the deadline on that member burns less than 1 % below it
+ * (the weight search stops once the route is within 0.25 % of the
+ * duration before the deadline, at the cubic law about 0.5 % of fuel still
+ * to save, route_fuel.c; the grid's own discretisation 0.2 % as for time
+ * above: 1 % bounds both); P(late) is the share of late replays counted
+ * here; the choice under mean, P90 and CVaR(0.9) and three limits on
+ * P(late) is the one the replay table gives. */
+Test(ensemble_route, min_fuel_by_a_deadline, .timeout = 240)
+{
+    fixture fx;
+    fixture_open(&fx, 0);
+    zm_ens_request q = fuel_request(&fx, 4);
+    zm_ens_result r;
+    zm_error err = {0};
+    cr_assert_eq(zm_ensemble_route(&q, &r, &err), ZM_OK, "%s", err.msg);
+    cr_log_info("%d candidates, plan %.2f s, replay %.2f s on %d threads", r.ncandidates,
+                r.plan_wall_s, r.replay_wall_s, r.threads);
+    cr_assert(r.control >= 0 && r.great_circle >= 0);
+    cr_log_info("the great circle: %s", r.cand[r.great_circle].setting
+                                            ? "at the constant setting that makes the deadline"
+                                            : "no constant setting makes the deadline: setting 0");
+    for (int k = 0; k < r.nmembers; k++) {
+        int c = r.member_candidate[k];
+        cr_assert(c >= 0, "member %d has no route: %s", k, r.member_error[k]);
+        const zm_ens_candidate *cd = &r.cand[c];
+        const zm_ens_replay *own = &cd->replay[k];
+        cr_assert_eq(cd->unmatched, 0, "member %d: %d legs without a setting", k, cd->unmatched);
+        double planned_s = cd->planned.t_arrive_s - cd->planned.t_depart_s;
+        cr_assert(fabs(own->duration_s - planned_s) < 1e-9 * planned_s &&
+                      fabs(own->fuel_kg - cd->planned.fuel_kg) < 1e-9 * cd->planned.fuel_kg,
+                  "member %d: replay %.9f s %.9f kg off its plan", k,
+                  own->duration_s - (cd->planned.t_arrive_s - cd->planned.t_depart_s),
+                  own->fuel_kg - cd->planned.fuel_kg);
+        cr_assert(T0 + own->duration_s <= FUEL_ETA, "member %d late on its own member", k);
+        cr_log_info("member %d: %s, %.3f t, %.2f h before the deadline%s", k, cd->name,
+                    own->fuel_kg / 1000, (FUEL_ETA - T0 - own->duration_s) / 3600,
+                    cd->has_fitted ? " (a fitted setting)" : "");
+        double least = INFINITY;
+        for (int o = 0; o < r.ncandidates; o++) {
+            const zm_ens_replay *e = &r.cand[o].replay[k];
+            if (!e->blocked && T0 + e->duration_s <= FUEL_ETA)
+                least = fmin(least, e->fuel_kg);
+        }
+        cr_assert(least >= own->fuel_kg * (1 - 0.01),
+                  "member %d: an on-time candidate burns %.3f t, its optimum %.3f t", k,
+                  least / 1000, own->fuel_kg / 1000);
+        cr_log_info("member %d: least on-time fuel of any candidate %+.3f %% of its optimum", k,
+                    100 * (least / own->fuel_kg - 1));
+    }
+    const char *risks[] = {"mean", "p90", "cvar:0.9"};
+    const double limits[] = {1, 0.5, 0};
+    for (int i = 0; i < 3; i++)
+        for (int l = 0; l < 3; l++) {
+            cr_assert_eq(zm_risk_parse(risks[i], &q.risk, &err), ZM_OK);
+            q.max_late_probability = limits[l];
+            zm_ens_result_choose(&q, &r);
+            double pl[64];
+            int want = independent_fuel_choice(&r, &q.risk, 1, limits[l], pl);
+            for (int c = 0; c < r.ncandidates; c++)
+                cr_assert(r.cand[c].p_late == pl[c], "%s: P(late) %.4f, the table %.4f",
+                          r.cand[c].name, r.cand[c].p_late, pl[c]);
+            cr_log_info("%s, P(late) <= %.1f: %s (%s)", risks[i], limits[l], r.cand[r.chosen].name,
+                        r.why);
+            cr_assert_eq(r.chosen, want, "%s late limit %.1f: chose %s, the table says %s",
+                         risks[i], limits[l], r.cand[r.chosen].name, r.cand[want].name);
+        }
+    zm_ens_result_free(&r);
+    /* a deadline nobody makes: 30 h for a passage of about 46 h */
+    q.eta_s = T0 + 30 * 3600.0;
+    int rc = zm_ensemble_route(&q, &r, &err);
+    cr_assert_eq(rc, ZM_ENOTATTAINABLE, "rc %d: %s", rc, err.msg);
+    cr_assert(strstr(err.msg, "deadline"), "%s", err.msg);
+    cr_log_info("unattainable: %s", err.msg);
+    fixture_close(&fx);
+}
+
+/* All members equal (three), least fuel by the deadline: one candidate
+ * found by every member, the control's, whose planned route is
+ * zm_route_min_fuel's on that forecast (bit for bit: the same searches),
+ * replayed at its settings in every member with zero spread (P10 = P90 =
+ * worst of the fuel and the duration: the same replay, bit for bit), equal
+ * to the plan to 1e-9 of the fuel (the fitted value recovered from the
+ * legs, as above), and P(late) 0. */
+Test(ensemble_route, degenerate_min_fuel_is_deterministic, .timeout = 120)
+{
+    fixture fx;
+    fixture_open(&fx, 1);
+    zm_ens_request q = fuel_request(&fx, 3);
+    zm_ens_result r;
+    zm_error err = {0};
+    cr_assert_eq(zm_ensemble_route(&q, &r, &err), ZM_OK, "%s", err.msg);
+    zm_voyage det;
+    zm_route_stats st;
+    zm_route_request rq = q.route;
+    rq.threads = 1;
+    cr_assert_eq(zm_route_min_fuel(&rq, FUEL_ETA, &det, &st, &err), ZM_OK, "%s", err.msg);
+    cr_assert_eq(r.control, 0);
+    const zm_ens_candidate *c = &r.cand[0];
+    cr_assert_eq(c->nfound, 3);
+    cr_assert(c->planned.t_arrive_s == det.t_arrive_s && c->planned.fuel_kg == det.fuel_kg);
+    const zm_ens_dist *x = &c->fuel_kg, *d = &c->duration_s;
+    cr_assert(x->p10 == x->p90 && x->worst == x->p10 && d->p10 == d->p90 && d->worst == d->p10,
+              "spread: fuel %.6f-%.6f, duration %.6f-%.6f", x->p10, x->worst, d->p10, d->worst);
+    cr_assert(fabs(x->mean - det.fuel_kg) < 1e-9 * det.fuel_kg, "fuel %.6f vs %.6f", x->mean,
+              det.fuel_kg);
+    cr_assert(c->p_late == 0);
+    cr_log_info("deterministic: %.3f t; chosen %s (%s)", det.fuel_kg / 1000, r.cand[r.chosen].name,
+                r.why);
+    /* the choice: the least fuel on time, the control's unless the great
+     * circle at its constant setting burns less */
+    cr_assert(r.chosen == 0 || r.cand[r.chosen].fuel_kg.mean < c->fuel_kg.mean);
+    zm_voyage_free(&det);
+    zm_ens_result_free(&r);
+    fixture_close(&fx);
+}
+
 /* ---- the command line ------------------------------------------------------ */
 
 /* zermelo route --ensemble on a NetCDF ensemble of 5 members (number

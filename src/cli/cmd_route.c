@@ -1343,17 +1343,19 @@ static const cli_report_opts *report_opts(route_opts *ro)
     return ro->report ? &o : NULL;
 }
 
-/* --ensemble (route_ensemble.c): minimum time by the grid search only. */
+/* --ensemble (route_ensemble.c): minimum time, or least fuel by --eta, by
+ * the grid search. */
 static int ensemble_hook(route_opts *ro, const zm_ship *ship, const zm_surroundings *s)
 {
-    if (ro->compare || ro->pareto || ro->fuel_objective || ro->isochrone) {
+    if (ro->compare || ro->pareto || ro->isochrone) {
         fprintf(stderr, "zermelo %s: --ensemble plans minimum time by the grid search (route "
                         "--objective time --method graph)\n", ro->cmd);
         return EXIT_USAGE;
     }
     const cli_ens_args a = {ro->cmd, &ro->q, s, ship, opt(ro, "risk")->value,
                             opt(ro, "max-exceedance-probability")->value, given(ro, "json"),
-                            given(ro, "stats"), ro->out, given(ro, "refine"), report_opts(ro)};
+                            given(ro, "stats"), ro->out, given(ro, "refine"), report_opts(ro),
+                            ro->fuel_objective, ro->eta, opt(ro, "max-late-probability")->value};
     if (ro->win.on) { /* the ensemble at each departure (route_enswin.c): least risk by default */
         if (a.report) {
             fprintf(stderr, "zermelo %s: --report is not drawn for --ensemble with "
@@ -1378,10 +1380,16 @@ static int route_main(int argc, char **argv, int compare)
     if (code || help)
         return code;
     if ((code = cli_ensemble_options(ro.cmd, given(&ro, "ensemble"),
-                                     compare || ro.pareto || ro.fuel_objective || ro.isochrone,
+                                     compare || ro.pareto || ro.isochrone, ro.fuel_objective,
                                      opt(&ro, "risk")->value,
-                                     opt(&ro, "max-exceedance-probability")->value)))
+                                     opt(&ro, "max-exceedance-probability")->value,
+                                     opt(&ro, "max-late-probability")->value)))
         return code;
+    if (given(&ro, "ensemble") && ro.fuel_objective && (given(&ro, "refine") || ro.win.on)) {
+        fprintf(stderr, "zermelo %s: --ensemble --objective fuel takes neither --refine nor "
+                        "--depart-window yet (each with --objective time)\n", ro.cmd);
+        return EXIT_USAGE;
+    }
     zm_ship *ship = NULL;
     zm_leg_config cfg;
     if ((code = leg_setup(&ro, &ship, &cfg)))

@@ -62,12 +62,47 @@ static void print_against(const zm_ens_result *r, int other, const char *what, d
         printf("  the recommended route is %s\n", what);
         return;
     }
+    char late[48] = "";
+    if (r->eta_s > 0)
+        snprintf(late, sizeof late, ", P(late) %+.3f", cli_nz(c->p_late - o->p_late, 3));
     printf("  against %s (%s): mean %+.2f %s, P%.0f %+.2f %s, CVaR(%.2f) %+.2f %s, P(exceedance) "
-           "%+.3f\n",
+           "%+.3f%s\n",
            what, o->name, cli_nz((c->m_mean - o->m_mean) / scale, 2), unit, 100 * r->pct_level,
            cli_nz((c->m_pct - o->m_pct) / scale, 2), unit, r->cvar_level,
            cli_nz((c->m_cvar - o->m_cvar) / scale, 2), unit,
-           cli_nz(c->p_exceedance - o->p_exceedance, 3));
+           cli_nz(c->p_exceedance - o->p_exceedance, 3), late);
+}
+
+/* --objective fuel: the header and the table of the fuel by the deadline. */
+static void print_fuel_table(const zm_ens_request *q, const zm_ens_result *r, const char *members,
+                             const char *risk)
+{
+    char eta[40];
+    zm_iso_time_format(q->eta_s, eta, sizeof eta);
+    printf("ensemble: %d members (%s), %d candidates, least fuel by %s; recommended by the %s "
+           "fuel among those with P(exceedance) <= %.3f and P(late) <= %.3f\n",
+           r->nmembers, members, r->ncandidates, eta, risk, q->max_exceedance_probability,
+           q->max_late_probability);
+    printf("%-16s %-12s %8s %8s %8s %8s %8s %8s %8s %7s %6s %6s %6s %6s %6s\n", "candidate",
+           "found by", "P10 t", "P50 t", "P90 t", "mean t", "worst t", "CVaR t", "P90 h", "Hs P90",
+           "P(wrn)", "P(avt)", "P(blk)", "P(exc)", "P(lat)");
+    for (int c = 0; c < r->ncandidates; c++) {
+        const zm_ens_candidate *k = &r->cand[c];
+        char by[64];
+        found_by_text(r, k, by, sizeof by);
+        const zm_ens_dist *f = &k->fuel_kg;
+        printf("%-16.16s %-12.12s %8.2f %8.2f %8.2f %8.2f %8.2f %8.2f %8.2f %7.2f %6.3f %6.3f "
+               "%6.3f %6.3f %6.3f%s\n",
+               k->name, by, f->p10 / 1000, f->p50 / 1000, f->p90 / 1000, f->mean / 1000,
+               f->worst / 1000, k->m_cvar / 1000, h(k->duration_s.p90), k->max_hs_m.p90,
+               k->p_warning, k->p_averted, k->p_blocked, k->p_exceedance, k->p_late,
+               c == r->chosen ? "  <- recommended" : "");
+    }
+    int gc_by = r->great_circle >= 0 && r->cand[r->great_circle].setting;
+    printf("(each candidate sailed at its planned engine settings leg by leg; the great circle %s; "
+           "P(lat): arriving after the deadline or not at all)\n",
+           gc_by ? "at the constant setting that makes the deadline on the control"
+                 : "at the engine setting (no constant setting makes the deadline on the control)");
 }
 
 static void print_text(const cli_ens_args *a, const zm_ens_request *q, const zm_ens_result *r,
@@ -76,27 +111,33 @@ static void print_text(const cli_ens_args *a, const zm_ens_request *q, const zm_
     char members[128], risk[32];
     zm_ensemble_members_text(ens, members, sizeof members);
     zm_risk_name(&q->risk, risk, sizeof risk);
-    int fuel = q->objective == ZM_ENS_FUEL;
+    int fuel = q->objective != ZM_ENS_ARRIVAL;
     double scale = fuel ? 1000 : 3600;
     const char *unit = fuel ? "t" : "h";
-    printf("ensemble: %d members (%s), %d candidates; recommended by the %s %s among those with "
-           "P(exceedance) <= %.3f\n",
-           r->nmembers, members, r->ncandidates, risk, fuel ? "fuel" : "duration",
-           q->max_exceedance_probability);
-    printf("%-16s %-12s %8s %8s %8s %8s %8s %10s %8s %7s %6s %6s %6s %6s\n", "candidate",
-           "found by", "P10 h", "P50 h", "P90 h", "mean h", "worst h", fuel ? "CVaR t" : "CVaR h",
-           "fuel t", "Hs P90", "P(wrn)", "P(avt)", "P(blk)", "P(exc)");
-    for (int c = 0; c < r->ncandidates; c++) {
-        const zm_ens_candidate *k = &r->cand[c];
-        char by[64];
-        found_by_text(r, k, by, sizeof by);
-        const zm_ens_dist *d = &k->duration_s;
-        printf("%-16.16s %-12.12s %8.2f %8.2f %8.2f %8.2f %8.2f %10.2f %8.2f %7.2f %6.3f %6.3f "
-               "%6.3f %6.3f%s\n",
-               k->name, by, h(d->p10), h(d->p50), h(d->p90), h(d->mean), h(d->worst),
-               k->m_cvar / scale, k->fuel_kg.mean / 1000, k->max_hs_m.p90, k->p_warning,
-               k->p_averted, k->p_blocked, k->p_exceedance,
-               c == r->chosen ? "  <- recommended" : "");
+    if (q->objective == ZM_ENS_MIN_FUEL)
+        print_fuel_table(q, r, members, risk);
+    else {
+        printf(
+            "ensemble: %d members (%s), %d candidates; recommended by the %s %s among those with "
+            "P(exceedance) <= %.3f\n",
+            r->nmembers, members, r->ncandidates, risk, fuel ? "fuel" : "duration",
+            q->max_exceedance_probability);
+        printf("%-16s %-12s %8s %8s %8s %8s %8s %10s %8s %7s %6s %6s %6s %6s\n", "candidate",
+               "found by", "P10 h", "P50 h", "P90 h", "mean h", "worst h",
+               fuel ? "CVaR t" : "CVaR h", "fuel t", "Hs P90", "P(wrn)", "P(avt)", "P(blk)",
+               "P(exc)");
+        for (int c = 0; c < r->ncandidates; c++) {
+            const zm_ens_candidate *k = &r->cand[c];
+            char by[64];
+            found_by_text(r, k, by, sizeof by);
+            const zm_ens_dist *d = &k->duration_s;
+            printf("%-16.16s %-12.12s %8.2f %8.2f %8.2f %8.2f %8.2f %10.2f %8.2f %7.2f %6.3f %6.3f "
+                   "%6.3f %6.3f%s\n",
+                   k->name, by, h(d->p10), h(d->p50), h(d->p90), h(d->mean), h(d->worst),
+                   k->m_cvar / scale, k->fuel_kg.mean / 1000, k->max_hs_m.p90, k->p_warning,
+                   k->p_averted, k->p_blocked, k->p_exceedance,
+                   c == r->chosen ? "  <- recommended" : "");
+        }
     }
     printf("(CVaR at %.2f; P(wrn): a leg at a seakeeping warning; P(avt): danger averted only by "
            "slowing or waiting; P(blk): no way through; P(exc): any of them)\n",
@@ -147,11 +188,13 @@ static void json_measures(json_w *j, const char *key, const zm_ens_result *r,
     json_num(j, p, (c->m_pct - (o ? o->m_pct : 0)) / scale, 3);
     json_num(j, cv, (c->m_cvar - (o ? o->m_cvar : 0)) / scale, 3);
     json_num(j, "p_exceedance", c->p_exceedance - (o ? o->p_exceedance : 0), 4);
+    if (r->eta_s > 0)
+        json_num(j, "p_late", c->p_late - (o ? o->p_late : 0), 4);
     json_obj_end(j);
 }
 
-static void json_candidate(json_w *j, const zm_ens_result *r, const zm_ens_candidate *c,
-                           double scale)
+static void json_candidate(json_w *j, const zm_ens_request *q, const zm_ens_result *r,
+                           const zm_ens_candidate *c, double scale)
 {
     static const char *kinds[] = {"control", "member", "great_circle", "refined"};
     json_obj(j, NULL);
@@ -172,6 +215,13 @@ static void json_candidate(json_w *j, const zm_ens_result *r, const zm_ens_candi
     json_num(j, "p_averted", c->p_averted, 4);
     json_num(j, "p_blocked", c->p_blocked, 4);
     json_num(j, "p_exceedance", c->p_exceedance, 4);
+    if (r->eta_s > 0) {
+        json_num(j, "p_late", c->p_late, 4);
+        json_num(j, "p_late_or_exceedance", c->p_late_or_exceedance, 4);
+        if (c->has_fitted)
+            json_num(j, "fitted_setting_fraction",
+                     c->fitted.value / zm_leg_evaluator_config(q->route.ev)->settings[0].value, 4);
+    }
     json_measures(j, "measures", r, c, NULL, scale);
     json_num(j, "measure", c->measure / scale, 3);
     json_bool(j, "feasible", c->feasible);
@@ -181,7 +231,7 @@ static void json_candidate(json_w *j, const zm_ens_result *r, const zm_ens_candi
 static void print_json(FILE *f, const zm_ens_request *q, const zm_ens_result *r,
                        const zm_ensemble *ens)
 {
-    int fuel = q->objective == ZM_ENS_FUEL;
+    int fuel = q->objective != ZM_ENS_ARRIVAL;
     double scale = fuel ? 1000 : 3600;
     char risk[32];
     zm_risk_name(&q->risk, risk, sizeof risk);
@@ -192,6 +242,15 @@ static void print_json(FILE *f, const zm_ens_request *q, const zm_ens_result *r,
     json_str(&j, "objective", fuel ? "fuel_t" : "duration_h");
     json_str(&j, "risk", risk);
     json_num(&j, "max_exceedance_probability", q->max_exceedance_probability, 4);
+    if (q->objective == ZM_ENS_MIN_FUEL) { /* least fuel by the deadline */
+        char t[40];
+        zm_iso_time_format(q->eta_s, t, sizeof t);
+        json_str(&j, "deadline", t);
+        json_num(&j, "max_late_probability", q->max_late_probability, 4);
+    } else
+        json_num(&j, "deadline", (double)NAN, 0); /* null: no deadline */
+    json_str(&j, "plan",
+             q->objective == ZM_ENS_MIN_FUEL ? "least fuel by the deadline" : "minimum time");
     /* the report's routes (ensemble_report.c), before the candidates: a name's
      * voyage figures are found first */
     cli_ensemble_routes_json(&j, r);
@@ -213,7 +272,7 @@ static void print_json(FILE *f, const zm_ens_request *q, const zm_ens_result *r,
     json_int(&j, "stated_size", zm_ensemble_stated_size(ens));
     json_arr(&j, "candidates");
     for (int c = 0; c < r->ncandidates; c++)
-        json_candidate(&j, r, &r->cand[c], scale);
+        json_candidate(&j, q, r, &r->cand[c], scale);
     json_arr_end(&j);
     const zm_ens_candidate *ch = &r->cand[r->chosen];
     json_obj(&j, "chosen");
@@ -284,23 +343,50 @@ int cli_ens_parse_choice(const cli_ens_args *a, zm_ens_request *q)
     return parse_choice(a->cmd, a->risk, a->max_exceedance, q);
 }
 
-int cli_ensemble_options(const char *cmd, int ensemble, int other_mode, const char *risk,
-                         const char *max_exceedance)
+/* --max-late-probability into q (default 0.1). */
+static int parse_late(const char *cmd, const char *max_late, zm_ens_request *q)
 {
-    if (!ensemble && (risk || max_exceedance)) {
+    q->max_late_probability = 0.1;
+    if (!max_late)
+        return EXIT_OK;
+    int rc = cli_number(cmd, "max-late-probability", max_late, &q->max_late_probability);
+    if (rc)
+        return rc;
+    if (!(q->max_late_probability >= 0 && q->max_late_probability <= 1)) {
+        fprintf(stderr, "zermelo %s: --max-late-probability must lie in 0-1, got %s\n", cmd,
+                max_late);
+        return EXIT_USAGE;
+    }
+    return EXIT_OK;
+}
+
+int cli_ensemble_options(const char *cmd, int ensemble, int other_mode, int fuel, const char *risk,
+                         const char *max_exceedance, const char *max_late)
+{
+    if (!ensemble && (risk || max_exceedance || max_late)) {
         fprintf(stderr, "zermelo %s: --%s goes with --ensemble\n", cmd,
-                risk ? "risk" : "max-exceedance-probability");
+                risk             ? "risk"
+                : max_exceedance ? "max-exceedance-probability"
+                                 : "max-late-probability");
         return EXIT_USAGE;
     }
     if (ensemble && other_mode) {
         fprintf(stderr,
-                "zermelo %s: --ensemble plans minimum time by the grid search (route "
-                "--objective time --method graph)\n",
+                "zermelo %s: --ensemble plans minimum time or least fuel by a deadline by the "
+                "grid search (route --objective time|fuel --method graph)\n",
+                cmd);
+        return EXIT_USAGE;
+    }
+    if (max_late && !fuel) {
+        fprintf(stderr,
+                "zermelo %s: --max-late-probability goes with --ensemble --objective fuel "
+                "--eta T (the deadline it is late for)\n",
                 cmd);
         return EXIT_USAGE;
     }
     zm_ens_request q;
-    return ensemble ? parse_choice(cmd, risk, max_exceedance, &q) : EXIT_OK;
+    int code = ensemble ? parse_choice(cmd, risk, max_exceedance, &q) : EXIT_OK;
+    return code ? code : parse_late(cmd, max_late, &q);
 }
 
 static int run_ensemble(const cli_ens_args *a, zm_ens_request *q, const zm_ensemble *ens)
@@ -358,7 +444,7 @@ static int run_ensemble(const cli_ens_args *a, zm_ens_request *q, const zm_ensem
             fflush(stdout);
         }
         code = m ? cli_ensemble_report(a->cmd, a->report, a->q, a->ship, &r,
-                                       q->objective == ZM_ENS_FUEL, doc)
+                                       q->objective != ZM_ENS_ARRIVAL, doc)
                  : EXIT_INTERNAL;
         free(doc);
     }
@@ -373,9 +459,12 @@ int cli_route_ensemble(const cli_ens_args *a)
     q.route = *a->q;
     q.route.progress = NULL;
     q.threads = a->q->threads;
-    q.objective = ZM_ENS_ARRIVAL;
+    q.objective = a->fuel ? ZM_ENS_MIN_FUEL : ZM_ENS_ARRIVAL;
+    q.eta_s = a->fuel ? a->eta_s : 0;
     q.refine = a->refine;
     int code = parse_choice(a->cmd, a->risk, a->max_exceedance, &q);
+    if (!code)
+        code = parse_late(a->cmd, a->max_late, &q);
     if (code)
         return code;
     const zm_ensemble *ens = a->s->ensemble;

@@ -10,8 +10,9 @@
 
 #define CLI_ENSEMBLE_OPTS                                                                          \
     {"ensemble", 0, 0, 0, {0}, 0}, {"risk", 1, 0, 0, {0}, 0},                                      \
+        {"max-exceedance-probability", 1, 0, 0, {0}, 0},                                           \
     {                                                                                              \
-        "max-exceedance-probability", 1, 0, 0, {0}, 0                                              \
+        "max-late-probability", 1, 0, 0, {0}, 0                                                    \
     }
 
 #define CLI_ENSEMBLE_HELP                                                                          \
@@ -25,7 +26,13 @@
     "waiting, or no way through) is at most --max-exceedance-probability (default 0.05).\n"        \
     "With --refine, the recommended route is bent across its track (10 control points) to\n"       \
     "minimise the measure over all members at once (one more candidate, kept only if it\n"         \
-    "wins). JSON key 'ensemble'; --out writes the recommended route.\n"
+    "wins). JSON key 'ensemble'; --out writes the recommended route.\n"                            \
+    "--ensemble --objective fuel --eta T: least fuel by the deadline instead: the least-fuel\n"    \
+    "route arriving by T planned on every member and the control, every candidate sailed\n"        \
+    "through every member at its planned engine settings leg by leg (the great circle at the\n"    \
+    "constant setting that makes T on the control), and the one minimising --risk of the fuel\n"   \
+    "recommended among those within --max-exceedance-probability whose share of members\n"         \
+    "arriving after T is at most --max-late-probability (default 0.1).\n"
 
 typedef struct cli_ens_args {
     const char *cmd;
@@ -35,15 +42,19 @@ typedef struct cli_ens_args {
     const char *risk, *max_exceedance; /* option values, NULL when not given */
     int json, stats;
     const cli_opt *out;
-    int refine; /* --refine: the scenario refinement (zm_ens_request.refine) */
+    int refine;                    /* --refine: the scenario refinement (zm_ens_request.refine) */
     const cli_report_opts *report; /* --report (ensemble_report.c), NULL: none */
+    int fuel;                      /* --objective fuel: least fuel by eta_s (ZM_ENS_MIN_FUEL) */
+    double eta_s;
+    const char *max_late; /* --max-late-probability, NULL when not given */
 } cli_ens_args;
 
 /* Before any work: --risk and --max-exceedance-probability only with
- * --ensemble, and well formed; --ensemble not with compare, the Pareto
- * front, minimum fuel or the isochrones (other_mode). The exit code. */
-int cli_ensemble_options(const char *cmd, int ensemble, int other_mode, const char *risk,
-                         const char *max_exceedance);
+ * --ensemble, --max-late-probability only with --ensemble and fuel (the
+ * fuel objective), and well formed; --ensemble not with compare, the
+ * Pareto front or the isochrones (other_mode). The exit code. */
+int cli_ensemble_options(const char *cmd, int ensemble, int other_mode, int fuel, const char *risk,
+                         const char *max_exceedance, const char *max_late);
 /* --risk and --max-exceedance-probability into q; the members' values
  * checked (a warning when deterministic files' fields go unused). Shared
  * with route_enswin.c. Exit codes. */

@@ -85,10 +85,10 @@ static zm_ens_candidate *new_candidate(zm_ens_result *r, int nmembers, zm_error 
 }
 
 /* Candidate of the planned route of job j (the control's: j == nmembers
- * or the control member; planned by evp): a new one, or the identical one
- * found before. plan[j] is moved into a new candidate. */
-static int add_planned(zm_ens_result *r, const zm_ens_request *q, const zm_leg_evaluator *evp,
-                       zm_voyage *plan, int j, int is_control, zm_error *err)
+ * or the control member): a new one, or the identical one found before.
+ * plan[j] is moved into a new candidate. */
+static int add_planned(zm_ens_result *r, const zm_ens_request *q, zm_voyage *plan, int j,
+                       int is_control, zm_error *err)
 {
     int n = q->nmembers, fuel = q->objective == ZM_ENS_MIN_FUEL;
     for (int c = 0; c < r->ncandidates; c++) {
@@ -120,9 +120,32 @@ static int add_planned(zm_ens_result *r, const zm_ens_request *q, const zm_leg_e
         r->control = r->ncandidates - 1;
     k->planned = *plan;
     memset(plan, 0, sizeof *plan);
-    int rc = track_of(&k->planned, k, err);
-    if (!rc && fuel)
-        rc = zm_ens_schedule_of(q->route.ev, evp, &k->planned, k, err);
+    return track_of(&k->planned, k, err);
+}
+
+/* ZM_ENS_MIN_FUEL: the planned candidates' setting schedules, each
+ * recovered on the evaluator that planned it (the control's for the
+ * control's route), in parallel over the candidates (each may build an
+ * evaluator for its fitted value). */
+static int schedules(const zm_ens_request *q, const zm_leg_evaluator *const *use, int cj,
+                     zm_ens_result *r, zm_error *err)
+{
+    int nc = r->ncandidates, rc = ZM_OK;
+    int *rcs = calloc((size_t)nc, sizeof *rcs);
+    zm_error *errs = calloc((size_t)nc, sizeof *errs);
+    if (!rcs || !errs)
+        rc = zm_error_set(err, ZM_ENOMEM, "ensemble route: out of memory");
+#pragma omp parallel for schedule(dynamic, 1) num_threads(r->threads) if (!rc)
+    for (int c = 0; c < nc; c++) {
+        zm_ens_candidate *k = &r->cand[c];
+        const zm_leg_evaluator *evp = k->by_control ? use[cj] : use[k->found_by[0]];
+        rcs[c] = zm_ens_schedule_of(q->route.ev, evp, &k->planned, k, &errs[c]);
+    }
+    for (int c = 0; c < nc && !rc; c++)
+        if ((rc = rcs[c]))
+            zm_error_set(err, rc, "%s: %s", r->cand[c].name, errs[c].msg);
+    free(rcs);
+    free(errs);
     return rc;
 }
 
@@ -460,7 +483,7 @@ static int collect_plans(const zm_ens_request *q, zm_ens_result *r,
                                 j < n ? r->numbers[j] : 0, errs[j].msg);
     /* the control first, then the members in order, then the great circle */
     int cj = q->control_member >= 0 ? q->control_member : n;
-    if (!rcs[cj] && (rc = add_planned(r, q, use[cj], &plan[cj], cj, 1, err)))
+    if (!rcs[cj] && (rc = add_planned(r, q, &plan[cj], cj, 1, err)))
         return rc;
     for (int j = 0; j < n && !rc; j++) {
         if (rcs[j]) {
@@ -468,7 +491,7 @@ static int collect_plans(const zm_ens_request *q, zm_ens_result *r,
             continue;
         }
         if (j != cj)
-            rc = add_planned(r, q, use[j], &plan[j], j, 0, err);
+            rc = add_planned(r, q, &plan[j], j, 0, err);
     }
     if (rc)
         return rc;
@@ -477,6 +500,8 @@ static int collect_plans(const zm_ens_request *q, zm_ens_result *r,
                             q->objective == ZM_ENS_MIN_FUEL ? " arriving by the deadline" : "",
                             cj < n ? "member" : "control", cj < n ? r->numbers[cj] : 0,
                             errs[cj].msg);
+    if (q->objective == ZM_ENS_MIN_FUEL && (rc = schedules(q, use, cj, r, err)))
+        return rc;
     return add_great_circle(r, q, err);
 }
 
