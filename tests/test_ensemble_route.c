@@ -698,3 +698,58 @@ Test(ensemble_route, cli_json_and_text, .timeout = 240)
     free(r);
     temp_dir_remove(dir);
 }
+
+/* zermelo route --ensemble --objective fuel --eta on a NetCDF ensemble of 3
+ * members (tests/support/ens_files.h's analytic fields, 1 deg grid; the
+ * deadline 52 h for a passage of about 46 h): JSON key "ensemble" with the
+ * deadline, the late limit (0.1 by default) and each candidate's p_late;
+ * the text states the deadline and the limit; --max-late-probability
+ * without the fuel objective and --refine with it are refused before any
+ * work (exit 2, EXIT_USAGE). */
+Test(ensemble_route, cli_min_fuel_by_a_deadline, .timeout = 240)
+{
+    char dir[256], path[512], args[2048];
+    temp_dir_make(dir, sizeof dir, "ensfuel");
+    snprintf(path, sizeof path, "%s/ens.nc", dir);
+    const zt_ens_grid g = {46.0, -46.0, 1.0, 13, 23};
+    const int numbers[3] = {0, 1, 2};
+    cr_assert_eq(zt_ens_write_netcdf(path, &g, "number", numbers, 3, 1, T0, 6, 13), 0, "%s",
+                 zt_ens_error);
+    const char *common = "route --ship ships/bulker-185.ship --from 40,-42 --to 40,-28 "
+                         "--depart 2026-01-01T00:00Z --resolution 1 --neighbourhood 16 "
+                         "--no-land --threads 2 --ensemble --objective fuel "
+                         "--eta 2026-01-03T04:00Z";
+    snprintf(args, sizeof args, "%s --forecast %s --json", common, path);
+    run *r = zm(args);
+    cr_assert_eq(r->code, 0, "%s", r->err);
+    const char *keys[] = {
+        "ensemble", "deadline", "max_late_probability", "p_late", "p_late_or_exceedance",
+        "fuel_t",   "chosen",   "against_control",      NULL};
+    has_keys(r->out, keys);
+    cr_assert(strstr(r->out, "2026-01-03T04:00") && strstr(r->out, "least fuel by the deadline"),
+              "%s", r->out);
+    cr_assert(strstr(r->out, "\"max_late_probability\": 0.1") ||
+                  strstr(r->out, "\"max_late_probability\":0.1"),
+              "%s", r->out);
+    free(r);
+    snprintf(args, sizeof args, "%s --forecast %s --max-late-probability 0.5", common, path);
+    r = zm(args);
+    cr_assert_eq(r->code, 0, "%s", r->err);
+    cr_assert(strstr(r->out, "least fuel by 2026-01-03T04:00") &&
+                  strstr(r->out, "P(late) <= 0.500") && strstr(r->out, "recommended: "),
+              "%s", r->out);
+    cr_log_info("%s", r->out);
+    free(r);
+    snprintf(args, sizeof args, "%s --forecast %s --refine", common, path);
+    r = zm(args);
+    cr_assert(r->code == 2 && strstr(r->err, "--refine"), "exit %d: %s", r->code, r->err);
+    free(r);
+    snprintf(args, sizeof args,
+             "route --ship ships/bulker-185.ship --from 40,-42 --to 40,-28 --depart "
+             "2026-01-01T00:00Z --forecast %s --ensemble --max-late-probability 0.2",
+             path);
+    r = zm(args);
+    cr_assert(r->code == 2 && strstr(r->err, "--objective fuel"), "exit %d: %s", r->code, r->err);
+    free(r);
+    temp_dir_remove(dir);
+}

@@ -192,17 +192,22 @@ static int ens_facts(const zm_ens_result *r, int fuel, zm_report_fact *f, char (
         char p[16], cv[24];
         snprintf(p, sizeof p, "p%.0f", 100 * r->pct_level);
         snprintf(cv, sizeof cv, "cvar_%.2f", r->cvar_level);
-        const char *names[4] = {"mean", p, cv, "p_exceedance"};
-        double d[4] = {(c->m_mean - x->m_mean) / scale, (c->m_pct - x->m_pct) / scale,
-                       (c->m_cvar - x->m_cvar) / scale, c->p_exceedance - x->p_exceedance};
-        for (int i = 0; i < 4; i++) {
+        const char *names[5] = {"mean", p, cv, "p_exceedance", "p_late"};
+        double d[5] = {(c->m_mean - x->m_mean) / scale, (c->m_pct - x->m_pct) / scale,
+                       (c->m_cvar - x->m_cvar) / scale, c->p_exceedance - x->p_exceedance,
+                       c->p_late - x->p_late};
+        /* with a deadline (least fuel by it) the probability of arriving late too */
+        for (int i = 0; i < (r->eta_s > 0 ? 5 : 4); i++) {
             snprintf(lab[nf], 256, "%s (%s) against %s: %s", c->name,
-                     i == 3 ? "probability of an exceedance" : names[i], who, x->name);
+                     i == 3   ? "probability of an exceedance"
+                     : i == 4 ? "probability of arriving late"
+                              : names[i],
+                     who, x->name);
             /* the JSON path (html-status: a dotted path from the top); CVaR's
              * key has a dot of its own ("cvar_0.90"): no path, no key */
             snprintf(key[nf], 80, "ensemble.chosen.%s.%s", obj, names[i]);
-            f[nf] = (zm_report_fact){lab[nf], cli_nz(d[i], i == 3 ? 4 : 3), i == 3 ? "" : unit,
-                                     i == 3 ? 4 : 3, i == 2 ? NULL : key[nf]};
+            f[nf] = (zm_report_fact){lab[nf], cli_nz(d[i], i >= 3 ? 4 : 3), i >= 3 ? "" : unit,
+                                     i >= 3 ? 4 : 3, i == 2 ? NULL : key[nf]};
             nf++;
         }
     }
@@ -240,8 +245,8 @@ int cli_ensemble_report(const char *cmd, const cli_report_opts *o, const zm_rout
     zm_report_blocked bl[1];
     if (!r->cand[r->chosen].planned.nlegs)
         bl[0] = (zm_report_blocked){r->cand[r->chosen].name, "blocked on the control forecast"};
-    zm_report_fact f[8];
-    char lab[8][256], key[8][80];
+    zm_report_fact f[10];
+    char lab[10][256], key[10][80];
     ens_pictures e = {r, order, rgb, n};
     rp.nvoyages = n;
     rp.voyages = vp;
