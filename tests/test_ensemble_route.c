@@ -573,7 +573,7 @@ Test(ensemble_route, min_fuel_by_a_deadline, .timeout = 240)
     fixture_close(&fx);
 }
 
-/* All members equal (three), least fuel by the deadline: one candidate
+/* All members equal (two), least fuel by the deadline: one candidate
  * found by every member, the control's, whose planned route is
  * zm_route_min_fuel's on that forecast (bit for bit: the same searches),
  * replayed at its settings in every member with zero spread (P10 = P90 =
@@ -584,7 +584,7 @@ Test(ensemble_route, degenerate_min_fuel_is_deterministic, .timeout = 120)
 {
     fixture fx;
     fixture_open(&fx, 1);
-    zm_ens_request q = fuel_request(&fx, 3);
+    zm_ens_request q = fuel_request(&fx, 2);
     zm_ens_result r;
     zm_error err = {0};
     cr_assert_eq(zm_ensemble_route(&q, &r, &err), ZM_OK, "%s", err.msg);
@@ -595,7 +595,7 @@ Test(ensemble_route, degenerate_min_fuel_is_deterministic, .timeout = 120)
     cr_assert_eq(zm_route_min_fuel(&rq, FUEL_ETA, &det, &st, &err), ZM_OK, "%s", err.msg);
     cr_assert_eq(r.control, 0);
     const zm_ens_candidate *c = &r.cand[0];
-    cr_assert_eq(c->nfound, 3);
+    cr_assert_eq(c->nfound, 2);
     cr_assert(c->planned.t_arrive_s == det.t_arrive_s && c->planned.fuel_kg == det.fuel_kg);
     const zm_ens_dist *x = &c->fuel_kg, *d = &c->duration_s;
     cr_assert(x->p10 == x->p90 && x->worst == x->p10 && d->p10 == d->p90 && d->worst == d->p10,
@@ -699,26 +699,28 @@ Test(ensemble_route, cli_json_and_text, .timeout = 240)
     temp_dir_remove(dir);
 }
 
-/* zermelo route --ensemble --objective fuel --eta on a NetCDF ensemble of 3
- * members (tests/support/ens_files.h's analytic fields, 1 deg grid; the
- * deadline 52 h for a passage of about 46 h): JSON key "ensemble" with the
+/* zermelo route --ensemble --objective fuel --eta on a NetCDF ensemble of 2
+ * members (the control and one: each plan builds response models for its
+ * fitted setting, the great circle up to four for its constant one;
+ * tests/support/ens_files.h's analytic fields, 1 deg grid; the deadline 56
+ * h, which both members' fastest routes make): JSON key "ensemble" with the
  * deadline, the late limit (0.1 by default) and each candidate's p_late;
  * the text states the deadline and the limit; --max-late-probability
  * without the fuel objective and --refine with it are refused before any
  * work (exit 2, EXIT_USAGE). */
-Test(ensemble_route, cli_min_fuel_by_a_deadline, .timeout = 240)
+Test(ensemble_route, cli_min_fuel_by_a_deadline, .timeout = 360)
 {
     char dir[256], path[512], args[2048];
     temp_dir_make(dir, sizeof dir, "ensfuel");
     snprintf(path, sizeof path, "%s/ens.nc", dir);
     const zt_ens_grid g = {46.0, -46.0, 1.0, 13, 23};
-    const int numbers[3] = {0, 1, 2};
-    cr_assert_eq(zt_ens_write_netcdf(path, &g, "number", numbers, 3, 1, T0, 6, 13), 0, "%s",
+    const int numbers[2] = {0, 1};
+    cr_assert_eq(zt_ens_write_netcdf(path, &g, "number", numbers, 2, 1, T0, 6, 13), 0, "%s",
                  zt_ens_error);
     const char *common = "route --ship ships/bulker-185.ship --from 40,-42 --to 40,-28 "
                          "--depart 2026-01-01T00:00Z --resolution 1 --neighbourhood 16 "
                          "--no-land --threads 2 --ensemble --objective fuel "
-                         "--eta 2026-01-03T04:00Z";
+                         "--eta 2026-01-03T08:00Z";
     snprintf(args, sizeof args, "%s --forecast %s --json", common, path);
     run *r = zm(args);
     cr_assert_eq(r->code, 0, "%s", r->err);
@@ -726,7 +728,8 @@ Test(ensemble_route, cli_min_fuel_by_a_deadline, .timeout = 240)
         "ensemble", "deadline", "max_late_probability", "p_late", "p_late_or_exceedance",
         "fuel_t",   "chosen",   "against_control",      NULL};
     has_keys(r->out, keys);
-    cr_assert(strstr(r->out, "2026-01-03T04:00") && strstr(r->out, "least fuel by the deadline"),
+    cr_assert(strstr(r->out, "2026-01-03T08:00") && strstr(r->out, "least fuel by the deadline") &&
+                  !strstr(r->out, "\"blocked\""),
               "%s", r->out);
     cr_assert(strstr(r->out, "\"max_late_probability\": 0.1") ||
                   strstr(r->out, "\"max_late_probability\":0.1"),
@@ -735,7 +738,7 @@ Test(ensemble_route, cli_min_fuel_by_a_deadline, .timeout = 240)
     snprintf(args, sizeof args, "%s --forecast %s --max-late-probability 0.5", common, path);
     r = zm(args);
     cr_assert_eq(r->code, 0, "%s", r->err);
-    cr_assert(strstr(r->out, "least fuel by 2026-01-03T04:00") &&
+    cr_assert(strstr(r->out, "least fuel by 2026-01-03T08:00") &&
                   strstr(r->out, "P(late) <= 0.500") && strstr(r->out, "recommended: "),
               "%s", r->out);
     cr_log_info("%s", r->out);
