@@ -705,7 +705,8 @@ Test(ensemble_route, cli_json_and_text, .timeout = 240)
  * tests/support/ens_files.h's analytic fields, 1 deg grid; the deadline 56
  * h, which both members' fastest routes make): JSON key "ensemble" with the
  * deadline, the late limit (0.1 by default) and each candidate's p_late;
- * the text states the deadline and the limit; --max-late-probability
+ * the text states the deadline and the limit; the --report page holds the
+ * margin in P(late) and the fuel's distributions; --max-late-probability
  * without the fuel objective and --refine with it are refused before any
  * work (exit 2, EXIT_USAGE). */
 Test(ensemble_route, cli_min_fuel_by_a_deadline, .timeout = 360)
@@ -721,9 +722,18 @@ Test(ensemble_route, cli_min_fuel_by_a_deadline, .timeout = 360)
                          "--depart 2026-01-01T00:00Z --resolution 1 --neighbourhood 16 "
                          "--no-land --threads 2 --ensemble --objective fuel "
                          "--eta 2026-01-03T08:00Z";
-    snprintf(args, sizeof args, "%s --forecast %s --json", common, path);
+    char rep[600];
+    snprintf(rep, sizeof rep, "%s/fuel.html", dir);
+    snprintf(args, sizeof args, "%s --forecast %s --json --quiet --report %s --report-step 24",
+             common, path, rep);
     run *r = zm(args);
     cr_assert_eq(r->code, 0, "%s", r->err);
+    /* the report page: the fuel's facts with the probability of arriving late */
+    char *page = read_text(rep);
+    cr_assert(page && strstr(page, "probability of arriving late") &&
+                  strstr(page, "Fuel of each candidate route sailed through every member"),
+              "the report lacks the fuel's facts");
+    free(page);
     const char *keys[] = {
         "ensemble", "deadline", "max_late_probability", "p_late", "p_late_or_exceedance",
         "fuel_t",   "chosen",   "against_control",      NULL};
