@@ -1348,8 +1348,9 @@ static const cli_report_opts *report_opts(route_opts *ro)
 static int ensemble_hook(route_opts *ro, const zm_ship *ship, const zm_surroundings *s)
 {
     if (ro->compare || ro->pareto || ro->isochrone) {
-        fprintf(stderr, "zermelo %s: --ensemble plans minimum time by the grid search (route "
-                        "--objective time --method graph)\n", ro->cmd);
+        fprintf(stderr, "zermelo %s: --ensemble plans minimum time or least fuel by a deadline "
+                        "by the grid search (route --objective time|fuel --method graph)\n",
+                ro->cmd);
         return EXIT_USAGE;
     }
     const cli_ens_args a = {ro->cmd, &ro->q, s, ship, opt(ro, "risk")->value,
