@@ -473,7 +473,8 @@ Test(ensemble_report, ensemble_options_before_any_reading)
         {"--depart 2026-01-10T00:00Z --ensemble --risk p150", 2},
         {"--depart 2026-01-10T00:00Z --ensemble --max-exceedance-probability 1.5", 2},
         {"--depart 2026-01-10T00:00Z --ensemble --method isochrone", 2},
-        {"--depart 2026-01-10T00:00Z --ensemble --objective fuel --eta 2026-01-12T00:00Z", 2},
+        {"--depart 2026-01-10T00:00Z --ensemble --objective fuel --eta 2026-01-12T00:00Z --refine", 2},
+        {"--depart 2026-01-10T00:00Z --ensemble --max-late-probability 0.2", 2},
         {"--ensemble --risk cvar:2 DEPART-WINDOW --report DIR/r.html", 2},
         {"--ensemble DEPART-WINDOW --report DIR/missing/r.html", 3},
     };
