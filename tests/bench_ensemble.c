@@ -21,6 +21,7 @@
 #include <time.h>
 #include <unistd.h>
 
+#include "../src/weather/file_guard.h"
 #include "support/analytic.h"
 #include "support/ens_files.h"
 #include "zermelo/ensemble.h"
@@ -102,6 +103,11 @@ int main(int argc, char **argv)
     const char *lim = getenv("ENSBENCH_FILES");
     if (lim && atoi(lim) > 0 && atoi(lim) < nf)
         nf = atoi(lim);
+    /* ENSBENCH_CHILDREN=N: N reader children at once (default: as many as
+     * processors online, at most ZM_GUARD_MAX_CHILDREN) */
+    const char *nch = getenv("ENSBENCH_CHILDREN");
+    if (nch && atoi(nch) > 0)
+        zm_guard_set_children(atoi(nch));
     const char *ung = getenv("ENSBENCH_UNGUARDED");
     if (ung && atoi(ung))
         zm_forecast_set_guard(0, 0, 0);
@@ -168,7 +174,9 @@ int main(int argc, char **argv)
            zm_ensemble_count(e), zm_ensemble_stated_size(e), u->nt, u->nlat, u->nlon,
            (int)(values / ((size_t)zm_ensemble_count(e) * (size_t)u->nt * (size_t)u->nlat *
                            (size_t)u->nlon)));
-    printf("set-up (open, read, distribute all members) %.2f s (target 10 s)\n", setup);
+    printf("set-up (open, read, distribute all members) %.2f s (target 10 s; %d reader children "
+           "at once)\n",
+           setup, zm_guard_children(nf));
     printf("peak memory %.0f MB (target 1500 MB; field values %.0f MB; the reader children's "
            "peak %.0f MB)\n",
            (double)self.ru_maxrss / 1024.0, 4.0 * (double)values / 1e6,

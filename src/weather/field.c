@@ -7,6 +7,7 @@
  * SPDX-License-Identifier: MIT */
 #include <gsl/gsl_math.h> /* M_PI */
 #include <math.h>
+#include <pthread.h>
 #include <stdint.h>
 #include <stdlib.h>
 #include <string.h>
@@ -212,16 +213,67 @@ static void set_row(const zm_field *f, int lo, int hi, zm_field_row *r)
     r->n = hi - lo + 1;
 }
 
-int zm_field_rows_init(zm_field *f, const zm_corridor *c, zm_error *err)
+/* The part of the rows that depends on the grid and the corridor only, not
+ * on the time axis: for each row j whether the ellipses hold any of it,
+ * its hull [lo, hi], the column m nearest the departure and the angles dA
+ * from the departure (with the cone). Every field of a file, and of the
+ * files of one product, lies on one grid under one corridor, so the last
+ * one computed is kept (the nodes' acos and sincos were most of a reader
+ * child's time: 19 s of CPU over the 19,890 fields of the 51-member bench,
+ * tests/bench_ensemble.c). Kept for the process (reachable; freed when the
+ * key changes), behind a lock for readers running in threads. */
+typedef struct ellipse_cache {
+    int valid;
+    /* the key: the grid and the corridor */
+    int nlat, nlon, periodic;
+    double lat0, dlat, lon0, dlon;
+    zm_corridor c;
+    /* the value */
+    int cone;
+    double diag;
+    unsigned char *any;
+    int *lo, *hi, *m;
+    double *dA; /* nlat x nlon with the cone, else NULL */
+} ellipse_cache;
+
+static ellipse_cache cache;
+static pthread_mutex_t cache_lock = PTHREAD_MUTEX_INITIALIZER;
+
+/* The corridor's fields that the rows depend on (the caller's struct may
+ * hold anything past npoints). */
+static void corridor_key(const zm_corridor *c, zm_corridor *k)
 {
-    f->rows = NULL;
-    f->nvalues = (size_t)f->nt * (size_t)f->nlat * (size_t)f->nlon;
-    if (!c || c->npoints < 2)
-        return ZM_OK;
-    if (c->npoints > ZM_CORRIDOR_MAX_POINTS || !(c->half_width_m > 0) || f->nt < 1 || f->nlat < 1 ||
-        f->nlon < 1 || !f->time_s)
-        return zm_error_set(err, ZM_EINVAL, "%s: '%s': an invalid corridor or grid", f->file,
-                            f->variable);
+    memset(k, 0, sizeof *k);
+    k->npoints = c->npoints;
+    for (int w = 0; w < c->npoints; w++) {
+        k->lat_deg[w] = c->lat_deg[w];
+        k->lon_deg[w] = c->lon_deg[w];
+    }
+    k->half_width_m = c->half_width_m;
+    k->t_depart_s = c->t_depart_s;
+    k->max_sog_mps = c->max_sog_mps;
+    k->start_radius_m = c->start_radius_m;
+    k->step_slack_s = c->step_slack_s;
+}
+
+static int cache_hit(const zm_field *f, const zm_corridor *k)
+{
+    return cache.valid && cache.nlat == f->nlat && cache.nlon == f->nlon &&
+           cache.periodic == f->periodic && cache.lat0 == f->lat0_deg &&
+           cache.dlat == f->dlat_deg && cache.lon0 == f->lon0_deg && cache.dlon == f->dlon_deg &&
+           memcmp(&cache.c, k, sizeof *k) == 0;
+}
+
+static void cache_clear(void)
+{
+    free(cache.any), free(cache.lo), free(cache.hi), free(cache.m), free(cache.dA);
+    memset(&cache, 0, sizeof cache);
+}
+
+/* Fills the cache for f's grid and corridor c (key k): ZM_OK or ZM_ENOMEM. */
+static int cache_fill(const zm_field *f, const zm_corridor *c, const zm_corridor *k)
+{
+    cache_clear();
     const double R = ZM_CORRIDOR_EARTH_RADIUS_M, rad = M_PI / 180;
     /* a cell's diagonal bounds the distance of any point of it to its
      * corners (cos(lat) <= 1 shortens only the longitude side) */
@@ -239,43 +291,105 @@ int zm_field_rows_init(zm_field *f, const zm_corridor *c, zm_error *err)
     /* the cone where a row's distance to the departure is unimodal: not on
      * a periodic grid nor a box wider than 180 deg (there: space only) */
     int cone = c->max_sog_mps > 0 && !f->periodic && f->nlon * f->dlon_deg <= 180;
-    double slack = c->step_slack_s > 0 ? c->step_slack_s : STEP_SLACK_S;
-    size_t nrows = (size_t)f->nt * (size_t)f->nlat;
-    zm_field_row *rows = malloc(nrows * sizeof *rows);
-    unsigned char *in = malloc((size_t)f->nlon);
-    double *dA = malloc((size_t)f->nlon * sizeof *dA);
-    if (!rows || !in || !dA) {
-        free(rows), free(in), free(dA);
-        return zm_error_set(err, ZM_ENOMEM, "%s: '%s': out of memory for its rows", f->file,
-                            f->variable);
+    size_t nlat = (size_t)f->nlat, nlon = (size_t)f->nlon;
+    cache.any = malloc(nlat);
+    cache.lo = malloc(nlat * sizeof *cache.lo);
+    cache.hi = malloc(nlat * sizeof *cache.hi);
+    cache.m = malloc(nlat * sizeof *cache.m);
+    cache.dA = malloc((cone ? nlat * nlon : nlon) * sizeof *cache.dA);
+    unsigned char *in = malloc(nlon);
+    if (!cache.any || !cache.lo || !cache.hi || !cache.m || !cache.dA || !in) {
+        free(in);
+        cache_clear();
+        return ZM_ENOMEM;
     }
     for (int j = 0; j < f->nlat; j++) {
+        double *dA = cache.dA + (cone ? (size_t)j * nlon : 0);
         int lo = 0, hi = -1;
         int any = ellipse_row(f, c, P, D, j, in, dA, &lo, &hi);
         int m = lo;
         for (int i = lo; any && cone && i <= hi; i++)
             if (dA[i] < dA[m])
                 m = i;
+        cache.any[j] = (unsigned char)any;
+        cache.lo[j] = lo;
+        cache.hi[j] = hi;
+        cache.m[j] = m;
+    }
+    free(in);
+    if (!cone) {
+        free(cache.dA);
+        cache.dA = NULL;
+    }
+    cache.nlat = f->nlat;
+    cache.nlon = f->nlon;
+    cache.periodic = f->periodic;
+    cache.lat0 = f->lat0_deg;
+    cache.dlat = f->dlat_deg;
+    cache.lon0 = f->lon0_deg;
+    cache.dlon = f->dlon_deg;
+    cache.c = *k;
+    cache.cone = cone;
+    cache.diag = diag;
+    cache.valid = 1;
+    return ZM_OK;
+}
+
+/* The rows of f from the cache (its grid's and corridor's): each time
+ * step's cut of the cone. */
+static void rows_from_cache(const zm_field *f, const zm_corridor *c, zm_field_row *rows)
+{
+    double slack = c->step_slack_s > 0 ? c->step_slack_s : STEP_SLACK_S;
+    for (int j = 0; j < f->nlat; j++) {
+        int any = cache.any[j], lo = cache.lo[j], hi = cache.hi[j], m = cache.m[j];
+        const double *dA = cache.cone ? cache.dA + (size_t)j * (size_t)f->nlon : NULL;
         for (int k = 0; k < f->nt; k++) {
             zm_field_row *r = &rows[(size_t)k * f->nlat + j];
             r->i0 = r->n = 0;
             int a = lo, b = hi;
-            if (any && cone) {
+            if (any && cache.cone) {
                 double t_next = k + 1 < f->nt ? f->time_s[k + 1] : f->time_s[k] + slack;
-                if (!cone_cut(dA, lo, hi, m, cone_radius(c, t_next, diag), &a, &b))
+                if (!cone_cut(dA, lo, hi, m, cone_radius(c, t_next, cache.diag), &a, &b))
                     continue;
             }
             if (any)
                 set_row(f, a, b, r);
         }
     }
+}
+
+int zm_field_rows_init(zm_field *f, const zm_corridor *c, zm_error *err)
+{
+    f->rows = NULL;
+    f->nvalues = (size_t)f->nt * (size_t)f->nlat * (size_t)f->nlon;
+    if (!c || c->npoints < 2)
+        return ZM_OK;
+    if (c->npoints > ZM_CORRIDOR_MAX_POINTS || !(c->half_width_m > 0) || f->nt < 1 || f->nlat < 1 ||
+        f->nlon < 1 || !f->time_s)
+        return zm_error_set(err, ZM_EINVAL, "%s: '%s': an invalid corridor or grid", f->file,
+                            f->variable);
+    size_t nrows = (size_t)f->nt * (size_t)f->nlat;
+    zm_field_row *rows = malloc(nrows * sizeof *rows);
+    if (!rows)
+        return zm_error_set(err, ZM_ENOMEM, "%s: '%s': out of memory for its rows", f->file,
+                            f->variable);
+    zm_corridor key;
+    corridor_key(c, &key);
+    pthread_mutex_lock(&cache_lock);
+    int rc = cache_hit(f, &key) ? ZM_OK : cache_fill(f, c, &key);
+    if (rc == ZM_OK)
+        rows_from_cache(f, c, rows);
+    pthread_mutex_unlock(&cache_lock);
+    if (rc != ZM_OK) {
+        free(rows);
+        return zm_error_set(err, ZM_ENOMEM, "%s: '%s': out of memory for its rows", f->file,
+                            f->variable);
+    }
     size_t off = 0;
     for (size_t q = 0; q < nrows; q++) {
         rows[q].off = off;
         off += (size_t)rows[q].n;
     }
-    free(in);
-    free(dA);
     f->rows = rows;
     f->nvalues = off;
     return ZM_OK;

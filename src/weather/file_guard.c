@@ -51,6 +51,27 @@ void zm_forecast_set_guard(int enabled, double timeout_s, double memory_mb)
     guard_lim.memory_mb = memory_mb;
 }
 
+/* zm_guard_set_children's setting (0: as many as processors online, at
+ * most ZM_GUARD_MAX_CHILDREN). */
+static int guard_children;
+
+void zm_guard_set_children(int n)
+{
+    guard_children = n < 0 ? 0 : n;
+}
+
+int zm_guard_children(int nfiles)
+{
+    int n = guard_children;
+    if (n <= 0) {
+        long online = sysconf(_SC_NPROCESSORS_ONLN);
+        n = online > 1 ? (int)online : 1;
+    }
+    n = n > ZM_GUARD_MAX_CHILDREN ? ZM_GUARD_MAX_CHILDREN : n;
+    n = n > nfiles ? nfiles : n;
+    return guard_on && n > 1 ? n : 1;
+}
+
 void zm_guard_get(int *enabled, zm_guard_limits *lim)
 {
     if (enabled)
@@ -64,6 +85,65 @@ static double now_s(void)
     struct timespec ts;
     clock_gettime(CLOCK_MONOTONIC, &ts);
     return (double)ts.tv_sec + 1e-9 * (double)ts.tv_nsec;
+}
+
+/* ---- the parent's guard descriptors ------------------------------------ */
+
+/* Guarded reads may run in several threads at once (zm_read_files reads
+ * files on several children): a child forked for one read would inherit
+ * the pipes and sockets of the others, and a child or parent waiting for
+ * the other end to close (an end of file, the sign that a child died or the
+ * parent gave up) would wait for the unrelated child too. So every such
+ * descriptor is created, and closed, under fd_lock, noted with its owner
+ * (the guard's arg), and the forks happen under the same lock: a child
+ * closes the descriptors of every other owner first (child_main). */
+#define MAX_GUARD_FDS 64
+static pthread_mutex_t fd_lock = PTHREAD_MUTEX_INITIALIZER;
+static struct {
+    int fd;
+    const void *owner;
+} guard_fds[MAX_GUARD_FDS];
+static int n_guard_fds;
+
+/* pipe (sock 0) or socketpair (sock 1) into fds, noted for owner; the
+ * caller holds fd_lock. 0, or -1 with errno. */
+static int open_pair_locked(int sock, int fds[2], const void *owner)
+{
+    if (n_guard_fds + 2 > MAX_GUARD_FDS) {
+        errno = EMFILE;
+        return -1;
+    }
+    int r = sock ? socketpair(AF_UNIX, SOCK_STREAM | SOCK_CLOEXEC, 0, fds) : pipe(fds);
+    if (r != 0)
+        return -1;
+    for (int k = 0; k < 2; k++) {
+        guard_fds[n_guard_fds].fd = fds[k];
+        guard_fds[n_guard_fds++].owner = owner;
+    }
+    return 0;
+}
+
+static void close_locked(int *fd)
+{
+    if (*fd < 0)
+        return;
+    for (int k = 0; k < n_guard_fds; k++)
+        if (guard_fds[k].fd == *fd) {
+            guard_fds[k] = guard_fds[--n_guard_fds];
+            break;
+        }
+    close(*fd);
+    *fd = -1;
+}
+
+/* Closes a guard descriptor (and forgets it): *fd becomes -1. */
+static void close_guard_fd(int *fd)
+{
+    if (*fd < 0)
+        return;
+    pthread_mutex_lock(&fd_lock);
+    close_locked(fd);
+    pthread_mutex_unlock(&fd_lock);
 }
 
 /* ---- the child --------------------------------------------------------- */
@@ -118,6 +198,11 @@ typedef struct start_job {
 
 static void child_main(start_job *j)
 {
+    /* the other guarded reads' descriptors (the table as it was at the
+     * fork; its lock is not taken here: the forking thread holds it) */
+    for (int k = 0; k < n_guard_fds; k++)
+        if (guard_fds[k].owner != j->arg)
+            close(guard_fds[k].fd);
     close(j->fds[0]);
     child_fd = j->fds[1];
     signal(SIGPIPE, SIG_IGN); /* a parent gone: write fails, the child ends */
@@ -186,20 +271,26 @@ int zm_guard_start(zm_guard *g, const char *path, const zm_guard_limits *lim,
     g->memory_mb = lim && lim->memory_mb > 0 ? lim->memory_mb : default_memory_mb();
     zm_guard_limits eff = {g->timeout_s, g->memory_mb};
     start_job j = {&eff, fn, arg, {-1, -1}, -1, 0};
-    if (pipe(j.fds) != 0)
+    pthread_mutex_lock(&fd_lock);
+    if (open_pair_locked(0, j.fds, arg) != 0) {
+        int e = errno;
+        pthread_mutex_unlock(&fd_lock);
         return zm_error_set(err, ZM_EIO, "%s: cannot start the guarded reader: pipe: %s", path,
-                            strerror(errno));
+                            strerror(e));
+    }
     pthread_t th;
     int e = pthread_create(&th, NULL, fork_thread, &j);
     if (e == 0)
         pthread_join(th, NULL);
     if (e != 0 || j.pid < 0) {
-        close(j.fds[0]);
-        close(j.fds[1]);
+        close_locked(&j.fds[0]);
+        close_locked(&j.fds[1]);
+        pthread_mutex_unlock(&fd_lock);
         return zm_error_set(err, ZM_EIO, "%s: cannot start the guarded reader: %s", path,
                             strerror(e ? e : j.fork_errno));
     }
-    close(j.fds[1]);
+    close_locked(&j.fds[1]);
+    pthread_mutex_unlock(&fd_lock);
 #ifdef F_SETPIPE_SZ
     fcntl(j.fds[0], F_SETPIPE_SZ, 1 << 20); /* fewer round trips; best effort */
 #endif
@@ -221,10 +312,7 @@ static int reap(zm_guard *g, int kill_it, int timed_out, zm_error *err)
     while (waitpid(g->pid, &st, 0) < 0 && errno == EINTR) {
     }
     g->pid = -1;
-    if (g->fd >= 0) {
-        close(g->fd);
-        g->fd = -1;
-    }
+    close_guard_fd(&g->fd);
     if (g->failed)
         return ZM_EDAMAGED;
     if (timed_out) {
@@ -319,9 +407,7 @@ int zm_guard_end(zm_guard *g, zm_error *err)
         }
         if (w == g->pid) {
             g->pid = -1;
-            if (g->fd >= 0)
-                close(g->fd);
-            g->fd = -1;
+            close_guard_fd(&g->fd);
             if (WIFSIGNALED(st) || (WIFEXITED(st) && WEXITSTATUS(st) != 0)) {
                 g->failed = 1;
                 if (WIFSIGNALED(st))
@@ -336,10 +422,7 @@ int zm_guard_end(zm_guard *g, zm_error *err)
         }
         return reap(g, 1, 0, err);
     }
-    if (g->fd >= 0) {
-        close(g->fd);
-        g->fd = -1;
-    }
+    close_guard_fd(&g->fd);
     return g->failed ? ZM_EDAMAGED : ZM_OK;
 }
 
@@ -448,7 +531,8 @@ static int read_child(void *arg, int fd)
 /* The switch of zm_guard_set_remote_copy, and how the last read's values
  * came (zm_guard_last_values). */
 static int remote_copy = 1;
-static size_t last_by_pipe, last_copied;
+/* per thread: zm_read_files may read files in several threads at once */
+static _Thread_local size_t last_by_pipe, last_copied;
 
 void zm_guard_set_remote_copy(int enabled)
 {
@@ -578,21 +662,24 @@ int zm_read_guarded(zm_field_reader read, int uses_hdf5, const char *path,
         return read(path, opt, fields, nfields, warn, err);
     last_by_pipe = last_copied = 0;
     read_job j = {read, uses_hdf5, path, opt, {-1, -1}};
-    if (socketpair(AF_UNIX, SOCK_STREAM | SOCK_CLOEXEC, 0, j.cmd) != 0)
+    pthread_mutex_lock(&fd_lock);
+    int sp = open_pair_locked(1, j.cmd, &j), sp_errno = errno;
+    pthread_mutex_unlock(&fd_lock);
+    if (sp != 0)
         return zm_error_set(err, ZM_EIO, "%s: cannot start the guarded reader: socketpair: %s",
-                            path, strerror(errno));
+                            path, strerror(sp_errno));
     zm_guard g;
     int rc = zm_guard_start(&g, path, &guard_lim, read_child, &j, err);
-    close(j.cmd[1]);
+    close_guard_fd(&j.cmd[1]);
     if (rc != ZM_OK) {
-        close(j.cmd[0]);
+        close_guard_fd(&j.cmd[0]);
         return rc;
     }
     head *h = malloc(sizeof *h);
     uint64_t *at = NULL;
     if (!h) {
         reap(&g, 1, 0, NULL);
-        close(j.cmd[0]);
+        close_guard_fd(&j.cmd[0]);
         return zm_error_set(err, ZM_ENOMEM, "%s: out of memory", path);
     }
     zm_field *out = NULL;
@@ -687,16 +774,13 @@ int zm_read_guarded(zm_field_reader read, int uses_hdf5, const char *path,
         if (rc == ZM_OK)
             last_by_pipe += plane * sizeof *out[k].data;
     }
-    close(j.cmd[0]); /* a child still waiting for its command ends */
+    close_guard_fd(&j.cmd[0]); /* a child still waiting for its command ends */
     free(h);
     free(at);
     if (rc != ZM_OK) {
         /* the reader's own error (the child is ending), or ours: close our
          * end first so that a child still writing stops */
-        if (g.fd >= 0) {
-            close(g.fd);
-            g.fd = -1;
-        }
+        close_guard_fd(&g.fd);
         zm_guard_end(&g, NULL);
         free_fields(out, got);
         return rc;

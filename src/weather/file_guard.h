@@ -95,6 +95,19 @@ void zm_guard_set_remote_copy(int enabled);
  * copied out of the child's memory (for tests and measurements). */
 void zm_guard_last_values(size_t *by_pipe, size_t *copied);
 
+/* How many files zm_read_files reads at once, each in its own guarded
+ * child (threads of the caller wait for them): n, or with n <= 0 (the
+ * default) as many as processors online, in either case at most
+ * ZM_GUARD_MAX_CHILDREN (each child holds one file's values until the
+ * parent has copied them: the memory of the children grows with n). Set
+ * before reading, not while another thread reads (tests, benchmarks). The
+ * fields, warnings and error do not depend on it. */
+#define ZM_GUARD_MAX_CHILDREN 2
+void zm_guard_set_children(int n);
+/* The number of children zm_read_files uses for nfiles files: 1 with
+ * guarding off (the readers then run in this process, one at a time). */
+int zm_guard_children(int nfiles);
+
 /* The limits and the switch of zm_read_guarded (zm_forecast_set_guard). */
 void zm_guard_get(int *enabled, zm_guard_limits *lim);
 

@@ -5,6 +5,7 @@
 #include <errno.h>
 #include <gsl/gsl_math.h> /* M_PI, M_SQRT2 */
 #include <math.h>
+#include <pthread.h>
 #include <stdint.h>
 #include <stdio.h>
 #include <stdlib.h>
@@ -1240,6 +1241,146 @@ static void drop_unneeded_periods(zm_field *all, int nall)
         }
 }
 
+/* Appends a file's fields (consumed) to *all / *fidx (file index p); on
+ * failure frees them: ZM_OK or ZM_ENOMEM. */
+static int append_fields(zm_field *fields, int nf, int p, zm_field **all, int **fidx, int *nall,
+                         zm_error *err)
+{
+    int rc = ZM_OK;
+    /* realloc(p, 0) would free p: not for a file of no fields */
+    zm_field *grown = nf > 0 ? realloc(*all, (size_t)(*nall + nf) * sizeof **all) : NULL;
+    if (grown)
+        *all = grown;
+    int *gi = fidx && nf > 0 ? realloc(*fidx, (size_t)(*nall + nf) * sizeof **fidx) : NULL;
+    if (gi)
+        *fidx = gi;
+    if (nf > 0 && (!grown || (fidx && !gi)))
+        rc = zm_error_set(err, ZM_ENOMEM, "forecast: out of memory");
+    for (int k = 0; k < nf && fields; k++) {
+        if (rc == ZM_OK) {
+            if (fidx)
+                (*fidx)[*nall] = p;
+            (*all)[(*nall)++] = fields[k];
+        } else
+            zm_field_free(&fields[k]);
+    }
+    free(fields);
+    return rc;
+}
+
+/* One file's reading on a pool of reader children (read_parallel). */
+typedef struct file_read {
+    int kind; /* zm_forecast_sniff's answer */
+    int started, rc, nf;
+    zm_field *fields;
+    zm_warnings warn;
+    zm_error err;
+} file_read;
+
+typedef struct read_pool {
+    const char *const *paths;
+    int npaths;
+    const zm_forecast_options *opt;
+    file_read *r;
+    pthread_mutex_t lock;
+    int next; /* the next file to start */
+    int stop; /* the first file that failed so far (npaths: none) */
+} read_pool;
+
+/* A reader thread: takes the next file in order and reads it in a guarded
+ * child, until every file is taken or one before the next has failed. */
+static void *pool_worker(void *arg)
+{
+    read_pool *q = arg;
+    for (;;) {
+        pthread_mutex_lock(&q->lock);
+        int p = q->next;
+        if (p >= q->npaths || p > q->stop) {
+            pthread_mutex_unlock(&q->lock);
+            return NULL;
+        }
+        q->next++;
+        pthread_mutex_unlock(&q->lock);
+        file_read *f = &q->r[p];
+        f->started = 1;
+        if (f->kind >= 0)
+            f->rc = zm_read_guarded(f->kind ? zm_read_grib : zm_read_netcdf, !f->kind, q->paths[p],
+                                    q->opt, &f->fields, &f->nf, &f->warn, &f->err);
+        if (f->rc != ZM_OK) {
+            pthread_mutex_lock(&q->lock);
+            if (p < q->stop)
+                q->stop = p;
+            pthread_mutex_unlock(&q->lock);
+        }
+    }
+}
+
+/* zm_read_files on nchild guarded children at once (threads of this
+ * process wait for them): the files taken in order, their fields,
+ * warnings and errors gathered in argument order afterwards, so that the
+ * result is the one-at-a-time reading's: the same fields in the same
+ * order, the same warnings, and the error of the first file that fails
+ * (files after it are not started; those already started are dropped).
+ * The files are sniffed first, here, so that ecCodes' definitions are
+ * loaded before any child is forked (zm_grib_warm_up). */
+static int read_parallel(const char *const *paths, int npaths, const zm_forecast_options *opt,
+                         int nchild, zm_field **all, int **fidx, int *nall, zm_warnings *warn,
+                         zm_error *err)
+{
+    read_pool q = {paths, npaths, opt, calloc((size_t)npaths, sizeof *q.r),
+                   PTHREAD_MUTEX_INITIALIZER, 0, npaths};
+    if (!q.r)
+        return zm_error_set(err, ZM_ENOMEM, "forecast: out of memory");
+    int grib = 0;
+    for (int p = 0; p < npaths; p++) {
+        file_read *f = &q.r[p];
+        f->kind = zm_forecast_sniff(paths[p], &f->err);
+        /* as the one-at-a-time loop: a file that cannot be sniffed fails
+         * with its error's code (ZM_EPARSE without an error to fill) */
+        f->rc = f->kind < 0 ? (err ? f->err.code : ZM_EPARSE) : ZM_OK;
+        if (f->kind < 0 && p < q.stop)
+            q.stop = p;
+        grib |= f->kind > 0;
+    }
+    if (grib) /* once: the guard's reader children inherit ecCodes' definitions */
+        zm_grib_warm_up();
+    pthread_t th[ZM_GUARD_MAX_CHILDREN];
+    int nth = 0;
+    for (int k = 1; k < nchild && k < ZM_GUARD_MAX_CHILDREN; k++)
+        if (pthread_create(&th[nth], NULL, pool_worker, &q) == 0)
+            nth++;
+    pool_worker(&q); /* this thread is a reader too */
+    for (int k = 0; k < nth; k++)
+        pthread_join(th[k], NULL);
+    pthread_mutex_destroy(&q.lock);
+    int rc = ZM_OK;
+    for (int p = 0; p < npaths; p++) {
+        file_read *f = &q.r[p];
+        if (rc == ZM_OK && (f->started || f->kind < 0)) {
+            /* the file's warnings, then its error, as if read here */
+            for (int k = 0; k < f->warn.count; k++)
+                zm_warn(warn, "%s", f->warn.text[k]);
+            if (warn)
+                warn->dropped += f->warn.dropped;
+            if (f->rc != ZM_OK) {
+                rc = f->rc;
+                if (err)
+                    *err = f->err;
+            }
+            if (rc == ZM_OK) {
+                rc = append_fields(f->fields, f->nf, p, all, fidx, nall, err);
+                f->fields = NULL;
+                f->nf = 0;
+            }
+        }
+        for (int k = 0; k < f->nf; k++) /* after the first failure: dropped */
+            zm_field_free(&f->fields[k]);
+        free(f->fields);
+    }
+    free(q.r);
+    return rc;
+}
+
 int zm_read_files(const char *const *paths, int npaths, const zm_forecast_options *opt,
                   zm_field **all, int **fidx, int *nall, zm_warnings *warn, zm_error *err)
 {
@@ -1248,6 +1389,9 @@ int zm_read_files(const char *const *paths, int npaths, const zm_forecast_option
     if (fidx)
         *fidx = NULL;
     *nall = 0;
+    int nchild = zm_guard_children(npaths);
+    if (nchild > 1)
+        return read_parallel(paths, npaths, opt, nchild, all, fidx, nall, warn, err);
     for (int p = 0; p < npaths && rc == ZM_OK; p++) {
         int kind = zm_forecast_sniff(paths[p], err);
         if (kind < 0)
@@ -1258,27 +1402,13 @@ int zm_read_files(const char *const *paths, int npaths, const zm_forecast_option
             zm_grib_warm_up();
         rc = zm_read_guarded(kind ? zm_read_grib : zm_read_netcdf, !kind, paths[p], opt, &fields,
                              &nf, warn, err);
-        /* realloc(p, 0) would free p: not for a file of no fields */
-        zm_field *grown =
-            rc == ZM_OK && nf > 0 ? realloc(*all, (size_t)(*nall + nf) * sizeof **all) : NULL;
-        if (grown)
-            *all = grown;
-        int *gi = fidx && rc == ZM_OK && nf > 0
-                      ? realloc(*fidx, (size_t)(*nall + nf) * sizeof **fidx)
-                      : NULL;
-        if (gi)
-            *fidx = gi;
-        if (rc == ZM_OK && nf > 0 && (!grown || (fidx && !gi)))
-            rc = zm_error_set(err, ZM_ENOMEM, "forecast: out of memory");
-        for (int k = 0; k < nf && fields; k++) {
-            if (rc == ZM_OK) {
-                if (fidx)
-                    (*fidx)[*nall] = p;
-                (*all)[(*nall)++] = fields[k];
-            } else
+        if (rc == ZM_OK)
+            rc = append_fields(fields, nf, p, all, fidx, nall, err);
+        else {
+            for (int k = 0; k < nf && fields; k++)
                 zm_field_free(&fields[k]);
+            free(fields);
         }
-        free(fields);
     }
     return rc;
 }

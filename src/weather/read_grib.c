@@ -926,8 +926,38 @@ int zm_read_grib(const char *path, const zm_forecast_options *opt, zm_field **fi
  * guard reads each file in a child forked from this process, which would
  * parse them again per file; parsed once here, before the first fork, the
  * children inherit them (measured on 20 ECMWF step files: 3.3 s of CPU ->
- * 2.3 s). The concepts of ECMWF (centre 98) and NCEP (7) are loaded.
+ * 2.3 s). The concepts of ECMWF (centre 98) and NCEP (7) are loaded, for
+ * the product templates of deterministic and ensemble forecasts (4.0, 4.1,
+ * 4.8, 4.11) and the parameters of winds (discipline 0, category 2), waves
+ * (10/0) and currents (10/1), with the keys the scan reads: the ensemble
+ * templates and the wave tables were otherwise parsed in every child
+ * (strace: template.4.1.def, tables 4.1.10, 4.2.10.0, units.def per ECMWF
+ * ENS file), about a tenth of a child's time. (Tables are per GRIB2
+ * tablesVersion: those of the sample's version are loaded here.)
  * Called by the container before each GRIB read (forecast.c, ensemble.c). */
+static void warm_up_keys(codes_handle *h)
+{
+    static const char *const longs[] = {"paramId",
+                                        "level",
+                                        "perturbationNumber",
+                                        "numberOfForecastsInEnsemble",
+                                        "validityDate",
+                                        "validityTime",
+                                        "Ni",
+                                        "bitmapPresent"};
+    static const char *const strs[] = {"shortName", "typeOfLevel", "units", "gridType",
+                                       "stepUnits"};
+    for (size_t k = 0; k < sizeof longs / sizeof longs[0]; k++) {
+        long v;
+        (void)codes_get_long(h, longs[k], &v);
+    }
+    for (size_t k = 0; k < sizeof strs / sizeof strs[0]; k++) {
+        char buf[64];
+        size_t n = sizeof buf;
+        (void)codes_get_string(h, strs[k], buf, &n);
+    }
+}
+
 void zm_grib_warm_up(void)
 {
     static int done;
@@ -937,15 +967,29 @@ void zm_grib_warm_up(void)
     codes_handle *h = codes_grib_handle_new_from_samples(NULL, "GRIB2");
     if (!h)
         return;
-    static const long centres[] = {98, 7};
-    for (size_t k = 0; k < sizeof centres / sizeof centres[0]; k++) {
-        long pid;
-        char sn[64];
-        size_t n = sizeof sn;
-        if (codes_set_long(h, "centre", centres[k]) != 0)
+    static const long centres[] = {98, 7}, templates[] = {0, 1, 8, 11};
+    static const long params[][2] = {{0, 2}, {10, 0}, {10, 1}}; /* discipline, category */
+    for (size_t c = 0; c < sizeof centres / sizeof centres[0]; c++) {
+        if (codes_set_long(h, "centre", centres[c]) != 0)
             continue;
-        (void)codes_get_long(h, "paramId", &pid);
-        (void)codes_get_string(h, "shortName", sn, &n);
+        warm_up_keys(h);
+        for (size_t t = 0; t < sizeof templates / sizeof templates[0]; t++) {
+            if (codes_set_long(h, "productDefinitionTemplateNumber", templates[t]) != 0)
+                continue;
+            for (size_t q = 0; q < sizeof params / sizeof params[0]; q++) {
+                /* parsed afresh (a clone): a set key does not load the
+                 * code tables a message of that discipline needs */
+                codes_handle *k = codes_set_long(h, "discipline", params[q][0]) == 0 &&
+                                          codes_set_long(h, "parameterCategory",
+                                                         params[q][1]) == 0
+                                      ? codes_handle_clone(h)
+                                      : NULL;
+                if (k) {
+                    warm_up_keys(k);
+                    codes_handle_delete(k);
+                }
+            }
+        }
     }
     codes_handle_delete(h);
 }
