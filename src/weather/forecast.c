@@ -1327,8 +1327,13 @@ static int read_parallel(const char *const *paths, int npaths, const zm_forecast
                          int nchild, zm_field **all, int **fidx, int *nall, zm_warnings *warn,
                          zm_error *err)
 {
-    read_pool q = {paths, npaths, opt, calloc((size_t)npaths, sizeof *q.r),
-                   PTHREAD_MUTEX_INITIALIZER, 0, npaths};
+    read_pool q = {.paths = paths,
+                   .npaths = npaths,
+                   .opt = opt,
+                   .r = calloc((size_t)npaths, sizeof *q.r),
+                   .lock = PTHREAD_MUTEX_INITIALIZER,
+                   .next = 0,
+                   .stop = npaths};
     if (!q.r)
         return zm_error_set(err, ZM_ENOMEM, "forecast: out of memory");
     int grib = 0;

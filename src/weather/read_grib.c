@@ -979,11 +979,10 @@ void zm_grib_warm_up(void)
             for (size_t q = 0; q < sizeof params / sizeof params[0]; q++) {
                 /* parsed afresh (a clone): a set key does not load the
                  * code tables a message of that discipline needs */
-                codes_handle *k = codes_set_long(h, "discipline", params[q][0]) == 0 &&
-                                          codes_set_long(h, "parameterCategory",
-                                                         params[q][1]) == 0
-                                      ? codes_handle_clone(h)
-                                      : NULL;
+                if (codes_set_long(h, "discipline", params[q][0]) != 0 ||
+                    codes_set_long(h, "parameterCategory", params[q][1]) != 0)
+                    continue;
+                codes_handle *k = codes_handle_clone(h);
                 if (k) {
                     warm_up_keys(k);
                     codes_handle_delete(k);

@@ -25,7 +25,10 @@ int zm_read_grib(const char *path, const zm_forecast_options *opt, zm_field **fi
  * every field and member kept, into *all (malloc'd, *nall of them; the
  * caller frees them, also on error); fidx (or NULL): *fidx[k] is the path
  * field k came from (malloc'd). forecast.c; zm_forecast_open and
- * zm_ensemble_open read with it. */
+ * zm_ensemble_open read with it. Files are read on zm_guard_children(npaths)
+ * guarded children at once (file_guard.h); the fields, warnings and error
+ * (the first failing file's, in argument order) are those of reading one
+ * file after another. */
 int zm_read_files(const char *const *paths, int npaths, const zm_forecast_options *opt,
                   zm_field **all, int **fidx, int *nall, zm_warnings *warn, zm_error *err);
 
