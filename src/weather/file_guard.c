@@ -9,6 +9,7 @@
 
 #include <errno.h>
 #include <hdf5.h>
+#include <malloc.h>
 #include <poll.h>
 #include <pthread.h>
 #include <signal.h>
@@ -487,6 +488,16 @@ static int read_child(void *arg, int fd)
      * it in this one too, or HDF5 prints its traces on stderr */
     if (j->uses_hdf5)
         H5Eset_auto2(H5E_DEFAULT, NULL, NULL);
+    /* malloc keeps what is freed in the child's heap rather than giving it
+     * back (mmap'd blocks unmapped, the heap's top trimmed at each free):
+     * the reader allocates and frees a message's values per field, and on a
+     * virtual machine each fresh page costs a fault (5-10 us; page faults
+     * were a sixth of a child's time on ECMWF ENS files, mostly in
+     * decoding into a freshly mapped block). The child is short-lived and
+     * ends with _exit: nothing is lost. */
+    mallopt(M_MMAP_THRESHOLD, 32 << 20);
+    mallopt(M_TRIM_THRESHOLD, 1 << 30);
+    mallopt(M_TOP_PAD, 16 << 20);
     int rc = j->read(j->path, j->opt, &f, &n, &h.warn, &h.err);
     h.magic = MAGIC_ANSWER;
     h.rc = rc;
