@@ -311,13 +311,13 @@ static int widen_pack(zm_forecast *fc, int p, size_t n)
         free(d);
         pk->data = d = a;
     }
+    zm_field_advise_huge(d, bytes); /* before the writes (pack_in_place) */
     for (size_t k = n; k-- > 0;) {
         float u = d[2 * k], v = d[2 * k + 1];
         d[4 * k] = u;
         d[4 * k + 1] = v;
         d[4 * k + 2] = d[4 * k + 3] = 0;
     }
-    zm_field_advise_huge(d, bytes);
     pk->width = 4;
     return p;
 }
@@ -373,13 +373,15 @@ static int pack_in_place(zm_forecast *fc, zm_field *f, int q, int g, size_t n)
     f->data = d;
     if ((uintptr_t)d % sizeof(v4f) != 0)
         return 0; /* (malloc aligns to 16 bytes on x86-64: not reached there) */
+    /* before the spreading writes: the block's grown part, not touched yet,
+     * then faults in on huge pages */
+    zm_field_advise_huge(d, bytes);
     for (size_t k = n; k-- > 0;) {
         float v = d[k], *o = d + k * width;
         o[0] = v;
         for (size_t l = 1; l < width; l++)
             o[l] = 0;
     }
-    zm_field_advise_huge(d, bytes);
     pack *pk = &fc->pack[fc->npack];
     pk->g = g;
     pk->width = (int)width;
