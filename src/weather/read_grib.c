@@ -932,7 +932,8 @@ int zm_read_grib(const char *path, const zm_forecast_options *opt, zm_field **fi
  * (10/0) and currents (10/1), with the keys the scan reads: the ensemble
  * templates and the wave tables were otherwise parsed in every child
  * (strace: template.4.1.def, tables 4.1.10, 4.2.10.0, units.def per ECMWF
- * ENS file), about a tenth of a child's time. (Tables are per GRIB2
+ * ENS file; parsing them, grib_yylex and the reads under it, was 5-6 % of
+ * a child's profile samples). (Tables are per GRIB2
  * tablesVersion: those of the sample's version are loaded here.)
  * Called by the container before each GRIB read (forecast.c, ensemble.c). */
 static void warm_up_keys(codes_handle *h)
