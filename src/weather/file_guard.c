@@ -7,6 +7,8 @@
 
 #include "weather_internal.h"
 
+#include "../core/fork_thread.h"
+
 #include <errno.h>
 #include <hdf5.h>
 #include <malloc.h>
@@ -193,12 +195,13 @@ typedef struct start_job {
     int (*fn)(void *arg, int fd);
     void *arg;
     int fds[2];
-    pid_t pid;
-    int fork_errno;
 } start_job;
 
-static void child_main(start_job *j)
+/* The child (forked by zm_fork_from_thread: its only thread owns no OpenMP
+ * pool). Does not return. */
+static void child_main(void *arg)
 {
+    start_job *j = arg;
     /* the other guarded reads' descriptors (the table as it was at the
      * fork; its lock is not taken here: the forking thread holds it) */
     for (int k = 0; k < n_guard_fds; k++)
@@ -230,20 +233,6 @@ static void child_main(start_job *j)
     _exit(rc == 0 ? 0 : 1);
 }
 
-/* Forks from a thread of its own: the child's only thread then owns no
- * OpenMP pool, so OpenMP starts afresh in the child (libgomp hangs in a
- * child forked by a thread whose pool threads did not survive the fork). */
-static void *fork_thread(void *arg)
-{
-    start_job *j = arg;
-    pid_t pid = fork();
-    if (pid == 0)
-        child_main(j); /* does not return */
-    j->pid = pid;
-    j->fork_errno = pid < 0 ? errno : 0;
-    return NULL;
-}
-
 /* ---- the parent -------------------------------------------------------- */
 
 static double default_timeout_s(const char *path)
@@ -271,7 +260,7 @@ int zm_guard_start(zm_guard *g, const char *path, const zm_guard_limits *lim,
     g->timeout_s = lim && lim->timeout_s > 0 ? lim->timeout_s : default_timeout_s(path);
     g->memory_mb = lim && lim->memory_mb > 0 ? lim->memory_mb : default_memory_mb();
     zm_guard_limits eff = {g->timeout_s, g->memory_mb};
-    start_job j = {&eff, fn, arg, {-1, -1}, -1, 0};
+    start_job j = {&eff, fn, arg, {-1, -1}};
     pthread_mutex_lock(&fd_lock);
     if (open_pair_locked(0, j.fds, arg) != 0) {
         int e = errno;
@@ -279,23 +268,21 @@ int zm_guard_start(zm_guard *g, const char *path, const zm_guard_limits *lim,
         return zm_error_set(err, ZM_EIO, "%s: cannot start the guarded reader: pipe: %s", path,
                             strerror(e));
     }
-    pthread_t th;
-    int e = pthread_create(&th, NULL, fork_thread, &j);
-    if (e == 0)
-        pthread_join(th, NULL);
-    if (e != 0 || j.pid < 0) {
+    int e = 0;
+    pid_t pid = zm_fork_from_thread(child_main, &j, &e);
+    if (pid < 0) {
         close_locked(&j.fds[0]);
         close_locked(&j.fds[1]);
         pthread_mutex_unlock(&fd_lock);
         return zm_error_set(err, ZM_EIO, "%s: cannot start the guarded reader: %s", path,
-                            strerror(e ? e : j.fork_errno));
+                            strerror(e));
     }
     close_locked(&j.fds[1]);
     pthread_mutex_unlock(&fd_lock);
 #ifdef F_SETPIPE_SZ
     fcntl(j.fds[0], F_SETPIPE_SZ, 1 << 20); /* fewer round trips; best effort */
 #endif
-    g->pid = j.pid;
+    g->pid = pid;
     g->fd = j.fds[0];
     g->deadline = now_s() + g->timeout_s;
     return ZM_OK;
