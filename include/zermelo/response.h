@@ -84,6 +84,14 @@ void zm_response_eval(const zm_response *m, const zm_sea_state *sea, double head
 void zm_response_eval_track(const zm_response *m, const zm_sea_state *sea, double track_rad,
                             zm_response_point *out);
 
+/* The same from a settled answer nearby (hint: the previous piece of a
+ * leg, ZM_RESPONSE_OK or ZM_RESPONSE_ENGINE_LIMIT; anything else, or NULL,
+ * is ignored): the search starts at hint's crab angle, speed and drift
+ * instead of estimating them. The answer meets the same tolerances; it
+ * differs from the cold start's within them (about 1e-6 rad, 1e-4 m/s). */
+void zm_response_eval_track_from(const zm_response *m, const zm_sea_state *sea, double track_rad,
+                                 const zm_response_point *hint, zm_response_point *out);
+
 /* Calm-water speed of the model's setting [m/s]. */
 double zm_response_calm_speed(const zm_response *m);
 

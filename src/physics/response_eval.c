@@ -807,9 +807,20 @@ void zm_response_eval(const zm_response *m, const zm_sea_state *sea, double head
 void zm_response_eval_track(const zm_response *m, const zm_sea_state *sea, double track_rad,
                             zm_response_point *out)
 {
+    zm_response_eval_track_from(m, sea, track_rad, NULL, out);
+}
+
+void zm_response_eval_track_from(const zm_response *m, const zm_sea_state *sea, double track_rad,
+                                 const zm_response_point *hint, zm_response_point *out)
+{
     seactx c;
     evalctx e;
     sea_setup(m, sea, &c);
+    /* A settled answer nearby (the leg's previous piece) starts the search
+     * at its crab angle, speed and drift: the first, quick solve that only
+     * estimates the crab angle is not needed. */
+    if (hint && !(hint->status == ZM_RESPONSE_OK || hint->status == ZM_RESPONSE_ENGINE_LIMIT))
+        hint = NULL;
     /* Heading h with cog(h) = track: secant steps on d(h) = cog(h) - track
      * after a first step with d' from the current's turn with the ship,
      * kept inside the bracket once d has changed sign (bisection where a
@@ -819,6 +830,11 @@ void zm_response_eval_track(const zm_response *m, const zm_sea_state *sea, doubl
      * (the heading moves by the crab angle at first, then by far less). A
      * course that does not settle is reported as ZM_OUTSIDE_NOCONV. */
     double h = track_rad, U = m->u_calm, beta = 0, hp = 0, dp = 0;
+    if (hint) {
+        h = track_rad + wrap_pi(hint->heading_rad - hint->cog_rad);
+        U = hint->stw_mps;
+        beta = hint->drift_rad;
+    }
     double h_neg = NAN, h_pos = NAN; /* headings with d < 0 and d > 0 */
     zm_response_point best;          /* the full solve with the smallest |d| */
     zm_response_point prev;          /* the previous full solve (at hp) */
@@ -833,7 +849,7 @@ void zm_response_eval_track(const zm_response *m, const zm_sea_state *sea, doubl
     int decisive = ZM_OUTSIDE_SLOW | ZM_OUTSIDE_LATERAL;
     for (int it = 0; it < 12; it++) {
         heading_setup(m, &c, h, &e);
-        int quick = it == 0;
+        int quick = it == 0 && !hint;
         int dec = solve(&e, U, beta, h, quick, out);
         /* A warm start can settle where the tables end (the residual
          * without its lateral part has roots there too): the cold start of

@@ -315,8 +315,8 @@ static void point_from_solver(const zm_speed_result *r, zm_response_point *p)
 /* The ship on one piece: sea state there and then, and the attainable
  * state making good `track`. */
 static int sail_piece(const zm_leg_evaluator *ev, int setting, const zm_sea_state *sea,
-                      double track, int flags, zm_response_point *p, int *fallback, zm_block *why,
-                      zm_error *err)
+                      double track, int flags, const zm_response_point *hint, zm_response_point *p,
+                      int *fallback, zm_block *why, zm_error *err)
 {
     *why = ZM_BLOCK_NONE;
     if (ev->ladder) { /* at a constant speed (route_speed.c) */
@@ -327,7 +327,8 @@ static int sail_piece(const zm_leg_evaluator *ev, int setting, const zm_sea_stat
         *why = how.why;
         return rc;
     }
-    zm_response_eval_track(ev->model[setting], sea, track, p);
+    /* from the leg's previous piece where the model settled it */
+    zm_response_eval_track_from(ev->model[setting], sea, track, hint, p);
     *fallback = 0;
     if (p->status != ZM_RESPONSE_OUTSIDE)
         return ZM_OK;
@@ -717,6 +718,9 @@ static int sail_leg(const zm_leg_evaluator *ev, const zm_leg_geometry *g, const 
     double short_s = 0, short_stw = 0;
     double stw_time = 0, power_time = 0, rev_time = 0;
     double hx = 0, hy = 0, max_wind = -1;
+    zm_response_point prev; /* the last piece the model settled (have_prev) */
+    int have_prev = 0;
+    memset(&prev, 0, sizeof prev);
     for (int k = 0; k < n; k++) {
         double latm, lonm, azim;
         if (k < g->nmid) {
@@ -755,7 +759,8 @@ static int sail_leg(const zm_leg_evaluator *ev, const zm_leg_geometry *g, const 
             fb = 1; /* every piece is the full solver's */
             rc = sail_piece_at_speed(ev, q, sea, azim, &p, &why, res, err);
         } else {
-            rc = sail_piece(ev, setting, sea, azim, flags, &p, &fb, &why, err);
+            rc = sail_piece(ev, setting, sea, azim, flags, have_prev ? &prev : NULL, &p, &fb,
+                            &why, err);
         }
         if (rc)
             return leg_failed(ev, g, t_depart_s, setting, latm, lonm, tm, rc, err);
@@ -783,6 +788,8 @@ static int sail_leg(const zm_leg_evaluator *ev, const zm_leg_geometry *g, const 
         }
         double dt = at_speed ? D / n : piece / p.sog_mps;
         sog_guess = p.sog_mps;
+        prev = p; /* the next piece's start, if the model settled this one */
+        have_prev = !fb;
         if (v_asked > 0 && p.stw_mps < v_asked * (1 - 1e-9)) /* held short by the engine */
             short_s += dt, short_stw += p.stw_mps * dt;
         t += dt;
