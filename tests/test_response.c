@@ -477,3 +477,62 @@ Test(response, steering_bound_pieces_balance, .timeout = 120)
     }
     zm_ship_destroy(s);
 }
+
+/* zm_response_eval_track_from, as the leg evaluator calls it from a leg's
+ * previous piece (a neighbouring sea state and track): the answer meets the
+ * cold start's own bounds, its course over ground within 1e-4 rad of the
+ * track (response.h), and agrees with the cold start far inside the
+ * model's error against the full solver (0.5 % or 0.05 kn, 1 % fuel):
+ * speed within 0.05 % or 0.005 kn, fuel rate within 0.1 %, heading within
+ * 0.01 deg; the status is the same. A hint that did not settle is ignored:
+ * the cold start's answer bit for bit. */
+Test(response, track_from_a_neighbour_agrees, .timeout = 120)
+{
+    zm_ship *s = load_ship("bulker-185.ship");
+    zm_engine_setting set = zm_speed_default_setting(s);
+    zm_response *m = NULL;
+    zm_error err = {0};
+    cr_assert_eq(zm_response_build(s, 0, &set, &m, &err), ZM_OK, "%s", err.msg);
+    int n = 400, used = 0;
+    double worst_v = 0, worst_h = 0;
+    for (int k = 0; k < n; k++) {
+        zm_sea_state sea = random_sea(8, 25, 1.5), near = sea;
+        double track = uniform(0, 2 * M_PI), track2 = track + uniform(-0.02, 0.02);
+        near.hs_m *= uniform(0.95, 1.05);
+        near.wave_from_rad += uniform(-0.05, 0.05);
+        near.wind_speed_mps += uniform(-0.5, 0.5);
+        near.wind_speed_mps = fabs(near.wind_speed_mps);
+        zm_response_point cold, hint, warm;
+        zm_response_eval_track(m, &sea, track, &cold);
+        zm_response_eval_track(m, &near, track2, &hint);
+        zm_response_eval_track_from(m, &sea, track, &hint, &warm);
+        if (hint.status == ZM_RESPONSE_OUTSIDE) {
+            cr_assert_eq(warm.stw_mps, cold.stw_mps, "case %d", k);
+            cr_assert_eq(warm.heading_rad, cold.heading_rad, "case %d", k);
+            cr_assert_eq(warm.status, cold.status, "case %d", k);
+            continue;
+        }
+        cr_assert_eq(warm.status, cold.status, "case %d: warm %d, cold %d (bits %d, %d)", k,
+                     warm.status, cold.status, warm.outside, cold.outside);
+        if (cold.status == ZM_RESPONSE_OUTSIDE)
+            continue;
+        used++;
+        cr_assert(fabs(remainder(warm.cog_rad - track, 2 * M_PI)) < 1e-4, "case %d", k);
+        double tol_v = fmax(0.0005 * cold.stw_mps, 0.005 * KN);
+        double dv = fabs(warm.stw_mps - cold.stw_mps);
+        double dh = fabs(remainder(warm.heading_rad - cold.heading_rad, 2 * M_PI));
+        worst_v = fmax(worst_v, dv / tol_v);
+        worst_h = fmax(worst_h, dh);
+        cr_assert(dv <= tol_v, "case %d: warm %.5f kn, cold %.5f kn", k, warm.stw_mps / KN,
+                  cold.stw_mps / KN);
+        cr_assert(fabs(warm.fuel_kg_s - cold.fuel_kg_s) <= 0.001 * cold.fuel_kg_s, "case %d", k);
+        cr_assert(dh < 0.01 * DEG, "case %d: heading %.5f vs %.5f deg", k, warm.heading_rad / DEG,
+                  cold.heading_rad / DEG);
+    }
+    cr_log_info("eval_track_from: %d of %d compared; worst speed difference %.3f of its bound, "
+                "worst heading difference %.2g rad",
+                used, n, worst_v, worst_h);
+    cr_assert(used >= n / 2, "only %d of %d compared", used, n);
+    zm_response_destroy(m);
+    zm_ship_destroy(s);
+}
