@@ -206,20 +206,30 @@ static int stack_steps(zm_field *f, int *n, zm_error *err)
 /* Moves the fields of one member (in_ensemble 1, its number) or the
  * deterministic ones (in_ensemble 0) into a new array (the originals'
  * arrays set to NULL) and merges them into a forecast. */
-static int build(zm_field *all, int nall, int in_ensemble, int number,
-                 const zm_forecast_options *opt, const char *what, zm_forecast **out,
-                 zm_warnings *warn, zm_error *err)
+/* The fields of one forecast (the ensemble's member `number`, or with
+ * in_ensemble 0 the deterministic ones) moved out of all into *mine (n of
+ * them). ZM_OK or ZM_ENOMEM. */
+static int take_fields(zm_field *all, int nall, int in_ensemble, int number, zm_field **mine,
+                       int *n, zm_error *err)
 {
-    zm_field *mine = malloc((size_t)(nall ? nall : 1) * sizeof *mine);
-    if (!mine)
+    *mine = malloc((size_t)(nall ? nall : 1) * sizeof **mine);
+    *n = 0;
+    if (!*mine)
         return zm_error_set(err, ZM_ENOMEM, "ensemble: out of memory");
-    int n = 0;
     for (int i = 0; i < nall; i++)
         if (all[i].data && all[i].in_ensemble == in_ensemble &&
             (!in_ensemble || all[i].member == number)) {
-            mine[n++] = all[i];
+            (*mine)[(*n)++] = all[i];
             memset(&all[i], 0, sizeof all[i]); /* moved: every owned array with it */
         }
+    return ZM_OK;
+}
+
+/* One forecast from the fields taken for it (take_fields; they pass to it,
+ * or are freed). */
+static int build_taken(zm_field *mine, int n, const zm_forecast_options *opt, const char *what,
+                       zm_forecast **out, zm_warnings *warn, zm_error *err)
+{
     int rc = stack_steps(mine, &n, err);
     if (rc != ZM_OK) {
         for (int i = 0; i < n; i++)
@@ -230,7 +240,16 @@ static int build(zm_field *all, int nall, int in_ensemble, int number,
     return zm_forecast_from_fields(mine, n, opt, what, out, warn, err);
 }
 
-/* Member k's files: the distinct paths its fields came from, in order. */
+static int build(zm_field *all, int nall, int in_ensemble, int number,
+                 const zm_forecast_options *opt, const char *what, zm_forecast **out,
+                 zm_warnings *warn, zm_error *err)
+{
+    zm_field *mine;
+    int n;
+    int rc = take_fields(all, nall, in_ensemble, number, &mine, &n, err);
+    return rc ? rc : build_taken(mine, n, opt, what, out, warn, err);
+}
+
 static int member_files(zm_ensemble *e, member *m, const zm_field *all, const int *fidx, int nall)
 {
     m->files = calloc((size_t)e->npaths, sizeof *m->files);
@@ -276,6 +295,18 @@ static int copy_paths(zm_ensemble *e, const char *const *paths, int npaths)
 
 /* The members (numbers nums[0..k-1]) checked against each other and built,
  * then the shared forecast; consumes the fields' arrays. */
+/* One member's forecast in the parallel loop of distribute: its fields,
+ * its own warnings and error (merged in member order afterwards, so that
+ * the result does not depend on the threads). */
+typedef struct member_job {
+    zm_field *mine;
+    int n;
+    char what[320];
+    zm_warnings warn;
+    zm_error err;
+    int rc;
+} member_job;
+
 static int distribute(zm_ensemble *e, zm_field *all, const int *fidx, int nall, const int *nums,
                       int k, const zm_forecast_options *mopt, int flags, zm_warnings *warn,
                       zm_error *err)
@@ -284,18 +315,54 @@ static int distribute(zm_ensemble *e, zm_field *all, const int *fidx, int nall, 
     for (int r = 0; r < ZM_ROLE_COUNT && rc == ZM_OK; r++)
         rc = check_role(all, nall, r, nums, k, flags, warn, err);
     drop_shadowed(all, nall, warn);
-    for (int q = 0; q < k && rc == ZM_OK; q++) {
-        member *m = &e->m[e->n];
+    /* The members' forecasts, built two or more at once (each from its own
+     * fields: the stacking and packing of some hundred MB of values): the
+     * fields taken and the files named in member order first. */
+    member_job *job = rc == ZM_OK && k > 0 ? calloc((size_t)k, sizeof *job) : NULL;
+    if (rc == ZM_OK && k > 0 && !job)
+        return zm_error_set(err, ZM_ENOMEM, "ensemble: out of memory");
+    int base = e->n, ntaken = 0;
+    for (int q = 0; q < k && rc == ZM_OK; q++, ntaken++) {
+        member *m = &e->m[base + q];
         m->number = nums[q];
         if (member_files(e, m, all, fidx, nall) != ZM_OK)
-            return zm_error_set(err, ZM_ENOMEM, "ensemble: out of memory");
-        char what[320];
-        snprintf(what, sizeof what, "ensemble member %d (%s%s)", m->number,
+            rc = zm_error_set(err, ZM_ENOMEM, "ensemble: out of memory");
+        else
+            rc = take_fields(all, nall, 1, m->number, &job[q].mine, &job[q].n, err);
+        snprintf(job[q].what, sizeof job[q].what, "ensemble member %d (%s%s)", m->number,
                  m->nfiles ? m->files[0] : "", m->nfiles > 1 ? " and more files" : "");
-        rc = build(all, nall, 1, m->number, mopt, what, &m->fc, warn, err);
-        if (rc == ZM_OK)
-            e->n++;
     }
+    if (rc == ZM_OK) {
+#pragma omp parallel for schedule(dynamic, 1)
+        for (int q = 0; q < k; q++)
+            job[q].rc = build_taken(job[q].mine, job[q].n, mopt, job[q].what, &e->m[base + q].fc,
+                                    &job[q].warn, &job[q].err);
+        /* in member order: the warnings, and the first member's error (the
+         * members after it are dropped, as when built one by one) */
+        for (int q = 0; q < k; q++) {
+            if (rc != ZM_OK) {
+                zm_forecast_destroy(e->m[base + q].fc);
+                e->m[base + q].fc = NULL;
+                continue;
+            }
+            for (int w = 0; w < job[q].warn.count; w++)
+                zm_warn(warn, "%s", job[q].warn.text[w]);
+            if (warn)
+                warn->dropped += job[q].warn.dropped;
+            if ((rc = job[q].rc) != ZM_OK) {
+                if (err)
+                    *err = job[q].err;
+            } else
+                e->n++;
+        }
+    } else {
+        for (int q = 0; q < ntaken; q++) {
+            for (int i = 0; i < job[q].n; i++)
+                zm_field_free(&job[q].mine[i]);
+            free(job[q].mine);
+        }
+    }
+    free(job);
     int nshared = 0;
     for (int i = 0; i < nall; i++)
         nshared += !all[i].in_ensemble && all[i].data != NULL;

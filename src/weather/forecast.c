@@ -1407,6 +1407,16 @@ int zm_read_files(const char *const *paths, int npaths, const zm_forecast_option
         *fidx = NULL;
     *nall = 0;
     int nchild = zm_guard_children(npaths);
+    /* GRIB files only (the ensembles' files per step): a NetCDF reader
+     * child forked beside another was seen to hang waiting for its command
+     * (tests/test_forecast_merge.c run alone), cause not found; NetCDF
+     * files are read one after another, as before. */
+    for (int p = 0; p < npaths && nchild > 1; p++) {
+        zm_error e2;
+        zm_error_clear(&e2);
+        if (zm_forecast_sniff(paths[p], &e2) <= 0)
+            nchild = 1;
+    }
     if (nchild > 1)
         return read_parallel(paths, npaths, opt, nchild, all, fidx, nall, warn, err);
     for (int p = 0; p < npaths && rc == ZM_OK; p++) {
