@@ -718,9 +718,7 @@ static int sail_leg(const zm_leg_evaluator *ev, const zm_leg_geometry *g, const 
     double short_s = 0, short_stw = 0;
     double stw_time = 0, power_time = 0, rev_time = 0;
     double hx = 0, hy = 0, max_wind = -1;
-    zm_response_point prev; /* the last piece the model settled (have_prev) */
-    int have_prev = 0;
-    memset(&prev, 0, sizeof prev);
+    zm_response_point prev, *hint = NULL; /* the last piece the model settled */
     for (int k = 0; k < n; k++) {
         double latm, lonm, azim;
         if (k < g->nmid) {
@@ -759,8 +757,7 @@ static int sail_leg(const zm_leg_evaluator *ev, const zm_leg_geometry *g, const 
             fb = 1; /* every piece is the full solver's */
             rc = sail_piece_at_speed(ev, q, sea, azim, &p, &why, res, err);
         } else {
-            rc = sail_piece(ev, setting, sea, azim, flags, have_prev ? &prev : NULL, &p, &fb,
-                            &why, err);
+            rc = sail_piece(ev, setting, sea, azim, flags, hint, &p, &fb, &why, err);
         }
         if (rc)
             return leg_failed(ev, g, t_depart_s, setting, latm, lonm, tm, rc, err);
@@ -788,8 +785,7 @@ static int sail_leg(const zm_leg_evaluator *ev, const zm_leg_geometry *g, const 
         }
         double dt = at_speed ? D / n : piece / p.sog_mps;
         sog_guess = p.sog_mps;
-        prev = p; /* the next piece's start, if the model settled this one */
-        have_prev = !fb;
+        prev = p, hint = fb ? NULL : &prev; /* the next piece's start, if settled */
         if (v_asked > 0 && p.stw_mps < v_asked * (1 - 1e-9)) /* held short by the engine */
             short_s += dt, short_stw += p.stw_mps * dt;
         t += dt;
